@@ -8,22 +8,20 @@ file the lab did not write is never replaced.
 
 from __future__ import annotations
 
-import contextlib
-import os
-import tempfile
 from pathlib import Path
 
 import numpy as np
 from PIL import Image, PngImagePlugin
 
 from app import presets
+from app.files import FileWriteError, write_with
 from app.scene import Scene
 
 SCENE_CHUNK = "lightlab-scene"
 
 
-class ImageWriteError(OSError):
-    """Why a PNG could not be written, in one line."""
+# Kept as a name for callers that catch a failed PNG write.
+ImageWriteError = FileWriteError
 
 
 def save_png(
@@ -37,35 +35,7 @@ def save_png(
     info = PngImagePlugin.PngInfo()
     info.add_itxt(SCENE_CHUNK, presets.dumps(scene))
     image = Image.fromarray(np.ascontiguousarray(pixels), mode="RGB")
-    write_atomically(path, lambda f: image.save(f, format="PNG", pnginfo=info))
-
-
-def write_atomically(path: Path, write: object) -> None:
-    """Write through `write(fileobj)` into a temporary file beside `path`,
-    flush it to disk, then rename it over `path`: a crash leaves the old file
-    or the new one, never a truncated one."""
-    directory = path.parent if str(path.parent) else Path(".")
-    try:
-        directory.mkdir(parents=True, exist_ok=True)
-        fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=directory)
-    except OSError as e:
-        raise ImageWriteError(f"{path}: cannot write here ({e.strerror})") from None
-    try:
-        # mkstemp makes the file private (0600); a picture is an ordinary file.
-        os.chmod(tmp, 0o666 & ~_umask())
-        with os.fdopen(fd, "wb") as f:
-            write(f)  # type: ignore[operator]
-            f.flush()
-            os.fsync(f.fileno())
-        os.replace(tmp, path)
-    except OSError as e:
-        with contextlib.suppress(OSError):
-            os.unlink(tmp)
-        raise ImageWriteError(f"{path}: could not be written ({e.strerror})") from None
-    except BaseException:
-        with contextlib.suppress(OSError):
-            os.unlink(tmp)
-        raise
+    write_with(path, lambda f: image.save(f, format="PNG", pnginfo=info))
 
 
 def scene_text(path: Path) -> str | None:
@@ -87,9 +57,3 @@ def load_scene_from_png(path: Path) -> Scene:
     if text is None:
         raise presets.PresetError(str(path), "", "is not a PNG written by Lighting Lab")
     return presets.loads(text, str(path))
-
-
-def _umask() -> int:
-    mask = os.umask(0)
-    os.umask(mask)
-    return mask

@@ -4,7 +4,7 @@ While the scene has unsaved edits, the lab writes it every AUTOSAVE_S seconds
 (only when it changed since the last write) to a recovery file in the user's
 state folder: $LIGHTLAB_STATE_DIR if set (tests), else
 $XDG_STATE_HOME/lightlab, else ~/.local/state/lightlab. The write is atomic
-(app.images.write_atomically), so a kill at any moment leaves the previous
+(app.files), so a kill at any moment leaves the previous
 autosave or the new one. A clean exit removes the file; so does saving (the
 work is then in the user's own file).
 
@@ -31,8 +31,9 @@ from pathlib import Path
 from imgui_bundle import imgui
 
 from app import presets
+from app.files import write_bytes
 from app.gui.state import AppState
-from app.images import ImageWriteError, write_atomically
+from app.images import ImageWriteError
 from app.presets import PresetError
 from app.scene import Scene
 
@@ -159,7 +160,7 @@ class Recovery:
                   "# An ordinary preset: open it in the lab to get the scene back.\n\n")
         data = (header + presets.dumps(state.scene)).encode("utf-8")
         try:
-            write_atomically(self.path, lambda f: f.write(data))
+            write_bytes(self.path, data)
         except ImageWriteError as e:
             if self.error != str(e):  # say it once, not every few seconds
                 state.status = f"Autosave failed (the edits are still here): {e}"

@@ -194,7 +194,7 @@ def test_a_failed_autosave_is_said_once_and_keeps_going(tmp_path: Path,
                                                          monkeypatch: pytest.MonkeyPatch) -> None:
     from dataclasses import replace
 
-    from app import images
+    from app import files
 
     def full(*_: Any) -> None:
         raise OSError(28, "No space left on device")
@@ -203,7 +203,7 @@ def test_a_failed_autosave_is_said_once_and_keeps_going(tmp_path: Path,
     rec = recovery.Recovery(tmp_path, interval_s=1.0, pid=5, clock=clock)
     state = _state()
     state.edit(replace(state.scene, background=(0.3, 0.2, 0.1)))
-    monkeypatch.setattr(images.os, "fsync", full)
+    monkeypatch.setattr(files.os, "fsync", full)
     clock.now = 2.0
     assert not rec.tick(state)
     assert state.status.startswith("Autosave failed") and "No space" in state.status

@@ -16,7 +16,7 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from app import images, presets
+from app import files, images, presets
 from app.gui import documents
 from app.gui.dialogs import Dialogs
 from app.gui.state import AppState, load_preset
@@ -49,10 +49,10 @@ def test_a_failed_save_keeps_the_file_and_the_edits(tmp_path: Path, failure: str
     edited, undo_depth = state.scene, len(state.history.undo_stack)
     if failure == "disk full":
         # The data is written, then the flush to disk finds no space.
-        monkeypatch.setattr(images.os, "fsync", _disk_full)
+        monkeypatch.setattr(files.os, "fsync", _disk_full)
         expected = "No space left on device"
     else:
-        monkeypatch.setattr(images.tempfile, "mkstemp", _no_permission)
+        monkeypatch.setattr(files.tempfile, "mkstemp", _no_permission)
         expected = "Permission denied"
     # Ctrl+S on a .toml the user saved: in place, through documents.save_to.
     Dialogs(native=False).save(state)
@@ -69,16 +69,16 @@ def test_a_failed_save_keeps_the_file_and_the_edits(tmp_path: Path, failure: str
     assert not state.dirty and presets.load(target) == edited
 
 
-def test_saves_go_through_write_atomically(tmp_path: Path,
+def test_saves_go_through_the_one_write_path(tmp_path: Path,
                                            monkeypatch: pytest.MonkeyPatch) -> None:
     calls: list[Path] = []
-    real = images.write_atomically
+    real = files.write_bytes
 
-    def spy(path: Path, write: object) -> None:
+    def spy(path: Path, data: bytes) -> None:
         calls.append(path)
-        real(path, write)
+        real(path, data)
 
-    monkeypatch.setattr(documents, "write_atomically", spy)
+    monkeypatch.setattr(documents, "write_bytes", spy)
     state = AppState.from_scene(load_preset("phong-full"), preset_name="phong-full")
     assert documents.save_to(state, tmp_path / "a")  # the suffix is added
     assert calls == [tmp_path / "a.toml"]
