@@ -21,15 +21,13 @@ class FileWriteError(OSError):
     """Why a file could not be written, in one line."""
 
 
-def write_bytes(path: Path, data: bytes) -> None:
-    write_with(path, lambda f: f.write(data))
+def write_file(path: Path, data: bytes | str) -> None:
+    """Write `data` (text is written as UTF-8) to `path` atomically."""
+    payload = data.encode("utf-8") if isinstance(data, str) else data
+    write_stream(path, lambda f: f.write(payload))
 
 
-def write_text(path: Path, text: str) -> None:
-    write_bytes(path, text.encode("utf-8"))
-
-
-def write_with(path: Path, write: Writer) -> None:
+def write_stream(path: Path, write: Writer) -> None:
     """Write through `write(fileobj)` into a temporary file beside `path`,
     flush it to disk, then rename it over `path`."""
     directory = path.parent if str(path.parent) else Path(".")

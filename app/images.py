@@ -14,7 +14,7 @@ import numpy as np
 from PIL import Image, PngImagePlugin
 
 from app import presets
-from app.files import FileWriteError, write_with
+from app.files import FileWriteError, write_stream
 from app.scene import Scene
 
 SCENE_CHUNK = "lightlab-scene"
@@ -35,7 +35,7 @@ def save_png(
     info = PngImagePlugin.PngInfo()
     info.add_itxt(SCENE_CHUNK, presets.dumps(scene))
     image = Image.fromarray(np.ascontiguousarray(pixels), mode="RGB")
-    write_with(path, lambda f: image.save(f, format="PNG", pnginfo=info))
+    write_stream(path, lambda f: image.save(f, format="PNG", pnginfo=info))
 
 
 def scene_text(path: Path) -> str | None:

@@ -18,7 +18,7 @@ from hypothesis import strategies as st
 from PIL import Image
 
 from app import cli, presets
-from app.files import write_with
+from app.files import write_stream
 from app.images import ImageWriteError, load_scene_from_png, save_png
 from app.presets import PresetError
 from app.scene import Scene
@@ -114,7 +114,7 @@ def test_a_failed_write_keeps_the_old_file(tmp_path: Path) -> None:
         raise OSError(28, "No space left on device")
 
     with pytest.raises(ImageWriteError, match="No space left on device"):
-        write_with(target, disk_full)
+        write_stream(target, disk_full)
     assert target.read_bytes() == before
     assert [p.name for p in tmp_path.iterdir()] == ["shot.png"], "no temporary file left"
 

@@ -10,7 +10,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from app import presets
-from app.files import write_bytes
+from app.files import write_file
 from app.gui.state import AppState
 from app.images import ImageWriteError, load_scene_from_png
 from app.presets import PresetError
@@ -65,7 +65,7 @@ def save_to(state: AppState, path: Path) -> bool:
         path = path.with_suffix(".toml")
     text = presets.dumps(state.scene).encode("utf-8")
     try:
-        write_bytes(path, text)
+        write_file(path, text)
     except ImageWriteError as e:
         # A full disk or a read-only folder: the scene, its undo history and
         # the dirty mark stay as they were, so nothing is lost; say so.

@@ -31,7 +31,7 @@ from pathlib import Path
 from imgui_bundle import imgui
 
 from app import presets
-from app.files import write_bytes
+from app.files import write_file
 from app.gui.state import AppState
 from app.images import ImageWriteError
 from app.presets import PresetError
@@ -160,7 +160,7 @@ class Recovery:
                   "# An ordinary preset: open it in the lab to get the scene back.\n\n")
         data = (header + presets.dumps(state.scene)).encode("utf-8")
         try:
-            write_bytes(self.path, data)
+            write_file(self.path, data)
         except ImageWriteError as e:
             if self.error != str(e):  # say it once, not every few seconds
                 state.status = f"Autosave failed (the edits are still here): {e}"

@@ -72,13 +72,13 @@ def test_a_failed_save_keeps_the_file_and_the_edits(tmp_path: Path, failure: str
 def test_saves_go_through_the_one_write_path(tmp_path: Path,
                                            monkeypatch: pytest.MonkeyPatch) -> None:
     calls: list[Path] = []
-    real = files.write_bytes
+    real = files.write_file
 
     def spy(path: Path, data: bytes) -> None:
         calls.append(path)
         real(path, data)
 
-    monkeypatch.setattr(documents, "write_bytes", spy)
+    monkeypatch.setattr(documents, "write_file", spy)
     state = AppState.from_scene(load_preset("phong-full"), preset_name="phong-full")
     assert documents.save_to(state, tmp_path / "a")  # the suffix is added
     assert calls == [tmp_path / "a.toml"]
