@@ -1,43 +1,239 @@
 """The one write path: every file the lab writes goes through this module.
 
-A write goes to a temporary file beside the target, is flushed to disk, then
-renamed over the target, so a crash leaves the old file or the new one, never
-a truncated one. No other module opens a file for writing.
+Writing (no other module opens a file for writing):
+
+- `write_file(path, bytes | str, force=False)` and `write_stream(path, fn,
+  force=False)`: the data goes to a temporary file with a short name
+  (`.ll-XXXXXXXX.tmp`, so any target name the file system accepts works)
+  in the target's folder, is fsync'ed, then renamed over the target. A crash
+  leaves the old file or the new one, never a truncated one. The temporary
+  is removed on any exception, and on SIGINT, SIGTERM and SIGHUP: while a
+  write is in flight, handlers remove every live temporary and then do what
+  the signal did before (the previous handler, or the default: the process
+  ends by that signal).
+- Foreign files: a file that exists and that the lab did not write is never
+  replaced unless `force=True` (`--force` on the command line; in the GUI,
+  the user's answer to a question). `ForeignFileError` says so in one line.
+- `png_bytes(pixels, texts)`: a PNG encoded in memory (Pillow), for
+  `write_file`; `app.images.save_png` adds the scene chunk.
+
+How the lab recognises its own files (`written_by_lab`):
+
+- a PNG with the lab's scene text chunk (`lightlab-scene`, in a tEXt, zTXt
+  or iTXt chunk; read from the chunk list, never by decoding pixels);
+- a text file whose first line contains `MARK` ("Lighting Lab"): the lab's
+  TOML (saves, autosaves), Markdown and GLSL begin with a comment naming it
+  (`lab_header(...)` makes the comment for each format);
+- a text file whose first line is exactly the first line about to be written
+  (a CSV's column header: `sweep.csv` from an earlier run), so formats without
+  comments need no marker.
+
+Batches (`Plan`): resolve and check every target before the first write.
+
+    plan = files.Plan(force=args.force)
+    for source, target in jobs:
+        plan.add(target, source=str(source))  # two sources, one target: error naming both
+    plan.check()                 # foreign files, unwritable folders: before any work
+    with plan:                   # writes are staged (temporary files) ...
+        for ...: plan.write_file(target, data)   # or plan.write_stream(target, fn)
+    # ... and renamed over their targets when the block ends without an error.
+
+If the block raises, the staged files whose target did not exist are
+renamed into place (new files, nothing replaced), the staged replacements
+are dropped (every file that existed before the batch stays byte-identical),
+and `BatchError` says what was written: "...; written before it stopped:
+a.png, b.png; nothing else changed".
+
+Reading:
+
+- `read_limited(path, max_bytes) -> bytes`: refuses FIFOs, devices and folders
+  and files over `max_bytes` by their size before reading a byte;
+  `FileReadError` (a one-line OSError) otherwise.
+- `set_aside(path, reason="bad") -> Path`: rename a file the lab could not
+  use to `NAME.REASON-YYYYMMDD-HHMMSS` in the same folder (never deleted),
+  so a bad autosave or settings file never stops the lab from starting.
+- `printable(text)`: a user's file name, key or value for a one-line message,
+  control characters escaped.
 """
 
 from __future__ import annotations
 
 import contextlib
+import datetime as dt
+import io
 import os
+import signal
+import stat
 import tempfile
-from collections.abc import Callable
+import threading
+from collections.abc import Callable, Iterator
 from pathlib import Path
-from typing import BinaryIO
+from types import FrameType, TracebackType
+from typing import Any, BinaryIO
+
+import numpy as np
 
 Writer = Callable[[BinaryIO], object]
+
+MARK = "Lighting Lab"
+# How much of an existing file is read to see whether the lab wrote it.
+FIRST_LINE_BYTES = 4096
+TEMP_PREFIX, TEMP_SUFFIX = ".ll-", ".tmp"
+_SIGNALS = tuple(getattr(signal, n) for n in ("SIGINT", "SIGTERM", "SIGHUP") if hasattr(signal, n))
 
 
 class FileWriteError(OSError):
     """Why a file could not be written, in one line."""
 
 
-def write_file(path: Path, data: bytes | str) -> None:
-    """Write `data` (text is written as UTF-8) to `path` atomically."""
+class ForeignFileError(FileWriteError):
+    """The target exists and the lab did not write it."""
+
+
+class BatchError(FileWriteError):
+    """A batch stopped midway; the message lists what was written."""
+
+
+class FileReadError(OSError):
+    """Why a file was not read, in one line: "PATH: reason"."""
+
+    def __init__(self, path: Path, reason: str) -> None:
+        self.path, self.reason = path, reason
+        super().__init__(f"{printable(path)}: {reason}")
+
+
+# ---------------------------------------------------------------- messages
+
+
+def printable(text: object) -> str:
+    """`text` with control characters escaped (newline, CR, ESC, DEL, C1 and
+    the rest, and lone surrogates from undecodable names), so a user's file
+    name or value can neither split a one-line message nor drive the terminal."""
+    out = []
+    for ch in str(text):
+        code = ord(ch)
+        if code < 0x20 or 0x7F <= code < 0xA0 or 0xD800 <= code < 0xE000 or code in (
+                0x2028, 0x2029):
+            out.append(repr(ch)[1:-1] if code < 0xD800 else f"\\u{code:04x}")
+        else:
+            out.append(ch)
+    return "".join(out)
+
+
+def _where(path: Path) -> str:
+    return printable(path)
+
+
+# ---------------------------------------------------------------- ownership
+
+
+def lab_header(what: str, style: str = "#") -> str:
+    """The first line that marks a text file as the lab's: `style` is the
+    format's comment opener ("#" TOML, "//" GLSL, "<!--" Markdown)."""
+    close = " -->" if style == "<!--" else ""
+    return f"{style} Written by {MARK}: {printable(what)}{close}\n"
+
+
+def written_by_lab(path: Path, first_line: bytes | None = None) -> bool:
+    """Whether `path` is a file the lab wrote (module docstring). `first_line`
+    is the first line of what is about to be written, if known."""
+    from app import pngfile
+
+    try:
+        with _open_regular(path) as f:
+            head = f.read(FIRST_LINE_BYTES)
+    except (OSError, FileReadError):
+        return False
+    if head.startswith(pngfile.SIGNATURE):
+        try:
+            return pngfile.read(path).text is not None
+        except pngfile.PngError:
+            return False
+    line = head.split(b"\n", 1)[0]
+    if MARK.encode() in line:
+        return True
+    return first_line is not None and line.rstrip(b"\r") == first_line.rstrip(b"\r") != b""
+
+
+def check_target(path: Path, *, force: bool = False, first_line: bytes | None = None) -> None:
+    """Raise ForeignFileError if `path` exists, the lab did not write it and
+    `force` is off; FileWriteError if it is a folder or not a regular file."""
+    try:
+        st = path.stat()
+    except FileNotFoundError:
+        return
+    except OSError as e:
+        raise FileWriteError(f"{_where(path)}: cannot be checked ({e.strerror})") from None
+    if stat.S_ISDIR(st.st_mode):
+        raise FileWriteError(f"{_where(path)}: is a folder")
+    if not stat.S_ISREG(st.st_mode):
+        raise FileWriteError(f"{_where(path)}: is not a regular file; not replacing it")
+    if not force and not written_by_lab(path, first_line):
+        raise ForeignFileError(
+            f"{_where(path)}: exists and was not written by the lab; not replacing it "
+            "(choose another name, or pass --force)")
+
+
+def check_folder(path: Path) -> None:
+    """Raise FileWriteError unless a file could be made at `path`: its folder
+    exists and is writable, or can be made (nothing but folders on the way)."""
+    folder = path.parent if str(path.parent) else Path(".")
+    probe = folder
+    while True:
+        try:
+            st = probe.stat()
+        except FileNotFoundError:
+            if probe.parent == probe:
+                break
+            probe = probe.parent
+            continue
+        except OSError as e:
+            raise FileWriteError(f"{_where(path)}: cannot write here ({e.strerror})") from None
+        if not stat.S_ISDIR(st.st_mode):
+            raise FileWriteError(f"{_where(path)}: cannot write here "
+                                 f"({_where(probe)} is a file, not a folder)")
+        if not os.access(probe, os.W_OK | os.X_OK):
+            raise FileWriteError(f"{_where(path)}: cannot write here "
+                                 f"({_where(probe)} is not writable)")
+        return
+
+
+def _first_line(payload: bytes) -> bytes:
+    return payload[:FIRST_LINE_BYTES].split(b"\n", 1)[0]
+
+
+# ---------------------------------------------------------------- writing
+
+
+def write_file(path: Path, data: bytes | str, *, force: bool = False) -> None:
+    """Write `data` (text as UTF-8) to `path` atomically; a foreign file in
+    the way is refused unless `force`."""
     payload = data.encode("utf-8") if isinstance(data, str) else data
-    write_stream(path, lambda f: f.write(payload))
+    check_target(path, force=force, first_line=_first_line(payload))
+    write_stream(path, lambda f: f.write(payload), force=True)
 
 
-def write_stream(path: Path, write: Writer) -> None:
+def write_stream(path: Path, write: Writer, *, force: bool = False) -> None:
     """Write through `write(fileobj)` into a temporary file beside `path`,
     flush it to disk, then rename it over `path`."""
+    if not force:
+        check_target(path)
+    with _guard_signals():
+        tmp = _stage(path, write)
+        _commit(tmp, path)
+
+
+def _stage(path: Path, write: Writer) -> str:
+    """The temporary file, written and fsync'ed; registered until renamed."""
     directory = path.parent if str(path.parent) else Path(".")
     try:
         directory.mkdir(parents=True, exist_ok=True)
         # A short temporary name: any target name the file system accepts
         # must work, and a long target name plus a suffix might not.
-        fd, tmp = tempfile.mkstemp(prefix=".ll-", suffix=".tmp", dir=directory)
+        fd, tmp = tempfile.mkstemp(prefix=TEMP_PREFIX, suffix=TEMP_SUFFIX, dir=directory)
     except OSError as e:
-        raise FileWriteError(f"{path}: cannot write here ({e.strerror})") from None
+        raise FileWriteError(f"{_where(path)}: cannot write here ({e.strerror})") from None
+    _live.add(tmp)
     try:
         # mkstemp makes the file private (0600); the lab's files are ordinary files.
         os.chmod(tmp, 0o666 & ~_umask())
@@ -45,18 +241,259 @@ def write_stream(path: Path, write: Writer) -> None:
             write(f)
             f.flush()
             os.fsync(f.fileno())
+    except OSError as e:
+        _drop(tmp)
+        raise FileWriteError(f"{_where(path)}: could not be written ({e.strerror})") from None
+    except BaseException:
+        _drop(tmp)
+        raise
+    return tmp
+
+
+def _commit(tmp: str, path: Path) -> None:
+    try:
         os.replace(tmp, path)
     except OSError as e:
-        with contextlib.suppress(OSError):
-            os.unlink(tmp)
-        raise FileWriteError(f"{path}: could not be written ({e.strerror})") from None
+        _drop(tmp)
+        raise FileWriteError(f"{_where(path)}: could not be written ({e.strerror})") from None
     except BaseException:
-        with contextlib.suppress(OSError):
-            os.unlink(tmp)
+        _drop(tmp)
         raise
+    _live.discard(tmp)
+
+
+def _drop(tmp: str) -> None:
+    with contextlib.suppress(OSError):
+        os.unlink(tmp)
+    _live.discard(tmp)
 
 
 def _umask() -> int:
     mask = os.umask(0)
     os.umask(mask)
     return mask
+
+
+def png_bytes(pixels: np.ndarray, texts: dict[str, str] | None = None) -> bytes:
+    """An RGB uint8 (height, width, 3) array as PNG bytes, with iTXt chunks."""
+    from PIL import Image, PngImagePlugin
+
+    info = PngImagePlugin.PngInfo()
+    for key, value in (texts or {}).items():
+        info.add_itxt(key, value)
+    buffer = io.BytesIO()
+    Image.fromarray(np.ascontiguousarray(pixels), mode="RGB").save(
+        buffer, format="PNG", pnginfo=info)
+    return buffer.getvalue()
+
+
+# ---------------------------------------------------------------- signals
+
+# Temporaries written but not yet renamed, in any thread.
+_live: set[str] = set()
+_guard_lock = threading.Lock()
+_guard_depth = 0
+_previous: dict[int, Any] = {}
+
+
+def remove_live_temporaries() -> None:
+    for tmp in list(_live):
+        _drop(tmp)
+
+
+def _on_signal(signum: int, frame: FrameType | None) -> None:
+    previous = _previous.get(signum, signal.SIG_DFL)
+    if callable(previous):
+        # e.g. Python's KeyboardInterrupt for SIGINT: the exception unwinds
+        # through the writers, which remove their temporaries on the way.
+        previous(signum, frame)
+    elif previous != signal.SIG_IGN:
+        remove_live_temporaries()
+        # The default action (end the process by this signal), as if the lab
+        # had never caught it.
+        signal.signal(signum, signal.SIG_DFL)
+        os.kill(os.getpid(), signum)
+
+
+@contextlib.contextmanager
+def _guard_signals() -> Iterator[None]:
+    """Handlers that remove live temporaries, installed only while writing
+    (signal handlers can be set from the main thread only; writes from other
+    threads rely on the main thread's guard or on the exception path)."""
+    global _guard_depth
+    main = threading.current_thread() is threading.main_thread()
+    if main:
+        with _guard_lock:
+            _guard_depth += 1
+            if _guard_depth == 1:
+                for s in _SIGNALS:
+                    _previous[s] = signal.getsignal(s)
+                    signal.signal(s, _on_signal)
+    try:
+        yield
+    finally:
+        if main:
+            with _guard_lock:
+                _guard_depth -= 1
+                if _guard_depth == 0:
+                    for s in _SIGNALS:
+                        signal.signal(s, _previous.pop(s, signal.SIG_DFL) or signal.SIG_DFL)
+
+
+# ---------------------------------------------------------------- batches
+
+
+class Plan:
+    """Every target of a batch, checked before the first write; the writes
+    staged and renamed into place together (module docstring)."""
+
+    def __init__(self, *, force: bool = False) -> None:
+        self.force = force
+        self.targets: dict[Path, str] = {}  # target -> the source that makes it
+        self.written: list[Path] = []
+        self._staged: list[tuple[str, Path, bool]] = []  # (temporary, target, existed)
+        self._guard: contextlib.AbstractContextManager[None] | None = None
+
+    def add(self, target: Path, source: str = "") -> None:
+        key = Path(os.path.abspath(target))
+        other = self.targets.get(key)
+        if other is not None and other != source:
+            raise FileWriteError(
+                f"{_where(target)}: both {printable(other)} and {printable(source)} would be "
+                "written to this one file; give them separate output folders")
+        self.targets[key] = source
+
+    def check(self) -> None:
+        """Foreign files in the way and unwritable folders, all before any work."""
+        for target in self.targets:
+            check_folder(target)
+            check_target(target, force=self.force)
+
+    def write_file(self, target: Path, data: bytes | str) -> None:
+        payload = data.encode("utf-8") if isinstance(data, str) else data
+        self.write_stream(target, lambda f: f.write(payload))
+
+    def write_stream(self, target: Path, write: Writer) -> None:
+        key = Path(os.path.abspath(target))
+        if key not in self.targets:
+            self.add(target)
+        existed = key.exists()
+        if existed:
+            check_target(key, force=self.force)
+        self._staged.append((_stage(key, write), key, existed))
+
+    def __enter__(self) -> Plan:
+        self._guard = _guard_signals()
+        self._guard.__enter__()
+        return self
+
+    def __exit__(self, kind: type[BaseException] | None, error: BaseException | None,
+                 tb: TracebackType | None) -> None:
+        assert self._guard is not None
+        try:
+            if error is None:
+                self._commit(lambda existed: True)
+                return
+            # Keep finished new files; never replace an old one with a failed run.
+            try:
+                self._commit(lambda existed: not existed)
+            finally:
+                self._drop_staged()
+        finally:
+            self._guard.__exit__(None, None, None)
+        if isinstance(error, Exception):
+            raise BatchError(f"{printable(error)}; {self.summary()}") from error
+
+    def summary(self) -> str:
+        if not self.written:
+            return "nothing was written"
+        names = ", ".join(printable(p.name) for p in self.written)
+        return f"written before it stopped: {names}; nothing else changed"
+
+    def _commit(self, keep: Callable[[bool], bool]) -> None:
+        while self._staged:
+            tmp, target, existed = self._staged[0]
+            if not keep(existed):
+                self._staged.pop(0)
+                _drop(tmp)
+                continue
+            _commit(tmp, target)
+            self._staged.pop(0)
+            self.written.append(target)
+
+    def _drop_staged(self) -> None:
+        for tmp, _, _ in self._staged:
+            _drop(tmp)
+        self._staged.clear()
+
+
+# ---------------------------------------------------------------- reading
+
+
+def _open_regular(path: Path) -> BinaryIO:
+    """Open for reading, refusing FIFOs, devices and folders without blocking."""
+    try:
+        fd = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0))
+    except FileNotFoundError:
+        raise FileReadError(path, "no such file") from None
+    except IsADirectoryError:
+        raise FileReadError(path, "is a folder, not a file") from None
+    except OSError as e:
+        raise FileReadError(path, f"cannot be read ({e.strerror})") from None
+    st = os.fstat(fd)
+    if not stat.S_ISREG(st.st_mode):
+        os.close(fd)
+        what = "a folder" if stat.S_ISDIR(st.st_mode) else "not a regular file"
+        raise FileReadError(path, f"is {what}; not reading it")
+    return os.fdopen(fd, "rb")
+
+
+def file_size(path: Path) -> int:
+    with _open_regular(path) as f:
+        return os.fstat(f.fileno()).st_size
+
+
+def read_limited(path: Path, max_bytes: int) -> bytes:
+    """The whole file, if it is a regular file of at most `max_bytes` bytes
+    (checked by its size before reading, and again while reading)."""
+    with _open_regular(path) as f:
+        size = os.fstat(f.fileno()).st_size
+        if size > max_bytes:
+            raise FileReadError(path, f"is {size} bytes; at most {_bytes(max_bytes)}")
+        try:
+            data = f.read(max_bytes + 1)
+        except OSError as e:
+            raise FileReadError(path, f"cannot be read ({e.strerror})") from None
+    if len(data) > max_bytes:  # it grew while being read
+        raise FileReadError(path, f"is over {_bytes(max_bytes)}")
+    return data
+
+
+def _bytes(n: int) -> str:
+    if n >= 1 << 20 and n % (1 << 20) == 0:
+        return f"{n >> 20} MiB"
+    if n >= 1 << 10 and n % (1 << 10) == 0:
+        return f"{n >> 10} KiB"
+    return f"{n} bytes"
+
+
+def set_aside(path: Path, reason: str = "bad") -> Path:
+    """Rename `path` to NAME.REASON-STAMP beside it (a number added if taken)
+    and return the new path; the file is never deleted."""
+    stamp = dt.datetime.now().strftime("%Y%m%d-%H%M%S")
+    for n in range(1000):
+        target = path.with_name(f"{path.name}.{reason}-{stamp}{f'-{n}' if n else ''}")
+        if target.exists():
+            continue
+        try:
+            os.link(path, target)  # never over a file that appeared meanwhile
+        except FileExistsError:
+            continue
+        except OSError:
+            if target.exists():
+                continue
+            os.rename(path, target)
+            return target
+        os.unlink(path)
+        return target
+    raise FileWriteError(f"{_where(path)}: no free name to set it aside")

@@ -2,8 +2,9 @@
 
 Every PNG the lab writes (renders and screenshots) carries the complete scene
 as TOML in a text chunk, so opening the picture restores what made it. Writes
-are atomic (a temporary file beside the target, flushed, then renamed), and a
-file the lab did not write is never replaced.
+go through app.files (atomic; a file the lab did not write is never replaced
+without force). Reading uses app.pngfile: the header and the scene chunk
+only, sizes checked before anything is decompressed, pixels never decoded.
 """
 
 from __future__ import annotations
@@ -11,41 +12,36 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
-from PIL import Image, PngImagePlugin
 
-from app import presets
-from app.files import FileWriteError, write_stream
+from app import files, pngfile, presets
+from app.files import FileWriteError
+from app.pngfile import SCENE_CHUNK
 from app.scene import Scene
 
-SCENE_CHUNK = "lightlab-scene"
-
+__all__ = ["SCENE_CHUNK", "ImageWriteError", "load_scene_from_png", "png_data", "save_png",
+           "scene_text", "written_by_lab"]
 
 # Kept as a name for callers that catch a failed PNG write.
 ImageWriteError = FileWriteError
 
 
+def png_data(pixels: np.ndarray, scene: Scene) -> bytes:
+    """The PNG bytes of a render: its pixels and its scene."""
+    return files.png_bytes(pixels, {SCENE_CHUNK: presets.dumps(scene)})
+
+
 def save_png(
     path: Path, pixels: np.ndarray, scene: Scene, *, replace_foreign: bool = False
 ) -> None:
-    if path.exists() and not replace_foreign and not written_by_lab(path):
-        raise ImageWriteError(
-            f"{path}: exists and was not written by the lab; not replacing it "
-            "(choose another name, or pass --force)"
-        )
-    info = PngImagePlugin.PngInfo()
-    info.add_itxt(SCENE_CHUNK, presets.dumps(scene))
-    image = Image.fromarray(np.ascontiguousarray(pixels), mode="RGB")
-    write_stream(path, lambda f: image.save(f, format="PNG", pnginfo=info))
+    files.write_file(path, png_data(pixels, scene), force=replace_foreign)
 
 
 def scene_text(path: Path) -> str | None:
-    """The scene TOML a lab PNG carries, or None."""
+    """The scene TOML a lab PNG carries, or None (not a PNG, or not the lab's)."""
     try:
-        with Image.open(path) as image:
-            text = image.text.get(SCENE_CHUNK) if hasattr(image, "text") else None
-    except (OSError, SyntaxError, ValueError):
+        return pngfile.read(path).text
+    except pngfile.PngError:
         return None
-    return text if isinstance(text, str) else None
 
 
 def written_by_lab(path: Path) -> bool:
@@ -53,7 +49,16 @@ def written_by_lab(path: Path) -> bool:
 
 
 def load_scene_from_png(path: Path) -> Scene:
-    text = scene_text(path)
+    try:
+        text = pngfile.read(path).text
+    except pngfile.PngError as e:
+        raise presets.PresetError(str(path), "", _after_name(str(e), path)) from None
     if text is None:
         raise presets.PresetError(str(path), "", "is not a PNG written by Lighting Lab")
     return presets.loads(text, str(path))
+
+
+def _after_name(message: str, path: Path) -> str:
+    """PngError's message without its leading 'PATH: ' (PresetError adds it)."""
+    prefix = f"{files.printable(path)}: "
+    return message[len(prefix):] if message.startswith(prefix) else message

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import os
 import tomllib
 import typing
 from collections.abc import Iterator
@@ -21,11 +22,17 @@ from typing import Any
 import tomli_w
 
 from app import meshes
+from app.files import FileReadError, printable, read_limited
 from app.limits import COLOUR_FIELDS, DIRECTION_FIELDS, MIN_SCALE, range_of
 from app.scene import MAX_LIGHTS, Camera, LightType, Scene
 
 MAX_OBJECTS = 64
 MAX_PRESET_BYTES = 1 << 20
+# Lists whose length is checked before any item is converted.
+MAX_ITEMS = {"lights": MAX_LIGHTS, "objects": MAX_OBJECTS}
+# An integer with more digits than this is beyond every range in app.limits
+# (and beyond the float range long before Python's 4300-digit str limit).
+MAX_INT_DIGITS = 30
 
 
 class PresetError(ValueError):
@@ -34,7 +41,9 @@ class PresetError(ValueError):
     def __init__(self, source: str, key: str, message: str) -> None:
         self.source, self.key, self.message = source, key, message
         where = f"{source}: {key}" if key else source
-        super().__init__(f"{where}: {message}")
+        # A file name, key or value with a newline or an escape sequence in it
+        # can neither split the line nor drive the terminal.
+        super().__init__(printable(f"{where}: {message}"))
 
 
 # ---------------------------------------------------------------- reading
@@ -42,18 +51,14 @@ class PresetError(ValueError):
 
 def load(path: str | Path) -> Scene:
     """Read a preset file into a validated Scene."""
-    p = Path(path)
     source = str(path)
     try:
-        raw = p.read_bytes()
-    except FileNotFoundError:
-        raise PresetError(source, "", "no such file") from None
-    except IsADirectoryError:
-        raise PresetError(source, "", "is a folder, not a preset file") from None
-    except OSError as e:
-        raise PresetError(source, "", f"cannot be read ({e.strerror})") from None
-    if len(raw) > MAX_PRESET_BYTES:
-        raise PresetError(source, "", f"is {len(raw)} bytes; a preset is at most 1 MiB")
+        # The size is checked before a byte is read; FIFOs and devices are refused.
+        raw = read_limited(Path(path), MAX_PRESET_BYTES)
+    except FileReadError as e:
+        raise PresetError(source, "", e.reason.replace("at most", "a preset is at most")
+                          .replace("is a folder, not a file", "is a folder, not a preset file")
+                          ) from None
     return loads(raw, source)
 
 
@@ -62,12 +67,19 @@ def loads(raw: bytes | str, source: str = "<preset>") -> Scene:
         text = raw.decode("utf-8") if isinstance(raw, bytes) else raw
     except UnicodeDecodeError as e:
         raise PresetError(source, "", f"is not UTF-8 text (byte {e.start})") from None
+    if len(text) > MAX_PRESET_BYTES:
+        raise PresetError(source, "", f"is {len(text)} characters; a preset is at most 1 MiB")
+    text = text.removeprefix("\ufeff")  # a byte-order mark, as some editors write
+    if not _is_utf8(text):
+        raise PresetError(source, "", "is not UTF-8 text (an undecodable byte)")
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as e:
         raise PresetError(source, "", f"is not valid TOML: {e}") from None
     except RecursionError:
         raise PresetError(source, "", "is nested too deeply") from None
+    except ValueError as e:  # int() beyond Python's digit limit, inside tomllib
+        raise PresetError(source, "", f"is not valid TOML: {str(e).split(';')[0]}") from None
     return from_dict(data, source)
 
 
@@ -151,6 +163,9 @@ def _convert(tp: Any, value: Any, source: str, key: str, owner: str) -> Any:
         if len(args) == 2 and args[1] is Ellipsis:
             if not isinstance(value, list):
                 raise PresetError(source, key, f"expected a list of tables, got {_show(value)}")
+            limit = MAX_ITEMS.get(key)
+            if limit is not None and len(value) > limit:
+                raise PresetError(source, key, f"at most {limit} {key}, got {len(value)}")
             return tuple(
                 _convert(args[0], item, source, f"{key}[{i}]", owner)
                 for i, item in enumerate(value)
@@ -163,7 +178,7 @@ def _convert(tp: Any, value: Any, source: str, key: str, owner: str) -> Any:
     if tp is int:
         if isinstance(value, bool) or not isinstance(value, int):
             raise PresetError(source, key, f"expected a whole number, got {_show(value)}")
-        _check_range(float(value), source, key, owner, name)
+        _check_range(_as_float(value, source, key, owner, name), source, key, owner, name)
         return value
     if tp is float:
         return _convert_number(value, source, key, owner, name)
@@ -177,6 +192,8 @@ def _convert(tp: Any, value: Any, source: str, key: str, owner: str) -> Any:
     if tp is str:
         if not isinstance(value, str):
             raise PresetError(source, key, f"expected a string, got {_show(value)}")
+        if not _is_utf8(value):
+            raise PresetError(source, key, "expected UTF-8 text, got an undecodable byte")
         return value
     raise TypeError(f"no converter for {tp!r} at {key}")  # a bug in the lab, not the user's
 
@@ -200,11 +217,34 @@ def _convert_dataclass(tp: Any, value: Any, source: str, key: str) -> Any:
 def _convert_number(value: Any, source: str, key: str, owner: str, name: str) -> float:
     if isinstance(value, bool) or not isinstance(value, int | float):
         raise PresetError(source, key, f"expected a number, got {_show(value)}")
-    x = float(value)
+    x = _as_float(value, source, key, owner, name)
     if not math.isfinite(x):
         raise PresetError(source, key, f"expected a finite number, got {value}")
     _check_range(x, source, key, owner, name)
     return x
+
+
+def _as_float(value: int | float, source: str, key: str, owner: str, name: str) -> float:
+    """An integer of any length as a float, or the one-line error (a float
+    holds integers up to about 1.8e308; beyond, float() would raise)."""
+    if isinstance(value, int) and _digits(value) > MAX_INT_DIGITS:
+        raise PresetError(source, key, f"expected {range_of(owner, name).describe()}, "
+                          f"got {_show(value)}")
+    return float(value)
+
+
+def _digits(n: int) -> int:
+    """Decimal digits of |n|, from its bit length (never a str() of a huge int)."""
+    return max(1, math.floor(abs(n).bit_length() * math.log10(2)) + 1)
+
+
+def _is_utf8(text: str) -> bool:
+    """False for lone surrogates: bytes that were not UTF-8 (argv, file names)."""
+    try:
+        text.encode("utf-8")
+    except UnicodeEncodeError:
+        return False
+    return True
 
 
 def _check_range(x: float, source: str, key: str, owner: str, name: str) -> None:
@@ -228,7 +268,14 @@ def _convert_vec3(value: Any, source: str, key: str, owner: str, name: str) -> t
 
 
 def _show(value: Any) -> str:
-    text = repr(value) if not isinstance(value, list | dict) else str(value)
+    if isinstance(value, int) and not isinstance(value, bool) and _digits(value) > 20:
+        return f"{'-' if value < 0 else ''}a {_digits(value)}-digit integer"
+    if isinstance(value, list | dict) and len(value) > 8:
+        return f"a {'list' if isinstance(value, list) else 'table'} of {len(value)} items"
+    try:
+        text = repr(value) if not isinstance(value, list | dict) else str(value)
+    except ValueError:  # a huge integer nested in a list
+        text = "a list holding a huge integer"
     text = text.replace("True", "true").replace("False", "false")
     return text if len(text) <= 60 else text[:57] + "..."
 
@@ -242,6 +289,8 @@ def apply_override(scene: Scene, assignment: str, source: str = "--set") -> Scen
     if "=" not in assignment:
         raise PresetError(source, assignment, "expected key.path=value")
     path, text = (s.strip() for s in assignment.split("=", 1))
+    if not _is_utf8(assignment):
+        raise PresetError(source, path, "expected UTF-8 text, got an undecodable byte")
     if path.startswith("material."):
         path = "objects[0]." + path
     elif path.startswith("light."):
@@ -250,6 +299,8 @@ def apply_override(scene: Scene, assignment: str, source: str = "--set") -> Scen
         value = tomllib.loads(f"v = {text}")["v"]
     except tomllib.TOMLDecodeError:
         value = text  # a bare word: an enum value or a title
+    except (ValueError, RecursionError):  # beyond int()'s digit limit; nested too deeply
+        raise PresetError(source, path, "expected a value a preset can hold") from None
     data = to_dict(scene)
     _assign(data, list(_split_path(path, source)), value, source, path)
     return from_dict(data, source)
@@ -263,7 +314,8 @@ def _split_path(path: str, source: str) -> Iterator[str | int]:
         yield name
         while rest:
             index, _, rest = rest.partition("]")
-            if not index.isdigit():
+            # ASCII digits only: str.isdigit() also takes "²" and "٣".
+            if not (index.isascii() and index.isdigit()):
                 raise PresetError(source, path, f"expected a list index, got [{index}]")
             yield int(index)
             rest = rest.removeprefix("[")
@@ -321,9 +373,11 @@ def preset_dir() -> Path:
 
 
 def find(name: str) -> Path:
-    """A preset by path, or by name in the lab's presets folder."""
+    """A preset by path, or by name in the lab's presets folder. A name with a
+    suffix (.toml, .png, ...) or a folder in it is a path, the file the user
+    named, whether it exists or not; a bare word is a preset's name."""
     p = Path(name)
-    if p.exists() or p.suffix == ".toml" or "/" in name:
+    if p.exists() or p.suffix or "/" in name or os.sep in name:
         return p
     return preset_dir() / f"{name}.toml"
 
