@@ -4,12 +4,16 @@ report headless."""
 from __future__ import annotations
 
 import argparse
+import contextlib
+import os
 import sys
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
 from pathlib import Path
+from typing import TextIO
 
 from app import presets
-from app.images import ImageWriteError
+from app.files import FileWriteError, printable
+from app.gl_limits import OptionError
 from app.presets import PresetError
 from app.render.context import NoOpenGLError
 from app.render.programs import ShaderCompileError
@@ -23,16 +27,68 @@ EXIT_ENVIRONMENT = 1
 def main(argv: Sequence[str] | None = None) -> int:
     parser = _parser()
     args = parser.parse_args(argv)
+    # A reader that went away (`| head -1`) ends the output, not the work:
+    # what is left to print goes nowhere, as with cat or grep.
+    out, err = sys.stdout, sys.stderr
+    sys.stdout, sys.stderr = _ClosedPipeSafe(out), _ClosedPipeSafe(err)  # type: ignore[assignment]
     try:
         return int(args.func(args))
-    except (PresetError, ImageWriteError) as e:
-        print(f"lightlab: error: {e}", file=sys.stderr)
+    except (PresetError, FileWriteError, OptionError) as e:
+        print(f"lightlab: error: {printable(e)}", file=sys.stderr)
         return EXIT_USER_ERROR
     except (NoOpenGLError, ShaderCompileError) as e:
-        print(f"lightlab: error: {e}", file=sys.stderr)
+        print(f"lightlab: error: {printable(e)}", file=sys.stderr)
         return EXIT_ENVIRONMENT
     except KeyboardInterrupt:
         return 130
+    finally:
+        with _suppress_pipe():
+            sys.stdout.flush()
+            sys.stderr.flush()
+        sys.stdout, sys.stderr = out, err
+
+
+class _ClosedPipeSafe:
+    """A text stream whose writes after the reader closed the pipe are dropped:
+    the file descriptor is pointed at /dev/null, so the interpreter's own
+    flush at exit finds nothing to complain about either."""
+
+    def __init__(self, stream: TextIO) -> None:
+        self._stream = stream
+
+    def write(self, text: str) -> int:
+        with _suppress_pipe(self._stream):
+            self._stream.write(text)
+        return len(text)
+
+    def flush(self) -> None:
+        with _suppress_pipe(self._stream):
+            self._stream.flush()
+
+    def isatty(self) -> bool:
+        return self._stream.isatty()
+
+    def fileno(self) -> int:
+        return self._stream.fileno()
+
+    def __getattr__(self, name: str) -> object:
+        return getattr(self._stream, name)
+
+
+@contextlib.contextmanager
+def _suppress_pipe(stream: TextIO | None = None) -> Iterator[None]:
+    """Swallow BrokenPipeError and point `stream`'s descriptor at /dev/null."""
+    try:
+        yield
+    except BrokenPipeError:
+        try:
+            fd = stream.fileno() if stream is not None else -1
+        except (OSError, ValueError):
+            fd = -1
+        if fd >= 0:
+            devnull = os.open(os.devnull, os.O_WRONLY)
+            os.dup2(devnull, fd)
+            os.close(devnull)
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -49,7 +105,8 @@ def _parser() -> argparse.ArgumentParser:
                    help="a .png file for one preset, or a folder")
     _scene_options(r)
     r.add_argument("--size", default="512x512", type=_size, metavar="WxH")
-    r.add_argument("--samples", default=0, type=int, choices=(0, 2, 4, 8), help="MSAA samples")
+    r.add_argument("--samples", default=0, type=int,
+                   help="MSAA samples (0 = off; at most what the OpenGL context supports)")
     r.add_argument("--force", action="store_true",
                    help="replace existing files that the lab did not write")
     r.set_defaults(func=_cmd_render)
@@ -88,6 +145,8 @@ def _parser() -> argparse.ArgumentParser:
                      help="output folder (default docs/report)")
     rep.add_argument("--clock", choices=("auto", "gpu", "wall"), default="auto",
                      help="time the plot uses; auto: timer queries, wall clock on llvmpipe")
+    rep.add_argument("--force", action="store_true",
+                     help="replace existing files that the lab did not write")
     rep.set_defaults(func=_cmd_report)
     return p
 
@@ -119,7 +178,9 @@ def load_scene(name: str | Path, overrides: Sequence[str] = ()) -> Scene:
 
 
 def _cmd_render(args: argparse.Namespace) -> int:
-    from app.images import save_png
+    from app.files import Plan
+    from app.gl_limits import check_render
+    from app.images import png_data
     from app.progress import progress
     from app.render.context import headless_context
     from app.render.renderer import Renderer
@@ -127,6 +188,8 @@ def _cmd_render(args: argparse.Namespace) -> int:
     paths = presets.expand(args.presets)
     if not paths:
         raise PresetError(" ".join(args.presets), "", "no presets found there")
+    # The same file named twice is rendered once.
+    paths = list({os.path.abspath(p): p for p in paths}.values())
     # Validate everything before writing anything: a bad preset leaves no file.
     scenes = [(p, load_scene(p, args.overrides)) for p in paths]
     out: Path = args.output
@@ -136,12 +199,22 @@ def _cmd_render(args: argparse.Namespace) -> int:
         raise PresetError(str(out), "", f"is one file, but {len(scenes)} presets were given")
     else:
         targets = [out / f"{p.stem}.png" for p, _ in scenes]
-    renderer = Renderer(headless_context())
+    # Every target checked before the first render: two presets with one
+    # name, a file the lab did not write, a folder that cannot be written.
+    plan = Plan(force=args.force)
+    for (source, _), target in zip(scenes, targets, strict=True):
+        plan.add(target, source=str(source))
+    plan.check()
+    ctx = headless_context()
     width, height = args.size
+    check_render(ctx, width, height, args.samples)
+    renderer = Renderer(ctx)
     batch = zip(scenes, targets, strict=True)
-    for (_, scene), target in progress(batch, len(scenes), "render") if len(scenes) > 1 else batch:
-        pixels = renderer.render_image(scene, width, height, samples=args.samples)
-        save_png(target, pixels, scene, replace_foreign=args.force)
+    with plan:
+        for (_, scene), target in (progress(batch, len(scenes), "render") if len(scenes) > 1
+                                   else batch):
+            pixels = renderer.render_image(scene, width, height, samples=args.samples)
+            plan.write_file(target, png_data(pixels, scene))
     if len(scenes) == 1:
         print(targets[0])
     else:
@@ -150,7 +223,12 @@ def _cmd_render(args: argparse.Namespace) -> int:
 
 
 def _cmd_show(args: argparse.Namespace) -> int:
-    sys.stdout.write(presets.dumps(load_scene(args.preset, args.overrides)))
+    scene = load_scene(args.preset, args.overrides)
+    text = presets.dumps(scene)
+    # What is printed must load back to the same scene: a user pipes it to a file.
+    if presets.loads(text, "the printed scene") != scene:
+        raise PresetError(args.preset, "", "cannot be printed as TOML that loads back the same")
+    sys.stdout.write(text)
     return 0
 
 
@@ -175,7 +253,7 @@ def _cmd_check(args: argparse.Namespace) -> int:
 def _cmd_report(args: argparse.Namespace) -> int:
     from app.measure.report import run_command
 
-    return run_command(quick=args.quick, output=args.output, clock=args.clock)
+    return run_command(quick=args.quick, output=args.output, clock=args.clock, force=args.force)
 
 
 def _cmd_default(args: argparse.Namespace) -> int:

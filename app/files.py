@@ -19,8 +19,10 @@ Writing (no other module opens a file for writing):
 
 How the lab recognises its own files (`written_by_lab`):
 
-- a PNG with the lab's scene text chunk (`lightlab-scene`, in a tEXt, zTXt
-  or iTXt chunk; read from the chunk list, never by decoding pixels);
+- a PNG with a text chunk (tEXt, zTXt or iTXt) whose keyword starts with
+  `lightlab-`: the scene (`lightlab-scene`) in renders and screenshots,
+  `lightlab-file` in the report's plot; read from the chunk list
+  (app.pngfile), never by decoding pixels;
 - a text file whose first line contains `MARK` ("Lighting Lab"): the lab's
   TOML (saves, autosaves), Markdown and GLSL begin with a comment naming it
   (`lab_header(...)` makes the comment for each format);
@@ -74,8 +76,14 @@ from typing import Any, BinaryIO
 import numpy as np
 
 Writer = Callable[[BinaryIO], object]
+# write_file's shape, and Plan.write_file's: for functions that can write either way.
+FileWriter = Callable[[Path, "bytes | str"], None]
 
 MARK = "Lighting Lab"
+# A PNG text chunk whose keyword starts with this marks the lab's PNGs
+# (renders and screenshots carry "lightlab-scene", report plots PNG_MARK).
+PNG_KEY_PREFIX = "lightlab-"
+PNG_MARK = "lightlab-file"
 # How much of an existing file is read to see whether the lab wrote it.
 FIRST_LINE_BYTES = 4096
 TEMP_PREFIX, TEMP_SUFFIX = ".ll-", ".tmp"
@@ -146,7 +154,7 @@ def written_by_lab(path: Path, first_line: bytes | None = None) -> bool:
         return False
     if head.startswith(pngfile.SIGNATURE):
         try:
-            return pngfile.read(path).text is not None
+            return pngfile.read(path).marked
         except pngfile.PngError:
             return False
     line = head.split(b"\n", 1)[0]
@@ -349,7 +357,8 @@ class Plan:
 
     def __init__(self, *, force: bool = False) -> None:
         self.force = force
-        self.targets: dict[Path, str] = {}  # target -> the source that makes it
+        self.targets: dict[Path, str] = {}  # target (absolute) -> the source that makes it
+        self._named: dict[Path, Path] = {}  # target (absolute) -> as the user named it
         self.written: list[Path] = []
         self._staged: list[tuple[str, Path, bool]] = []  # (temporary, target, existed)
         self._guard: contextlib.AbstractContextManager[None] | None = None
@@ -362,10 +371,11 @@ class Plan:
                 f"{_where(target)}: both {printable(other)} and {printable(source)} would be "
                 "written to this one file; give them separate output folders")
         self.targets[key] = source
+        self._named.setdefault(key, Path(target))
 
     def check(self) -> None:
         """Foreign files in the way and unwritable folders, all before any work."""
-        for target in self.targets:
+        for target in self._named.values():
             check_folder(target)
             check_target(target, force=self.force)
 
@@ -377,10 +387,11 @@ class Plan:
         key = Path(os.path.abspath(target))
         if key not in self.targets:
             self.add(target)
+        named = self._named[key]
         existed = key.exists()
         if existed:
-            check_target(key, force=self.force)
-        self._staged.append((_stage(key, write), key, existed))
+            check_target(named, force=self.force)
+        self._staged.append((_stage(named, write), named, existed))
 
     def __enter__(self) -> Plan:
         self._guard = _guard_signals()
@@ -407,7 +418,7 @@ class Plan:
     def summary(self) -> str:
         if not self.written:
             return "nothing was written"
-        names = ", ".join(printable(p.name) for p in self.written)
+        names = ", ".join(printable(p) for p in self.written)
         return f"written before it stopped: {names}; nothing else changed"
 
     def _commit(self, keep: Callable[[bool], bool]) -> None:

@@ -26,6 +26,7 @@ MAX_TEXT_BYTES = 1 << 20  # the same limit as a preset file
 MAX_CHUNKS = 100_000
 MAX_SIDE = 1 << 16  # larger than any picture the lab writes (8192)
 TEXT_TYPES = (b"tEXt", b"zTXt", b"iTXt")
+KEY_PREFIX = b"lightlab-"
 
 
 class PngError(ValueError):
@@ -37,6 +38,7 @@ class PngInfo:
     width: int
     height: int
     text: str | None  # the scene TOML, if the lab's chunk is there
+    marked: bool  # a text chunk's keyword starts with "lightlab-": the lab wrote it
 
 
 def read(path: Path, keyword: str = SCENE_CHUNK) -> PngInfo:
@@ -55,6 +57,7 @@ def _read(f: BinaryIO, size: int, keyword: bytes, where: str) -> PngInfo:
         raise PngError(f"{where}: is not a PNG file")
     width = height = 0
     text: str | None = None
+    marked = False
     position = 8
     for n in range(MAX_CHUNKS):
         head = f.read(8)
@@ -73,25 +76,23 @@ def _read(f: BinaryIO, size: int, keyword: bytes, where: str) -> PngInfo:
                                f"{MAX_SIDE}x{MAX_SIDE}")
         elif kind == b"IEND":
             break
-        elif kind in TEXT_TYPES and text is None:
-            found = _text_chunk(f, kind, length, keyword, where)
-            if found is not None:
-                text = found
+        elif kind in TEXT_TYPES:
+            name = f.read(min(length, 80)).split(b"\0", 1)[0]
+            marked = marked or name.startswith(KEY_PREFIX)
+            if name == keyword and text is None:
+                f.seek(position + 8)
+                text = _text_chunk(f, kind, length, keyword, where)
         position = end
         f.seek(position)
     else:
         raise PngError(f"{where}: more than {MAX_CHUNKS} chunks")
-    return PngInfo(width, height, text)
+    return PngInfo(width, height, text, marked)
 
 
-def _text_chunk(f: BinaryIO, kind: bytes, length: int, keyword: bytes, where: str) -> str | None:
-    # The keyword comes first (1 ... 79 bytes and a NUL): read just that.
-    name = f.read(min(length, 80)).split(b"\0", 1)[0]
-    if name != keyword:
-        return None
+def _text_chunk(f: BinaryIO, kind: bytes, length: int, keyword: bytes, where: str) -> str:
+    """The text of the chunk at f's position, its stored size checked first."""
     if length > MAX_TEXT_BYTES + 200:
         raise PngError(f"{where}: its scene text is {length} bytes; at most 1 MiB")
-    f.seek(-min(length, 80), 1)
     body = f.read(length)
     crc = f.read(4)
     if len(crc) < 4 or zlib.crc32(kind + body) != struct.unpack(">I", crc)[0]:

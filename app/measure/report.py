@@ -25,6 +25,7 @@ from __future__ import annotations
 import csv
 import datetime
 import inspect
+import io
 import math
 import statistics
 import time
@@ -36,8 +37,9 @@ import moderngl
 import numpy as np
 import numpy.typing as npt
 
-from app import reference
+from app import files, reference
 from app.arrays import BoolArray, FloatArray
+from app.files import FileWriter
 from app.measure.frame_error import (
     ONE_LEVEL,
     RegionError,
@@ -759,10 +761,16 @@ def choose_clock(clock: str, renderer_name: str) -> str:
 
 
 def run_report(config: SweepConfig, output: Path, ctx: moderngl.Context | None = None,
-               clock: str = "auto") -> Report:
-    """Run the sweep and write sweep.csv, sweep.md and (with matplotlib) the plot."""
+               clock: str = "auto", force: bool = False) -> Report:
+    """Run the sweep and write sweep.csv, sweep.md and (with matplotlib) the plot.
+    The three targets are checked before the sweep starts (a file the lab did
+    not write is replaced only with `force`) and renamed into place together."""
     from app.render.context import headless_context
 
+    plan = files.Plan(force=force)
+    for name in (PLOT_NAME, CSV_NAME, MARKDOWN_NAME):
+        plan.add(output / name, source="lightlab report")
+    plan.check()
     start = time.perf_counter()
     own_ctx = ctx is None
     ctx = headless_context() if ctx is None else ctx
@@ -823,10 +831,10 @@ def run_report(config: SweepConfig, output: Path, ctx: moderngl.Context | None =
             for p, label, errors in measured]
     report = Report(config, rows, checks, renderer_name, time.perf_counter() - start, baseline,
                     choose_clock(clock, renderer_name))
-    output.mkdir(parents=True, exist_ok=True)
-    report.plot = plot(report, output / PLOT_NAME)
-    write_csv(report, output / CSV_NAME)
-    write_markdown(report, output / MARKDOWN_NAME)
+    with plan:
+        report.plot = plot(report, output / PLOT_NAME, plan.write_file)
+        write_csv(report, output / CSV_NAME, plan.write_file)
+        write_markdown(report, output / MARKDOWN_NAME, plan.write_file)
     return report
 
 
@@ -850,13 +858,14 @@ def _number(value: str | int | float) -> str:
     return str(value)
 
 
-def write_csv(report: Report, path: Path) -> None:
-    with path.open("w", newline="") as f:
-        writer = csv.writer(f)
-        writer.writerow(COLUMNS)
-        for row in report.rows:
-            rec = row.record()
-            writer.writerow([_number(rec[c]) for c in COLUMNS])
+def write_csv(report: Report, path: Path, write: FileWriter = files.write_file) -> None:
+    text = io.StringIO(newline="")
+    writer = csv.writer(text)
+    writer.writerow(COLUMNS)
+    for row in report.rows:
+        rec = row.record()
+        writer.writerow([_number(rec[c]) for c in COLUMNS])
+    write(path, text.getvalue())
 
 
 def read_csv(path: Path) -> list[dict[str, str]]:
@@ -895,7 +904,7 @@ def markdown_table(records: Sequence[dict[str, str | int | float]],
     return lines
 
 
-def write_markdown(report: Report, path: Path) -> None:
+def write_markdown(report: Report, path: Path, write: FileWriter = files.write_file) -> None:
     records = [row.record() for row in report.rows]
     c = report.config
     runs = [r.timing.runs for r in report.rows]
@@ -975,7 +984,7 @@ def write_markdown(report: Report, path: Path) -> None:
         *markdown_table(records, TABLE),
         "",
     ]
-    path.write_text("\n".join(lines))
+    write(path, "\n".join(lines))
 
 
 def _summaries(report: Report) -> list[str]:
@@ -1111,7 +1120,7 @@ _COLOURS = {"flat": "#7f7f7f", "gouraud": "#1f77b4", "phong": "#d62728"}
 _STYLES = {"phong": "-", "blinn": "--"}
 
 
-def plot(report: Report, path: Path) -> str:
+def plot(report: Report, path: Path, write: FileWriter = files.write_file) -> str:
     """Log-log error against GPU time: one panel per image size and exponent, one
     line per shading frequency and specular model (points: mesh resolutions),
     the Pareto front (no other point both faster and more accurate) ringed."""
@@ -1175,8 +1184,12 @@ def plot(report: Report, path: Path) -> str:
                  f"({report.renderer}; reference's own error {report.reference_error():.1e})",
                  fontsize=9)
     fig.tight_layout(rect=(0.0, 0.07, 1.0, 0.96))
-    fig.savefig(path, dpi=110)
+    # Into memory, then through the one write path; the text chunk marks the
+    # picture as the lab's, so the next run may replace it.
+    picture = io.BytesIO()
+    fig.savefig(picture, format="png", dpi=110, metadata={files.PNG_MARK: "lightlab report"})
     plt.close(fig)
+    write(path, picture.getvalue())
     return f"{path.name}: sphere, MSAA off; numbers by the points are mesh resolutions"
 
 
@@ -1192,10 +1205,11 @@ def pareto_front(points: Iterable[tuple[float, float]]) -> list[tuple[float, flo
 # ---------------------------------------------------------------- the command
 
 
-def run_command(quick: bool, output: Path | None, clock: str = "auto") -> int:
+def run_command(quick: bool, output: Path | None, clock: str = "auto",
+                force: bool = False) -> int:
     config = QUICK if quick else FULL
     out = output if output is not None else (QUICK_OUTPUT if quick else DEFAULT_OUTPUT)
-    report = run_report(config, out, clock=clock)
+    report = run_report(config, out, clock=clock, force=force)
     print(f"{len(report.rows)} points in {report.seconds:.0f} s: {out / CSV_NAME}, "
           f"{out / MARKDOWN_NAME}; plot {report.plot}")
     print(f"reference's own error {report.reference_error():.2e}, smallest plotted error "
