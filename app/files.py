@@ -171,7 +171,7 @@ def check_target(path: Path, *, force: bool = False, first_line: bytes | None = 
     except FileNotFoundError:
         return
     except OSError as e:
-        raise FileWriteError(f"{_where(path)}: cannot be checked ({e.strerror})") from None
+        raise FileWriteError(f"{_where(path)}: cannot write here ({e.strerror})") from None
     if stat.S_ISDIR(st.st_mode):
         raise FileWriteError(f"{_where(path)}: is a folder")
     if not stat.S_ISREG(st.st_mode):

@@ -19,12 +19,13 @@ from pathlib import Path
 from types import NoneType, UnionType
 from typing import Any
 
+import numpy as np
 import tomli_w
 
 from app import meshes
 from app.files import FileReadError, printable, read_limited
 from app.limits import COLOUR_FIELDS, DIRECTION_FIELDS, MIN_SCALE, range_of
-from app.scene import MAX_LIGHTS, Camera, LightType, Scene
+from app.scene import MAX_LIGHTS, Camera, LightType, Projection, Scene
 
 MAX_OBJECTS = 64
 MAX_PRESET_BYTES = 1 << 20
@@ -33,6 +34,8 @@ MAX_ITEMS = {"lights": MAX_LIGHTS, "objects": MAX_OBJECTS}
 # An integer with more digits than this is beyond every range in app.limits
 # (and beyond the float range long before Python's 4300-digit str limit).
 MAX_INT_DIGITS = 30
+# The largest entry of projection x view that the float32 shaders can use.
+MAX_MATRIX_ENTRY = 1e30
 
 
 class PresetError(ValueError):
@@ -142,6 +145,18 @@ def _check_camera(cam: Camera, source: str) -> None:
         raise PresetError(source, "camera.up", "expected a direction not parallel to the view")
     if cam.far <= cam.near:
         raise PresetError(source, "camera.far", f"expected more than near ({cam.near:g})")
+    # The shaders get the matrices in float32: an entry beyond MAX_MATRIX_ENTRY
+    # (a tiny ortho_height, a near and far a few ulps apart) would overflow or
+    # leave no precision, so such a camera is refused rather than drawn wrong.
+    from app.transforms import projection_matrix, view_matrix
+
+    with np.errstate(all="ignore"):
+        largest = float(np.abs(projection_matrix(cam, 1.0) @ view_matrix(cam)).max())
+    if not largest < MAX_MATRIX_ENTRY:
+        key = ("camera.ortho_height" if cam.projection is Projection.ORTHOGRAPHIC
+               else "camera.near")
+        raise PresetError(source, key, f"makes the projection degenerate (a matrix entry of "
+                          f"{largest:.3g}; at most {MAX_MATRIX_ENTRY:g} in float32)")
 
 
 def _norm(v: list[float] | tuple[float, ...]) -> float:

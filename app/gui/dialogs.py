@@ -16,6 +16,7 @@ from pathlib import Path
 from imgui_bundle import hello_imgui, imgui
 from imgui_bundle import portable_file_dialogs as pfd
 
+from app import files
 from app.gui import documents
 from app.gui.state import AppState
 
@@ -42,6 +43,7 @@ class Dialogs:
     _path_text: str = ""
     _path_title: str = ""
     _replace_target: Path | None = None
+    _replace_foreign: bool = False  # the file in the way was not written by the lab
     # What to do once the unsaved-changes question is answered "Discard".
     _after_discard: Callable[[], None] | None = None
     # What to do once a save asked for by that question has succeeded.
@@ -112,7 +114,10 @@ class Dialogs:
         if path.suffix.lower() != ".toml":
             path = path.with_suffix(".toml")
         if path.exists() and path != state.path:
+            # Every existing file is asked about; one the lab did not write
+            # is named as such, since it may be the user's own work.
             self._replace_target = path
+            self._replace_foreign = not files.written_by_lab(path)
             self._open_requests.append(REPLACE_POPUP)
             return
         self._saved(documents.save_to(state, path))
@@ -153,11 +158,13 @@ class Dialogs:
                                             imgui.WindowFlags_.always_auto_resize)
         if not opened:
             return
-        imgui.text(f"{self._replace_target} already exists.")
+        imgui.text(f"{files.printable(self._replace_target)} already exists.")
+        if self._replace_foreign:
+            imgui.text("It was not written by the lab: it may be someone's own file.")
         imgui.text("Replace it with this scene?")
         if imgui.button("Replace"):
             if self._replace_target is not None:
-                self._saved(documents.save_to(state, self._replace_target))
+                self._saved(documents.save_to(state, self._replace_target, replace=True))
             self._replace_target = None
             imgui.close_current_popup()
         imgui.same_line()

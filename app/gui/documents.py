@@ -10,7 +10,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from app import presets
-from app.files import write_file
+from app.files import lab_header, write_file
 from app.gui.state import AppState
 from app.images import ImageWriteError, load_scene_from_png
 from app.presets import PresetError
@@ -60,12 +60,16 @@ def can_save_in_place(state: AppState) -> bool:
         return False
 
 
-def save_to(state: AppState, path: Path) -> bool:
+def save_to(state: AppState, path: Path, *, replace: bool = False) -> bool:
+    """Write the scene to `path` (.toml added). A file the lab did not write is
+    replaced only when `replace` (the user said so: dialogs.py asks) or when it
+    is the document the user opened and is saving back into."""
     if path.suffix.lower() != ".toml":
         path = path.with_suffix(".toml")
-    text = presets.dumps(state.scene).encode("utf-8")
+    text = (lab_header("a scene saved from the lab") + presets.dumps(state.scene)).encode("utf-8")
+    own_document = state.path is not None and path == state.path
     try:
-        write_file(path, text)
+        write_file(path, text, force=replace or own_document)
     except ImageWriteError as e:
         # A full disk or a read-only folder: the scene, its undo history and
         # the dirty mark stay as they were, so nothing is lost; say so.

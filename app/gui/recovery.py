@@ -30,7 +30,7 @@ from pathlib import Path
 
 from imgui_bundle import imgui
 
-from app import presets
+from app import files, presets
 from app.files import write_file
 from app.gui.state import AppState
 from app.images import ImageWriteError
@@ -182,12 +182,20 @@ class Recovery:
 
 
 class RecoveryPrompt:
-    """The modal offered at start, once per crashed session found."""
+    """The modal offered at start, once per crashed session found. A file that
+    cannot be restored is not offered: it is set aside at once
+    (files.set_aside: NAME.bad-STAMP, never deleted) and the status line
+    says so, so a bad file never stands between the user and the lab."""
 
     def __init__(self, recovery: Recovery, found: list[Leftover]) -> None:
         self.recovery = recovery
-        self.queue = list(found)
+        self.queue = [item for item in found if item.scene is not None]
         self.answers: list[tuple[str, Path]] = []  # ("restored" | "discarded", file): for tests
+        self.notice = ""  # for the status line, on the first frame
+        for item in found:
+            if item.scene is None:
+                self.notice = _set_aside_unreadable(item)
+                self.answers.append(("set aside", item.path))
 
     @property
     def pending(self) -> bool:
@@ -220,6 +228,8 @@ class RecoveryPrompt:
         self.answers.append(("discarded", item.path))
 
     def draw(self, state: AppState) -> None:
+        if self.notice:
+            state.status, self.notice = self.notice, ""
         if not self.queue:
             return
         item = self.queue[0]
@@ -231,17 +241,24 @@ class RecoveryPrompt:
         imgui.text("The lab did not close normally last time.")
         imgui.text(f"Unsaved work was autosaved on {item.saved_at:%Y-%m-%d at %H:%M:%S}.")
         if item.scene is not None:
-            imgui.text(f"Scene: {item.scene.title or '(untitled)'}")
+            imgui.text(f"Scene: {files.printable(item.scene.title) or '(untitled)'}")
             if imgui.button("Restore"):
                 self.queue.pop(0)
                 imgui.close_current_popup()
                 self.restore(state, item)
             imgui.same_line()
-        else:
-            imgui.text(f"It cannot be restored: {item.error}")
         if imgui.button("Discard"):
             self.queue.pop(0)
             imgui.close_current_popup()
             self.discard(state, item)
-        imgui.text_disabled(f"{item.path} (Discard keeps it there, renamed)")
+        imgui.text_disabled(f"{files.printable(item.path)} (Discard keeps it there, renamed)")
         imgui.end_popup()
+
+
+def _set_aside_unreadable(item: Leftover) -> str:
+    try:
+        kept = files.set_aside(item.path)
+    except OSError as e:
+        return (f"A recovery file could not be read ({item.error}) "
+                f"and stays where it is ({files.printable(e)})")
+    return f"A recovery file could not be read ({item.error}); kept as {files.printable(kept)}"

@@ -74,9 +74,9 @@ def test_saves_go_through_the_one_write_path(tmp_path: Path,
     calls: list[Path] = []
     real = files.write_file
 
-    def spy(path: Path, data: bytes) -> None:
+    def spy(path: Path, data: bytes, **options: bool) -> None:
         calls.append(path)
-        real(path, data)
+        real(path, data, **options)
 
     monkeypatch.setattr(documents, "write_file", spy)
     state = AppState.from_scene(load_preset("phong-full"), preset_name="phong-full")
