@@ -12,7 +12,7 @@ from pathlib import Path
 from typing import TextIO
 
 from app import presets
-from app.files import FileWriteError, printable
+from app.files import FileWriteError, printable, silence
 from app.gl_limits import OptionError
 from app.presets import PresetError
 from app.render.context import NoOpenGLError
@@ -86,9 +86,7 @@ def _suppress_pipe(stream: TextIO | None = None) -> Iterator[None]:
         except (OSError, ValueError):
             fd = -1
         if fd >= 0:
-            devnull = os.open(os.devnull, os.O_WRONLY)
-            os.dup2(devnull, fd)
-            os.close(devnull)
+            silence(fd)
 
 
 def _parser() -> argparse.ArgumentParser:

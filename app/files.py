@@ -494,17 +494,32 @@ def set_aside(path: Path, reason: str = "bad") -> Path:
     stamp = dt.datetime.now().strftime("%Y%m%d-%H%M%S")
     for n in range(1000):
         target = path.with_name(f"{path.name}.{reason}-{stamp}{f'-{n}' if n else ''}")
-        if target.exists():
-            continue
-        try:
-            os.link(path, target)  # never over a file that appeared meanwhile
-        except FileExistsError:
-            continue
-        except OSError:
-            if target.exists():
-                continue
-            os.rename(path, target)
+        if move_aside(path, target):
             return target
-        os.unlink(path)
-        return target
     raise FileWriteError(f"{_where(path)}: no free name to set it aside")
+
+
+def move_aside(path: Path, target: Path) -> bool:
+    """Rename `path` to `target` unless `target` exists (False then): never
+    over a file, even one that appeared a moment ago."""
+    if target.exists():
+        return False
+    try:
+        os.link(path, target)
+    except FileExistsError:
+        return False
+    except OSError:  # a file system without hard links
+        if target.exists():
+            return False
+        os.rename(path, target)
+        return True
+    os.unlink(path)
+    return True
+
+
+def silence(fd: int) -> None:
+    """Point descriptor `fd` (stdout, stderr) at /dev/null: the reader of a
+    pipe went away, and what is left to say goes nowhere."""
+    devnull = os.open(os.devnull, os.O_WRONLY)
+    os.dup2(devnull, fd)
+    os.close(devnull)

@@ -107,8 +107,7 @@ def set_aside(path: Path, reason: str = "discarded") -> Path:
     for n in range(1000):
         suffix = f"-{n}" if n else ""
         target = path.with_name(f"{reason}-{stamp}-{path.stem.removeprefix(PREFIX)}{suffix}.toml")
-        if not target.exists():
-            path.rename(target)
+        if files.move_aside(path, target):
             return target
     raise FileExistsError(f"{path}: no free name to set it aside")
 

@@ -1,0 +1,148 @@
+"""Mechanism 1, the one write path: atomic writes, temporaries removed on any
+exception and on SIGINT/SIGTERM/SIGHUP, foreign files never replaced without force."""
+
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+from typing import BinaryIO
+
+import numpy as np
+import pytest
+from PIL import Image
+
+from app import files, presets
+from app.files import FileWriteError, ForeignFileError
+from app.images import save_png
+from app.scene import Scene
+from tests.conftest import ROOT
+from tests.files_support import temporaries
+
+
+def test_a_write_replaces_the_whole_file_with_ordinary_permissions(tmp_path: Path) -> None:
+    target = tmp_path / "a.toml"
+    files.write_file(target, files.lab_header("test") + "x = 1\n")
+    files.write_file(target, files.lab_header("test") + "x = 2\n")
+    assert target.read_text().endswith("x = 2\n")
+    umask = os.umask(0)
+    os.umask(umask)
+    assert target.stat().st_mode & 0o777 == 0o666 & ~umask
+    assert temporaries(tmp_path) == []
+
+
+def test_any_name_the_file_system_accepts_works(tmp_path: Path) -> None:
+    # 255 bytes: the longest name ext4 takes; a "NAME.tmp" temporary would not fit.
+    target = tmp_path / ("é" * 125 + "x.png")
+    assert len(target.name.encode()) == 255
+    save_png(target, np.zeros((2, 2, 3), np.uint8), Scene(title="long"))
+    assert target.exists()
+    assert temporaries(tmp_path) == []
+
+
+def test_an_exception_in_the_writer_leaves_no_temporary(tmp_path: Path) -> None:
+    def broken(f: BinaryIO) -> None:
+        f.write(b"half")
+        raise RuntimeError("the encoder failed")
+
+    with pytest.raises(RuntimeError):
+        files.write_stream(tmp_path / "x.png", broken)
+    assert list(tmp_path.iterdir()) == []
+
+
+def _photo(path: Path) -> None:
+    Image.new("RGB", (3, 3), (200, 10, 10)).save(path)
+
+
+@pytest.mark.parametrize("kind", ["photo.png", "notes.md", "data.csv", "lesson.toml"])
+def test_a_foreign_file_is_replaced_only_with_force(tmp_path: Path, kind: str) -> None:
+    target = tmp_path / kind
+    if kind.endswith(".png"):
+        _photo(target)
+    else:
+        target.write_text("my own header,first line\n1,2\n")
+    before = target.read_bytes()
+    with pytest.raises(ForeignFileError, match=r"not written by the lab.*--force"):
+        files.write_file(target, "a,b\n1,2\n")
+    assert target.read_bytes() == before
+    assert not files.written_by_lab(target)
+    files.write_file(target, "a,b\n1,2\n", force=True)
+    assert target.read_bytes() == b"a,b\n1,2\n"
+    assert temporaries(tmp_path) == []
+
+
+def test_the_labs_own_files_are_recognised(tmp_path: Path) -> None:
+    shot = tmp_path / "shot.png"
+    save_png(shot, np.zeros((2, 2, 3), np.uint8), Scene(title="one"))
+    save_png(shot, np.zeros((2, 2, 3), np.uint8), Scene(title="two"))  # no force needed
+    plot = tmp_path / "plot.png"
+    files.write_file(plot, files.png_bytes(np.zeros((2, 2, 3), np.uint8),
+                                           {files.PNG_MARK: "test"}))
+    toml = tmp_path / "scene.toml"
+    files.write_file(toml, files.lab_header("a scene") + presets.dumps(Scene()))
+    csv = tmp_path / "sweep.csv"
+    files.write_file(csv, "mesh,error\nsphere,1\n")  # new: no marker needed
+    for path in (shot, plot, toml):
+        assert files.written_by_lab(path), path
+    # A CSV is the lab's when its header is the one about to be written ...
+    files.write_file(csv, "mesh,error\nteapot,2\n")
+    # ... and someone else's when it is not.
+    with pytest.raises(ForeignFileError):
+        files.write_file(csv, "other,header\n")
+    assert presets.loads(toml.read_text()) == Scene()
+
+
+def test_a_folder_or_a_fifo_in_the_way_is_refused(tmp_path: Path) -> None:
+    (tmp_path / "dir.png").mkdir()
+    with pytest.raises(FileWriteError, match="is a folder"):
+        files.write_file(tmp_path / "dir.png", b"x", force=True)
+    os.mkfifo(tmp_path / "pipe.png")
+    with pytest.raises(FileWriteError, match="not a regular file"):
+        files.write_file(tmp_path / "pipe.png", b"x", force=True)
+
+
+SLOW_SAVE = """
+import sys, time
+from pathlib import Path
+from app import files
+target = Path(sys.argv[1])
+def slow(f):
+    for _ in range(10_000):
+        f.write(b"x" * (1 << 16))
+        f.flush()
+        if _ == 2:
+            print("writing", flush=True)
+        time.sleep(0.005)
+files.write_stream(target, slow, force=True)
+"""
+
+
+@pytest.mark.parametrize("sig", [signal.SIGTERM, signal.SIGINT, signal.SIGHUP],
+                         ids=lambda s: s.name)
+def test_a_signal_during_a_large_save_leaves_no_temporary(tmp_path: Path,
+                                                          sig: signal.Signals) -> None:
+    target = tmp_path / "big.png"
+    target.write_bytes(b"the old file")  # replaced only by a whole new one
+    env = {**os.environ, "PYTHONPATH": str(ROOT)}
+    proc = subprocess.Popen([sys.executable, "-c", SLOW_SAVE, str(target)], env=env,
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    assert proc.stdout is not None
+    assert proc.stdout.readline().strip() == "writing"
+    assert len(temporaries(tmp_path)) == 1, "the save is under way"
+    time.sleep(0.05)
+    proc.send_signal(sig)
+    proc.wait(timeout=20)
+    # The process ends by the signal, as it would without the lab's handlers
+    # (SIGINT through Python's KeyboardInterrupt, which exits by SIGINT).
+    assert proc.returncode == -sig
+    assert temporaries(tmp_path) == []
+    assert target.read_bytes() == b"the old file"
+
+
+def test_handlers_are_put_back_after_a_write(tmp_path: Path) -> None:
+    before = {s: signal.getsignal(s) for s in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP)}
+    files.write_file(tmp_path / "x.csv", "a\n")
+    assert {s: signal.getsignal(s) for s in before} == before
