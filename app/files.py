@@ -359,11 +359,14 @@ class Plan:
         self.force = force
         self.targets: dict[Path, str] = {}  # target (absolute) -> the source that makes it
         self._named: dict[Path, Path] = {}  # target (absolute) -> as the user named it
+        self._first: dict[Path, bytes] = {}  # the first line the target will start with
         self.written: list[Path] = []
         self._staged: list[tuple[str, Path, bool]] = []  # (temporary, target, existed)
         self._guard: contextlib.AbstractContextManager[None] | None = None
 
-    def add(self, target: Path, source: str = "") -> None:
+    def add(self, target: Path, source: str = "", first_line: str | None = None) -> None:
+        """A target and what makes it; `first_line` (a CSV's header, a title),
+        if known, lets check() recognise the lab's earlier output by it."""
         key = Path(os.path.abspath(target))
         other = self.targets.get(key)
         if other is not None and other != source:
@@ -372,25 +375,28 @@ class Plan:
                 "written to this one file; give them separate output folders")
         self.targets[key] = source
         self._named.setdefault(key, Path(target))
+        if first_line is not None:
+            self._first[key] = first_line.encode("utf-8")
 
     def check(self) -> None:
         """Foreign files in the way and unwritable folders, all before any work."""
-        for target in self._named.values():
+        for key, target in self._named.items():
             check_folder(target)
-            check_target(target, force=self.force)
+            check_target(target, force=self.force, first_line=self._first.get(key))
 
     def write_file(self, target: Path, data: bytes | str) -> None:
         payload = data.encode("utf-8") if isinstance(data, str) else data
-        self.write_stream(target, lambda f: f.write(payload))
+        self.write_stream(target, lambda f: f.write(payload), _first_line(payload))
 
-    def write_stream(self, target: Path, write: Writer) -> None:
+    def write_stream(self, target: Path, write: Writer, first_line: bytes | None = None) -> None:
         key = Path(os.path.abspath(target))
         if key not in self.targets:
             self.add(target)
         named = self._named[key]
         existed = key.exists()
         if existed:
-            check_target(named, force=self.force)
+            check_target(named, force=self.force,
+                         first_line=first_line or self._first.get(key))
         self._staged.append((_stage(named, write), named, existed))
 
     def __enter__(self) -> Plan:

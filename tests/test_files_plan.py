@@ -14,7 +14,7 @@ from PIL import Image
 from app import files
 from app.files import BatchError, FileWriteError, Plan
 from app.images import load_scene_from_png
-from tests.conftest import PRESETS
+from tests.conftest import PRESETS, ROOT
 from tests.files_support import digests, one_line_error, run_cli, temporaries
 
 SMALL = ("--size", "16x16")
@@ -138,3 +138,18 @@ def test_report_checks_its_targets_before_the_sweep(tmp_path: Path,
     assert code == 2 and "sweep.md" in one_line_error(err) and "--force" in err
     assert digests(tmp_path) == before
     assert os.listdir(tmp_path) == ["sweep.md"]
+
+
+def test_an_earlier_reports_files_are_the_labs(tmp_path: Path) -> None:
+    """The committed docs/report (a full run) may be replaced by the next run."""
+    import shutil
+
+    from app.measure import report as rp
+
+    for name in (rp.CSV_NAME, rp.MARKDOWN_NAME, rp.PLOT_NAME):
+        shutil.copy(ROOT / "docs" / "report" / name, tmp_path / name)
+    rp.report_plan(rp.FULL, tmp_path).check()
+    rp.report_plan(rp.QUICK, tmp_path).check()
+    (tmp_path / rp.CSV_NAME).write_text("my,own,columns\n")
+    with pytest.raises(FileWriteError, match=r"sweep\.csv"):
+        rp.report_plan(rp.QUICK, tmp_path).check()

@@ -760,6 +760,16 @@ def choose_clock(clock: str, renderer_name: str) -> str:
     return "wall" if software else "gpu"
 
 
+def report_plan(config: SweepConfig, output: Path, force: bool = False) -> files.Plan:
+    """The report's three files as one batch (app.files.Plan)."""
+    plan = files.Plan(force=force)
+    plan.add(output / PLOT_NAME, "lightlab report")
+    # The first lines the lab writes: an earlier run's files are known by them.
+    plan.add(output / CSV_NAME, "lightlab report", ",".join(COLUMNS))
+    plan.add(output / MARKDOWN_NAME, "lightlab report", MARKDOWN_MARK)
+    return plan
+
+
 def run_report(config: SweepConfig, output: Path, ctx: moderngl.Context | None = None,
                clock: str = "auto", force: bool = False) -> Report:
     """Run the sweep and write sweep.csv, sweep.md and (with matplotlib) the plot.
@@ -767,9 +777,7 @@ def run_report(config: SweepConfig, output: Path, ctx: moderngl.Context | None =
     not write is replaced only with `force`) and renamed into place together."""
     from app.render.context import headless_context
 
-    plan = files.Plan(force=force)
-    for name in (PLOT_NAME, CSV_NAME, MARKDOWN_NAME):
-        plan.add(output / name, source="lightlab report")
+    plan = report_plan(config, output, force)
     plan.check()
     start = time.perf_counter()
     own_ctx = ctx is None
@@ -904,12 +912,17 @@ def markdown_table(records: Sequence[dict[str, str | int | float]],
     return lines
 
 
+# The Markdown's first line: marks the file as the lab's (app.files), unseen when rendered.
+MARKDOWN_MARK = files.lab_header("lightlab report", "<!--").rstrip("\n")
+
+
 def write_markdown(report: Report, path: Path, write: FileWriter = files.write_file) -> None:
     records = [row.record() for row in report.rows]
     c = report.config
     runs = [r.timing.runs for r in report.rows]
     smallest, ref_err = report.smallest_plotted_error(), report.reference_error()
     lines = [
+        MARKDOWN_MARK,
         f"# Error against run time: the `{c.name}` sweep",
         "",
         f"Written by `lightlab report{' --quick' if c.name == 'quick' else ''}` on "
