@@ -1,0 +1,60 @@
+"""Mechanism 6, options are checked against the machine before anything is
+allocated: --samples against GL_MAX_SAMPLES, --size against the largest
+renderbuffer and viewport and the memory budget of one render."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import moderngl
+import pytest
+
+from app import gl_limits
+from app.gl_limits import OptionError, check_render
+from tests.files_support import digests, one_line_error, run_cli
+
+
+def test_samples_above_the_contexts_limit_are_one_line(tmp_path: Path,
+                                                       gl_context: moderngl.Context) -> None:
+    most = int(gl_context.info["GL_MAX_SAMPLES"])
+    code, _, err = run_cli("render", "phong-full", "-o", str(tmp_path / "x.png"),
+                           "--size", "16x16", "--samples", str(most * 2))
+    assert code == 2
+    line = one_line_error(err)
+    assert f"--samples {most * 2}" in line and "GL_MAX_SAMPLES" in line and f"0 ... {most}" in line
+    assert digests(tmp_path) == {}
+    # The largest it supports renders.
+    code, _, err = run_cli("render", "phong-full", "-o", str(tmp_path / "x.png"),
+                           "--size", "16x16", "--samples", str(most))
+    assert code == 0, err
+
+
+def test_a_size_beyond_the_memory_budget_is_one_line(tmp_path: Path,
+                                                     gl_context: moderngl.Context) -> None:
+    most = int(gl_context.info["GL_MAX_SAMPLES"])
+    code, _, err = run_cli("render", "phong-full", "-o", str(tmp_path / "x.png"),
+                           "--size", "8192x8192", "--samples", str(most))
+    assert code == 2
+    line = one_line_error(err)
+    assert "MiB" in line and f"{gl_limits.MEMORY_BUDGET >> 20} MiB" in line
+    assert digests(tmp_path) == {}
+
+
+class _FakeContext:
+    def __init__(self, **info: object) -> None:
+        self.info = {"GL_RENDERER": "a small GPU", "GL_MAX_SAMPLES": 8,
+                     "GL_MAX_RENDERBUFFER_SIZE": 16384, "GL_MAX_VIEWPORT_DIMS": (16384, 8192),
+                     **info}
+
+
+@pytest.mark.parametrize(("size", "samples", "says"), [
+    ((16384, 16), 8, None), ((8192, 8192), 0, None), ((16385, 16), 0, "at most 16384x8192"),
+    ((16, 8193), 0, "GL_MAX_VIEWPORT_DIMS"), ((16, 16), 9, "GL_MAX_SAMPLES"),
+    ((16, 16), -1, "0 ... 8"), ((8192, 8192), 2, "budget for one render is 1024 MiB"),
+])
+def test_each_limit_is_named(size: tuple[int, int], samples: int, says: str | None) -> None:
+    if says is None:
+        check_render(_FakeContext(), *size, samples)
+        return
+    with pytest.raises(OptionError, match=says):
+        check_render(_FakeContext(), *size, samples)
