@@ -68,6 +68,7 @@ import signal
 import stat
 import tempfile
 import threading
+import unicodedata
 from collections.abc import Callable, Iterator
 from pathlib import Path
 from types import FrameType, TracebackType
@@ -114,18 +115,30 @@ class FileReadError(OSError):
 
 
 def printable(text: object) -> str:
-    """`text` with control characters escaped (newline, CR, ESC, DEL, C1 and
-    the rest, and lone surrogates from undecodable names), so a user's file
-    name or value can neither split a one-line message nor drive the terminal."""
-    out = []
-    for ch in str(text):
-        code = ord(ch)
-        if code < 0x20 or 0x7F <= code < 0xA0 or 0xD800 <= code < 0xE000 or code in (
-                0x2028, 0x2029):
-            out.append(repr(ch)[1:-1] if code < 0xD800 else f"\\u{code:04x}")
-        else:
-            out.append(ch)
-    return "".join(out)
+    """`text` with control characters escaped (newline, CR, ESC, DEL, C1, line
+    and paragraph separators, bidirectional overrides, and lone surrogates from
+    undecodable names), so a user's file name or value can neither split a
+    one-line message nor drive the terminal or reorder what it shows."""
+    return "".join(_escape(ch) if _is_control(ch) else ch for ch in str(text))
+
+
+def has_control(text: str) -> bool:
+    """Whether `text` holds a character printable() would escape."""
+    return any(_is_control(ch) for ch in text)
+
+
+_BIDI = frozenset(range(0x202A, 0x202F)) | frozenset(range(0x2066, 0x206A)) | {0x200E, 0x200F}
+
+
+def _is_control(ch: str) -> bool:
+    return unicodedata.category(ch) in ("Cc", "Cs", "Zl", "Zp") or ord(ch) in _BIDI
+
+
+def _escape(ch: str) -> str:
+    code = ord(ch)
+    if code < 0x100:
+        return repr(ch)[1:-1] if ch not in "'\"" else f"\\x{code:02x}"
+    return f"\\u{code:04x}"
 
 
 def _where(path: Path) -> str:

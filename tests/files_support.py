@@ -7,7 +7,7 @@ import hashlib
 import io
 from pathlib import Path
 
-from app import cli
+from app import cli, files
 
 
 def run_cli(*args: str) -> tuple[int, str, str]:
@@ -23,7 +23,7 @@ def one_line_error(err: str) -> str:
     batch's progress bar before it, with no control character in it."""
     lines = [line for line in err.splitlines() if " [" not in line or "error" in line]
     assert len(lines) == 1 and lines[0].startswith("lightlab: error: "), err
-    assert not any(ord(c) < 0x20 or ord(c) == 0x7F for c in lines[0]), repr(err)
+    assert not files.has_control(lines[0]), repr(err)
     return lines[0]
 
 

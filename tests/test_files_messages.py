@@ -8,7 +8,7 @@ from pathlib import Path
 
 import pytest
 
-from app import presets
+from app import files, presets
 from app.files import printable
 from app.presets import PresetError
 from tests.conftest import PRESETS
@@ -19,7 +19,7 @@ FORGED = "x\nlightlab: rendered 10 images\r\x1b[2K\x1b[32mOK\x07\x9b\u2028"
 
 def test_printable_escapes_every_control_character() -> None:
     out = printable(FORGED + "\udcff")
-    assert out.isprintable() and "\\n" in out and "\\x1b" in out and "\\udcff" in out
+    assert not files.has_control(out) and "\\n" in out and "\\x1b" in out and "\\udcff" in out
     assert printable("plain é ✓ name.toml") == "plain é ✓ name.toml"
 
 
@@ -46,4 +46,4 @@ def test_a_preset_error_is_escaped_wherever_it_is_shown(tmp_path: Path) -> None:
     raw = (PRESETS / "phong-full.toml").read_text() + f'\n[camera]\nprojection = "{FORGED!r}"\n'
     with pytest.raises(PresetError) as caught:
         presets.loads(raw.replace("\\", "\\\\"), FORGED)
-    assert str(caught.value).isprintable()
+    assert not files.has_control(str(caught.value))

@@ -17,7 +17,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from PIL import Image
 
-from app import cli, presets
+from app import cli, files, presets
 from app.files import write_stream
 from app.images import ImageWriteError, load_scene_from_png, save_png
 from app.presets import PresetError
@@ -30,7 +30,10 @@ KEYS = ["title", "lights", "objects", "camera", "shading", "material", "type", "
 # TOML has no null: the tree's leaves are the scalars a file can hold.
 toml_scalars = st.one_of(
     st.booleans(), st.integers(-10**20, 10**20),
+    # Integers of any length (a float holds up to about 1.8e308).
+    st.integers(10**300, 10**400), st.integers(-10**400, -10**300),
     st.floats(allow_nan=True, allow_infinity=True), st.text(max_size=12),
+    st.text(st.characters(codec="utf-8", categories=["Cc", "Zl", "Zp", "Nd"]), max_size=6),
     st.sampled_from(["point", "spot", "phong", "sphere", "teapot", "two"]),
 )
 toml_values = st.recursive(
@@ -58,7 +61,7 @@ def test_any_toml_tree_is_a_scene_or_one_clear_error(tree: dict[str, Any]) -> No
         scene = presets.loads(text, "fuzz.toml")
     except PresetError as e:
         assert str(e).startswith("fuzz.toml"), e
-        assert "\n" not in str(e)
+        assert not files.has_control(str(e)), repr(str(e))
     else:
         assert isinstance(scene, Scene)
 
@@ -69,7 +72,48 @@ def test_any_bytes_are_a_scene_or_one_clear_error(raw: bytes) -> None:
     try:
         presets.loads(raw, "junk.toml")
     except PresetError as e:
-        assert "\n" not in str(e)
+        assert not files.has_control(str(e)), repr(str(e))
+
+
+override_keys = st.one_of(
+    st.sampled_from(["material.shininess", "light.intensity", "title", "camera.eye",
+                     "objects[0].material.kd", "lights[0].type", "background"]),
+    # List indices in every kind of digit, and keys with control characters.
+    st.builds(lambda d, rest: f"objects[{d}]{rest}",
+              st.text(st.characters(categories=["Nd", "No"]), min_size=1, max_size=3),
+              st.sampled_from([".mesh", ".material.ks", ""])),
+    st.text(max_size=10),
+)
+override_values = st.one_of(
+    st.integers(-10**500, 10**500).map(str),
+    st.text(max_size=12),  # control characters included
+    st.binary(max_size=8).map(lambda b: b.decode("utf-8", "surrogateescape")),
+    st.floats().map(repr), st.just("1e400"), st.just("[1, 2, 3]"),
+)
+
+
+@settings(max_examples=300, deadline=None, derandomize=True)
+@given(key=override_keys, value=override_values)
+def test_any_override_is_a_scene_or_one_clear_error(key: str, value: str) -> None:
+    base = presets.load(PRESETS / "phong-full.toml")
+    try:
+        scene = presets.apply_override(base, f"{key}={value}")
+    except PresetError as e:
+        assert str(e).startswith("--set") and not files.has_control(str(e)), repr(str(e))
+    else:
+        assert presets.loads(presets.dumps(scene), "shown") == scene
+
+
+@settings(max_examples=200, deadline=None, derandomize=True,
+          suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(st.binary(max_size=200))
+def test_any_png_shaped_bytes_are_a_scene_or_one_clear_error(tmp_path: Path, raw: bytes) -> None:
+    path = tmp_path / "junk.png"
+    path.write_bytes(b"\x89PNG\r\n\x1a\n\x00\x00\x00\x0dIHDR" + raw)
+    try:
+        load_scene_from_png(path)
+    except PresetError as e:
+        assert str(e).startswith(str(path)) and not files.has_control(str(e))
 
 
 @pytest.mark.parametrize("path", sorted(PRESETS.glob("*.toml")), ids=lambda p: p.stem)

@@ -10,7 +10,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from app import presets
-from app.files import lab_header, write_file
+from app.files import lab_header, printable, write_file
 from app.gui.state import AppState
 from app.images import ImageWriteError, load_scene_from_png
 from app.presets import PresetError
@@ -33,7 +33,7 @@ def open_path(state: AppState, path: Path) -> bool:
     # A PNG is a picture of a scene, not a document to save back into.
     document = None if path.suffix.lower() == ".png" else path
     state.replace_document(scene, preset_name=None, path=document,
-                           status=f"Opened {path}")
+                           status=f"Opened {printable(path)}")
     return True
 
 
@@ -45,7 +45,7 @@ def open_preset(state: AppState, name: str) -> bool:
         state.status = f"Not opened: {e}"
         return False
     state.replace_document(scene, preset_name=name, path=None,
-                           status=f"Preset {name}: {scene.title}")
+                           status=f"Preset {printable(name)}: {printable(scene.title)}")
     return True
 
 
@@ -76,5 +76,5 @@ def save_to(state: AppState, path: Path, *, replace: bool = False) -> bool:
         state.status = f"Not saved: {e}; the edits are kept, save them elsewhere"
         return False
     state.mark_saved(path)
-    state.status = f"Saved {path}"
+    state.status = f"Saved {printable(path)}"
     return True

@@ -221,9 +221,10 @@ class RecoveryPrompt:
         try:
             kept = set_aside(item.path)
         except OSError as e:
-            state.status = f"The recovery file {item.path} stays where it is ({e})"
+            state.status = (f"The recovery file {files.printable(item.path)} stays where it is "
+                            f"({files.printable(e)})")
         else:
-            state.status = f"Not restored; the autosave is kept as {kept}"
+            state.status = f"Not restored; the autosave is kept as {files.printable(kept)}"
         self.answers.append(("discarded", item.path))
 
     def draw(self, state: AppState) -> None:
