@@ -56,5 +56,5 @@ def test_a_bad_autosave_is_set_aside_and_the_lab_opens(tmp_path: Path, content: 
     # The status line says so on the first frame (the modal itself needs a window).
     prompt.queue.clear()
     prompt.draw(state)
-    assert state.status.startswith("A recovery file could not be read")
-    assert str(aside[0]) in state.status and "\n" not in state.status
+    assert state.status.startswith(f"Recovery file set aside as {aside[0].name} ")
+    assert "could not be read" in state.status and not files.has_control(state.status)

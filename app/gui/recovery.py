@@ -256,9 +256,14 @@ class RecoveryPrompt:
 
 
 def _set_aside_unreadable(item: Leftover) -> str:
+    """The status line: what happened first (it is cut at the window's edge),
+    the file's new name without its folder (the modal's folder is the state
+    folder), then why."""
+    reason = (item.error or "").removeprefix(f"{files.printable(item.path)}: ")
     try:
         kept = files.set_aside(item.path)
     except OSError as e:
-        return (f"A recovery file could not be read ({item.error}) "
-                f"and stays where it is ({files.printable(e)})")
-    return f"A recovery file could not be read ({item.error}); kept as {files.printable(kept)}"
+        return (f"Recovery file {files.printable(item.path.name)} could not be read and stays "
+                f"where it is ({files.printable(e)}): {reason}")
+    return (f"Recovery file set aside as {files.printable(kept.name)} (in "
+            f"{files.printable(kept.parent)}): it could not be read: {reason}")
