@@ -348,7 +348,10 @@ def _guard_signals() -> Iterator[None]:
             _guard_depth += 1
             if _guard_depth == 1:
                 for s in _SIGNALS:
-                    _previous[s] = signal.getsignal(s)
+                    previous = signal.getsignal(s)
+                    if previous is None:
+                        continue  # a handler set outside Python: it cannot be put back
+                    _previous[s] = previous
                     signal.signal(s, _on_signal)
     try:
         yield
@@ -357,8 +360,9 @@ def _guard_signals() -> Iterator[None]:
             with _guard_lock:
                 _guard_depth -= 1
                 if _guard_depth == 0:
-                    for s in _SIGNALS:
-                        signal.signal(s, _previous.pop(s, signal.SIG_DFL) or signal.SIG_DFL)
+                    for s, previous in list(_previous.items()):
+                        signal.signal(s, previous)
+                    _previous.clear()
 
 
 # ---------------------------------------------------------------- batches
@@ -420,19 +424,20 @@ class Plan:
     def __exit__(self, kind: type[BaseException] | None, error: BaseException | None,
                  tb: TracebackType | None) -> None:
         assert self._guard is not None
+        failed: FileWriteError | None = None
         try:
-            if error is None:
-                self._commit(lambda existed: True)
-                return
-            # Keep finished new files; never replace an old one with a failed run.
-            try:
-                self._commit(lambda existed: not existed)
-            finally:
-                self._drop_staged()
+            # Without an error every staged file goes into place; after one,
+            # only the finished new files: an old file is never replaced by a
+            # failed run.
+            self._commit(lambda existed: error is None or not existed)
+        except FileWriteError as e:
+            failed = e
         finally:
+            self._drop_staged()
             self._guard.__exit__(None, None, None)
-        if isinstance(error, Exception):
-            raise BatchError(f"{printable(error)}; {self.summary()}") from error
+        cause = error if error is not None else failed
+        if isinstance(cause, Exception):
+            raise BatchError(f"{printable(cause)}; {self.summary()}") from cause
 
     def summary(self) -> str:
         if not self.written:

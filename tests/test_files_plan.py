@@ -153,3 +153,22 @@ def test_an_earlier_reports_files_are_the_labs(tmp_path: Path) -> None:
     (tmp_path / rp.CSV_NAME).write_text("my,own,columns\n")
     with pytest.raises(FileWriteError, match=r"sweep\.csv"):
         rp.report_plan(rp.QUICK, tmp_path).check()
+
+
+def test_a_rename_that_fails_at_the_end_leaves_no_temporary(
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    real = files.os.replace
+    calls = {"n": 0}
+
+    def second_fails(src: str, dst: Path) -> None:
+        calls["n"] += 1
+        if calls["n"] == 2:
+            raise OSError(5, "Input/output error")
+        real(src, dst)
+
+    monkeypatch.setattr(files.os, "replace", second_fails)
+    with pytest.raises(BatchError, match=r"Input/output error; written before it stopped: "
+                                         r"\S*one\.csv;"), Plan() as plan:
+        for name in ("one", "two", "three"):
+            plan.write_file(tmp_path / f"{name}.csv", "x\n")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["one.csv"]

@@ -118,3 +118,12 @@ def test_show_prints_only_toml_that_loads_back(key: str, value: str) -> None:
         assert "\n" not in str(e) and "\x1b" not in str(e)
         return
     assert presets.loads(presets.dumps(scene), "shown") == scene
+
+
+def test_a_missing_file_is_named_as_the_user_gave_it() -> None:
+    """Issue 17 item 7: `show nosuch.png` names nosuch.png, not presets/nosuch.png.toml."""
+    for name in ("nosuch.png", "nosuch.toml", "sub/nosuch"):
+        code, _, err = run_cli("show", name)
+        assert code == 2 and one_line_error(err) == f"lightlab: error: {name}: no such file"
+    code, _, err = run_cli("show", "nosuch")  # a bare word is a preset's name
+    assert code == 2 and "presets/nosuch.toml: no such file" in one_line_error(err)
