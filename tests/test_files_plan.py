@@ -167,8 +167,8 @@ def test_a_rename_that_fails_at_the_end_leaves_no_temporary(
         real(src, dst)
 
     monkeypatch.setattr(files.os, "replace", second_fails)
-    with pytest.raises(BatchError, match=r"two\.csv: could not be written \(Input/output error\); written before it stopped: "
-                                         r"\S*one\.csv;"), Plan() as plan:
+    says = r"two\.csv: could not be written \(Input/output error\); written before it stopped: "
+    with pytest.raises(BatchError, match=says + r"\S*one\.csv;"), Plan() as plan:
         for name in ("one", "two", "three"):
             plan.write_file(tmp_path / f"{name}.csv", "x\n")
     assert sorted(p.name for p in tmp_path.iterdir()) == ["one.csv"]
