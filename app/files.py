@@ -8,9 +8,10 @@ Writing (no other module opens a file for writing):
   in the target's folder, is fsync'ed, then renamed over the target. A crash
   leaves the old file or the new one, never a truncated one. The temporary
   is removed on any exception, and on SIGINT, SIGTERM and SIGHUP: while a
-  write is in flight, handlers remove every live temporary and then do what
-  the signal did before (the previous handler, or the default: the process
-  ends by that signal).
+  write is in flight (main thread), handlers do what the signal did before:
+  a Python handler (SIGINT's KeyboardInterrupt) unwinds through the writer,
+  which removes its temporary; the default action first removes every live
+  temporary, then ends the process by that signal.
 - Foreign files: a file that exists and that the lab did not write is never
   replaced unless `force=True` (`--force` on the command line; in the GUI,
   the user's answer to a question). `ForeignFileError` says so in one line.
@@ -35,6 +36,8 @@ Batches (`Plan`): resolve and check every target before the first write.
     plan = files.Plan(force=args.force)
     for source, target in jobs:
         plan.add(target, source=str(source))  # two sources, one target: error naming both
+    # plan.add(target, source, first_line=CSV_HEADER): an earlier run's file
+    # is known by the first line this run will write (a CSV without a marker).
     plan.check()                 # foreign files, unwritable folders: before any work
     with plan:                   # writes are staged (temporary files) ...
         for ...: plan.write_file(target, data)   # or plan.write_stream(target, fn)
@@ -43,8 +46,9 @@ Batches (`Plan`): resolve and check every target before the first write.
 If the block raises, the staged files whose target did not exist are
 renamed into place (new files, nothing replaced), the staged replacements
 are dropped (every file that existed before the batch stays byte-identical),
-and `BatchError` says what was written: "...; written before it stopped:
-a.png, b.png; nothing else changed".
+and `BatchError` (a FileWriteError: exit status 2 on the CLI) says what was
+written: "...; written before it stopped: o/a.png, o/b.png; nothing else
+changed". A failing rename at the end is reported the same way.
 
 Reading:
 
@@ -55,7 +59,14 @@ Reading:
   use to `NAME.REASON-YYYYMMDD-HHMMSS` in the same folder (never deleted),
   so a bad autosave or settings file never stops the lab from starting.
 - `printable(text)`: a user's file name, key or value for a one-line message,
-  control characters escaped.
+  control characters escaped (`has_control(text)` tells whether any is left).
+- `move_aside(path, target) -> bool`: a rename that never replaces a file;
+  `silence(fd)`: point stdout/stderr at /dev/null once a pipe's reader left.
+
+For a new command (sweep, animate, grade): build a Plan of every output,
+`check()` it before the work, write inside `with plan:`, add `--force`
+(passed as `Plan(force=...)`), and catch nothing: `lightlab` turns
+FileWriteError into its one-line error with exit status 2.
 """
 
 from __future__ import annotations
