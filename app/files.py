@@ -58,8 +58,9 @@ Reading:
 - `set_aside(path, reason="bad") -> Path`: rename a file the lab could not
   use to `NAME.REASON-YYYYMMDD-HHMMSS` in the same folder (never deleted),
   so a bad autosave or settings file never stops the lab from starting.
-- `printable(text)`: a user's file name, key or value for a one-line message,
-  control characters escaped (`has_control(text)` tells whether any is left).
+- `printable(text)` (from app.messages): a user's file name, key or value
+  for a one-line message, control characters escaped (`has_control(text)`
+  tells whether any is left).
 - `move_aside(path, target) -> bool`: a rename that never replaces a file;
   `silence(fd)`: point stdout/stderr at /dev/null once a pipe's reader left.
 
@@ -79,13 +80,16 @@ import signal
 import stat
 import tempfile
 import threading
-import unicodedata
 from collections.abc import Callable, Iterator
 from pathlib import Path
 from types import FrameType, TracebackType
 from typing import Any, BinaryIO
 
 import numpy as np
+
+# Re-exported: one import for the writers and readers that quote paths.
+from app.messages import has_control as has_control
+from app.messages import printable as printable
 
 Writer = Callable[[BinaryIO], object]
 # write_file's shape, and Plan.write_file's: for functions that can write either way.
@@ -120,36 +124,6 @@ class FileReadError(OSError):
     def __init__(self, path: Path, reason: str) -> None:
         self.path, self.reason = path, reason
         super().__init__(f"{printable(path)}: {reason}")
-
-
-# ---------------------------------------------------------------- messages
-
-
-def printable(text: object) -> str:
-    """`text` with control characters escaped (newline, CR, ESC, DEL, C1, line
-    and paragraph separators, bidirectional overrides, and lone surrogates from
-    undecodable names), so a user's file name or value can neither split a
-    one-line message nor drive the terminal or reorder what it shows."""
-    return "".join(_escape(ch) if _is_control(ch) else ch for ch in str(text))
-
-
-def has_control(text: str) -> bool:
-    """Whether `text` holds a character printable() would escape."""
-    return any(_is_control(ch) for ch in text)
-
-
-_BIDI = frozenset(range(0x202A, 0x202F)) | frozenset(range(0x2066, 0x206A)) | {0x200E, 0x200F}
-
-
-def _is_control(ch: str) -> bool:
-    return unicodedata.category(ch) in ("Cc", "Cs", "Zl", "Zp") or ord(ch) in _BIDI
-
-
-def _escape(ch: str) -> str:
-    code = ord(ch)
-    if code < 0x100:
-        return repr(ch)[1:-1] if ch not in "'\"" else f"\\x{code:02x}"
-    return f"\\u{code:04x}"
 
 
 def _where(path: Path) -> str:
