@@ -76,7 +76,7 @@ def test_fifos_and_devices_are_refused_without_blocking(tmp_path: Path) -> None:
 
 @pytest.mark.parametrize("kind", ["zTXt", "iTXt"])
 def test_a_compressed_scene_bomb_is_refused_while_inflating(tmp_path: Path, kind: str) -> None:
-    bomb = zlib.compress(b"#" * (200 << 20), 9)  # 200 MB of comment in about 200 kB
+    bomb = zlib.compress(b"#" * (32 << 20), 9)  # 32 MB of comment in about 32 kB
     head = SCENE_CHUNK.encode() + b"\0"
     body = head + (b"\0" + bomb if kind == "zTXt" else b"\1\0\0\0" + bomb)
     path = tmp_path / "bomb.png"
