@@ -18,10 +18,14 @@ import operator
 import warnings
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
-from app import teapot_data
+from app import glu_sphere, teapot_data
+
+if TYPE_CHECKING:
+    from app.scene import SceneObject
 
 MESH_KINDS: tuple[str, ...] = ("sphere", "cube", "torus", "plane", "teapot")
 DEFAULT_RESOLUTION: dict[str, int] = {
@@ -198,6 +202,45 @@ def _check_resolution(kind: str, resolution: int) -> int:
     if not low <= value <= high:
         raise ValueError(f"{kind} resolution must be in [{low}, {high}], got {resolution}")
     return value
+
+
+def glu_sphere_mesh(slices: int, stacks: int) -> MeshData:
+    """GLU's unit sphere (z through the poles), as gluSphere(q, 1.0, slices, stacks)
+    draws it (app.glu_sphere); shared and read-only like every built mesh."""
+    problem = glu_sphere.check_counts(slices, stacks)
+    if problem is not None or slices == 0:
+        field, why = problem or ("slices", "expected slices and stacks")
+        raise ValueError(f"GLU sphere {field}: {why}")
+    return _cached_glu_sphere(slices, stacks)
+
+
+@functools.lru_cache(maxsize=16)
+def _cached_glu_sphere(slices: int, stacks: int) -> MeshData:
+    positions, normals, triangles = glu_sphere.glu_sphere_arrays(slices, stacks)
+    mesh = MeshData(positions, normals, triangles)
+    for array in (mesh.positions, mesh.normals, mesh.triangles):
+        array.flags.writeable = False
+    return mesh
+
+
+def is_glu_sphere(obj: SceneObject) -> bool:
+    """The object is a sphere that names gluSphere's slices and stacks."""
+    return obj.mesh == "sphere" and obj.slices > 0 and obj.stacks > 0
+
+
+def object_mesh(obj: SceneObject) -> MeshData:
+    """The mesh an object draws: GLU's sphere when it gives slices and stacks,
+    else its kind at its resolution (the one place every consumer asks)."""
+    if is_glu_sphere(obj):
+        return glu_sphere_mesh(obj.slices, obj.stacks)
+    return build_mesh(obj.mesh, obj.resolution or DEFAULT_RESOLUTION[obj.mesh])
+
+
+def mesh_key(obj: SceneObject) -> tuple[str, int, int, int]:
+    """What decides an object's mesh: equal keys, the same `object_mesh`."""
+    if is_glu_sphere(obj):
+        return ("glu-sphere", 0, obj.slices, obj.stacks)
+    return (obj.mesh, obj.resolution or DEFAULT_RESOLUTION[obj.mesh], 0, 0)
 
 
 # --------------------------------------------------------------------------

@@ -20,9 +20,9 @@ from typing import Any
 
 import tomli_w
 
-from app import meshes
+from app import glu_sphere, meshes
 from app.limits import COLOUR_FIELDS, DIRECTION_FIELDS, MIN_SCALE, range_of
-from app.scene import MAX_LIGHTS, Camera, LightType, Scene
+from app.scene import MAX_LIGHTS, Camera, LightType, Scene, SceneObject
 
 MAX_OBJECTS = 64
 MAX_PRESET_BYTES = 1 << 20
@@ -108,6 +108,7 @@ def check(scene: Scene, source: str) -> None:
                 f"expected 0 (the default) or {low} ... {high} "
                 f"for a {obj.mesh}, got {obj.resolution}",
             )
+        _check_glu_counts(obj, key, source)
     for i, light in enumerate(scene.lights):
         if light.type in (LightType.POINT, LightType.SPOT) and sum(light.attenuation) <= 0.0:
             raise PresetError(
@@ -115,6 +116,16 @@ def check(scene: Scene, source: str) -> None:
                 "expected at least one of kc, kl, kq to be positive, got [0, 0, 0]",
             )
     _check_camera(scene.camera, source)
+
+
+def _check_glu_counts(obj: SceneObject, key: str, source: str) -> None:
+    """slices and stacks: GLU's sphere, so on a sphere only, both or neither."""
+    if (obj.slices or obj.stacks) and obj.mesh != "sphere":
+        raise PresetError(source, f"{key}.slices",
+                          f"slices and stacks are gluSphere's: a sphere only, not a {obj.mesh}")
+    problem = glu_sphere.check_counts(obj.slices, obj.stacks)
+    if problem is not None:
+        raise PresetError(source, f"{key}.{problem[0]}", problem[1])
 
 
 def _check_camera(cam: Camera, source: str) -> None:

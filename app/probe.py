@@ -20,10 +20,11 @@ The pixel's colour depends on where the scene is shaded (`shading.frequency`):
 - gouraud: the equation at the triangle's three vertices, each clamped, then
   blended with the pixel's barycentrics (`Probe.vertices`, `Probe.weights`);
 - flat: the equation at the triangle's last (provoking) vertex with the face
-  normal.
+  normal (`shading.flat_normal = "face"`) or that vertex's own normal
+  (`"vertex"`, OpenGL's GL_FLAT).
 
-`Probe.at_pixel` is always the equation at P (with the face normal for flat
-shading), what the vectors in the 3D view are drawn from; `Probe.reference`
+`Probe.at_pixel` is always the equation at P (with flat shading's normal for
+flat), what the vectors in the 3D view are drawn from; `Probe.reference`
 is the pixel's value at the scene's actual frequency, equal to
 `reference.render(scene, width, height).color[y, x]`. `Probe.gpu` is for the
 caller to fill from the frame it read back (`Probe.read_gpu`).
@@ -44,10 +45,11 @@ import numpy.typing as npt
 
 from app import reference
 from app.arrays import FloatArray, IntArray
-from app.meshes import DEFAULT_RESOLUTION, build_mesh
+from app.meshes import object_mesh
 from app.raycast import view_depth
 from app.scene import (
     Camera,
+    FlatNormal,
     Frequency,
     Light,
     LightType,
@@ -121,7 +123,7 @@ def world_geometry(objects: tuple[SceneObject, ...]) -> WorldGeometry:
 
 
 def _object_in_world(obj: SceneObject) -> tuple[FloatArray, FloatArray, IntArray, FloatArray]:
-    mesh = build_mesh(obj.mesh, obj.resolution or DEFAULT_RESOLUTION[obj.mesh])
+    mesh = object_mesh(obj)
     model = model_matrix(obj.transform)
     # Row vectors: p_world = M p_obj is p @ M.T; normals go through M⁻ᵀ.
     to_world = normal_matrix(model).T
@@ -138,7 +140,7 @@ def normal_segments(scene: Scene, length: float = 0.1) -> FloatArray:
     uses (issue 7's "normals" overlay): each vertex normal from its vertex, or
     for flat shading each face normal from its triangle's centroid."""
     geometry = world_geometry(scene.objects)
-    if scene.shading.frequency is Frequency.FLAT:
+    if scene.shading.frequency is Frequency.FLAT and scene.shading.flat_normal is FlatNormal.FACE:
         start = geometry.corners.mean(axis=1)
         direction = geometry.face_normals
     else:
@@ -505,7 +507,8 @@ def probe(scene: Scene, width: int, height: int, x: float, y: float) -> Probe | 
     vertices: tuple[ShadedPoint, ...]
     weights: tuple[float, ...]
     if frequency is Frequency.FLAT:
-        face = geometry.face_normals[tri]
+        face = reference.flat_normals(scene, geometry.normals, corners[None],
+                                      geometry.face_normals[tri][None])[0]
         at_pixel = shade_point(scene, material, point, face, front)
         # OpenGL's provoking vertex is the triangle's last.
         vertices = (shade_point(scene, material, geometry.positions[corners[2]], face, front),)

@@ -18,9 +18,10 @@ import numpy as np
 import numpy.typing as npt
 
 from app.arrays import BoolArray, FloatArray, IntArray
-from app.meshes import DEFAULT_RESOLUTION, MeshData, build_mesh
+from app.meshes import MeshData, object_mesh
 from app.raycast import cast_exact, cast_triangles, view_depth
 from app.scene import (
+    FlatNormal,
     Frequency,
     Light,
     LightType,
@@ -360,11 +361,8 @@ def _world_meshes(scene: Scene, mesh: MeshData | None = None) -> _WorldMeshes:
 
 
 def _object_in_world(index: int, obj: SceneObject, given: MeshData | None) -> _WorldMeshes:
-    # build_mesh caches: a fine sphere or the teapot costs more than casting it.
-    if given is not None:
-        mesh = given
-    else:
-        mesh = build_mesh(obj.mesh, obj.resolution or DEFAULT_RESOLUTION[obj.mesh])
+    # Meshes are cached: a fine sphere or the teapot costs more than casting it.
+    mesh = given if given is not None else object_mesh(obj)
     model = model_matrix(obj.transform)
     # Row vectors: p_world = M p_obj becomes p @ M.T; normals go through M⁻ᵀ.
     to_world = normal_matrix(model).T
@@ -471,16 +469,26 @@ def _shade_gouraud(
 def _shade_flat(
     scene: Scene, world: _WorldMeshes, at: _Hits, clamp: bool
 ) -> tuple[TermImages, FloatArray]:
-    """Lit once per triangle, at its last (provoking) vertex with its face normal."""
+    """Lit once per triangle, at its last (provoking) vertex, with the triangle's
+    face normal (`face`) or that vertex's own normal (`vertex`: GL_FLAT)."""
     provoking = world.positions[world.triangles[:, 2]]
+    normals = flat_normals(scene, world.normals, world.triangles, world.face_normals)
 
     def side(front: bool) -> tuple[TermImages, FloatArray]:
         facing = np.full(len(world.triangles), front)
-        lit = _shade_objects(scene, world.triangle_object, provoking, world.face_normals, facing)
+        lit = _shade_objects(scene, world.triangle_object, provoking, normals, facing)
         colour = _finish(lit.total(), clamp)
         return _map_terms(lambda t: t[at.triangle], lit), colour[at.triangle]
 
     return _by_side(scene, side, at.front_facing)
+
+
+def flat_normals(scene: Scene, vertex_normals: FloatArray, triangles: IntArray,
+                 face_normals: FloatArray) -> FloatArray:
+    """(T, 3): the normal flat shading lights each triangle with (world space)."""
+    if scene.shading.flat_normal is FlatNormal.VERTEX:
+        return vertex_normals[triangles[:, 2]]  # OpenGL's provoking vertex is the last
+    return face_normals
 
 
 ShadeSide = Callable[[bool], tuple[TermImages, FloatArray]]

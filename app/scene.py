@@ -24,9 +24,16 @@ class LightType(StrEnum):
 
 
 class Frequency(StrEnum):
-    FLAT = "flat"  # one normal per face, lit once per face (GL_FLAT)
+    FLAT = "flat"  # lit once per face, at its last vertex (see FlatNormal)
     GOURAUD = "gouraud"  # lit per vertex, colours interpolated (GL_SMOOTH)
     PHONG = "phong"  # normals interpolated, lit per pixel
+
+
+class FlatNormal(StrEnum):
+    """The normal flat shading lights a triangle with (at its last vertex)."""
+
+    FACE = "face"  # the textbook's: the triangle's own (geometric) normal
+    VERTEX = "vertex"  # glShadeModel(GL_FLAT): the provoking vertex's own normal
 
 
 class SpecularModel(StrEnum):
@@ -43,6 +50,13 @@ class Sides(StrEnum):
 class Projection(StrEnum):
     PERSPECTIVE = "perspective"
     ORTHOGRAPHIC = "orthographic"
+
+
+class OrthoFit(StrEnum):
+    """Which side of the view `ortho_height` spans (orthographic cameras)."""
+
+    HEIGHT = "height"  # always the height; the width follows the aspect
+    SMALLER = "smaller"  # the smaller side: light.c's reshape (glOrtho(-1.5, 1.5, ...) if w <= h)
 
 
 @dataclass(frozen=True)
@@ -109,6 +123,10 @@ class Transform:
 class SceneObject:
     mesh: str = "sphere"  # one of app.meshes.MESH_KINDS
     resolution: int = 0  # 0: the mesh's default resolution
+    # A sphere that gives both is GLU's: gluSphere(q, 1.0, slices, stacks), the
+    # mesh glutSolidSphere draws (z through the poles; app.glu_sphere). 0: not.
+    slices: int = 0
+    stacks: int = 0
     transform: Transform = field(default_factory=Transform)
     material: Material = field(default_factory=Material)
 
@@ -120,6 +138,7 @@ class Camera:
     up: Vec3 = (0.0, 1.0, 0.0)
     fov_y: float = 45.0  # degrees, perspective
     ortho_height: float = 2.5  # world units across the view's height, orthographic
+    ortho_fit: OrthoFit = OrthoFit.HEIGHT  # or across its smaller side
     near: float = 0.1
     far: float = 100.0
     projection: Projection = Projection.PERSPECTIVE
@@ -138,6 +157,7 @@ class Terms:
 @dataclass(frozen=True)
 class Shading:
     frequency: Frequency = Frequency.GOURAUD  # GL_SMOOTH
+    flat_normal: FlatNormal = FlatNormal.FACE  # what `flat` lights with
     specular: SpecularModel = SpecularModel.BLINN  # OpenGL's half vector
     sides: Sides = Sides.ONE  # GL_LIGHT_MODEL_TWO_SIDE false
     local_viewer: bool = False  # GL_LIGHT_MODEL_LOCAL_VIEWER false

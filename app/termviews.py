@@ -172,7 +172,7 @@ class DotImages:
 def dot_images(scene: Scene, width: int, height: int, light_index: int) -> DotImages:
     """N·L, R·V and N·H of scene.lights[light_index] at each pixel of a
     width x height view, at the pixel's own point: the interpolated normal
-    (renormalised), or the face normal for flat shading, with the scene's
+    (renormalised), or for flat shading the normal it lights with, with the scene's
     side rule and viewer. For Gouraud this is what per-pixel shading would
     use, not the vertices' values the colour is blended from: the difference
     is the lesson. The light must be directional, point or spot."""
@@ -192,7 +192,7 @@ def dot_images(scene: Scene, width: int, height: int, light_index: int) -> DotIm
     corners = geometry.triangles[t]
     p = np.einsum("nk,nkc->nc", bary, geometry.positions[corners])
     if scene.shading.frequency is Frequency.FLAT:
-        n = geometry.face_normals[t]
+        n = reference.flat_normals(scene, geometry.normals, corners, geometry.face_normals[t])
     else:
         n = reference.safe_normalize(np.einsum("nk,nkc->nc", bary, geometry.normals[corners]))
     v = reference.view_vectors(scene, p)

@@ -14,7 +14,7 @@ import math
 import numpy as np
 import pyrr
 
-from app.scene import Camera, Projection, Transform
+from app.scene import Camera, OrthoFit, Projection, Transform
 
 
 def model_matrix(t: Transform) -> np.ndarray:
@@ -48,6 +48,10 @@ def projection_matrix(cam: Camera, aspect: float) -> np.ndarray:
     if cam.projection is Projection.ORTHOGRAPHIC:
         h = cam.ortho_height / 2.0
         w = h * aspect
+        if cam.ortho_fit is OrthoFit.SMALLER and aspect < 1.0:
+            # light.c's reshape: the width keeps the extent, the height grows.
+            w = cam.ortho_height / 2.0
+            h = w / aspect
         proj = pyrr.matrix44.create_orthogonal_projection(
             -w, w, -h, h, cam.near, cam.far, dtype=np.float64
         )

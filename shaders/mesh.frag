@@ -35,7 +35,8 @@ out vec4 f_color;
 uniform vec4 u_term_light;   // xyz: position (w = 1), or unit direction towards the light (w = 0)
 uniform vec3 u_coolwarm[9];  // app.termviews.COOLWARM, uploaded from Python: one table
 uniform vec3 u_marker;       // the overexposure marker's colour
-uniform int u_term_flat;     // the scene is flat-shaded: use each triangle's own normal
+uniform int u_term_flat;     // flat-shaded: 1 the triangle's own normal, 2 its last vertex's
+flat in vec3 v_provoking_normal;  // the provoking (last) vertex's normal
 uniform vec3 u_term_eye;     // the camera's position, to orient that normal
 
 // The face normal from the triangle's plane (screen-space derivatives of the
@@ -83,7 +84,9 @@ void main() {
     vec3 N = safe_normalize(v_normal);
 #if OUTPUT != OUTPUT_TOTAL
     // A flat scene's term view: the normal flat shading lights the face with.
-    if (u_term_flat != 0) N = face_normal(v_position);
+    if (u_term_flat == 1) N = face_normal(v_position);
+    // GL_FLAT lights the whole triangle with its provoking vertex's normal.
+    if (u_term_flat == 2) N = safe_normalize(v_provoking_normal);
 #endif
 #if HAS_SIDES_TWO
     // OpenGL's two-sided lighting: a back face is lit as seen from behind.

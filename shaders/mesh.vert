@@ -15,6 +15,9 @@ in vec3 in_normal;
 out vec3 v_position;
 #endif
 out vec3 v_normal;
+#if OUTPUT != OUTPUT_TOTAL
+flat out vec3 v_provoking_normal;  // a GL_FLAT scene's term view: the last vertex's N
+#endif
 #else
 INTERP out vec4 v_front;
 #if HAS_SIDES_TWO
@@ -39,6 +42,9 @@ void main() {
     v_position = world.xyz;
 #endif
     v_normal = N;
+#if OUTPUT != OUTPUT_TOTAL
+    v_provoking_normal = N;
+#endif
 #else
     vec3 V = view_vector(world.xyz);
     vec3 I = shade(world.xyz, N, V);

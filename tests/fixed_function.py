@@ -24,6 +24,7 @@ import subprocess
 import sys
 import tempfile
 from collections.abc import Sequence
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -32,6 +33,7 @@ import numpy as np
 from app import meshes
 from app.scene import (
     MAX_LIGHTS,
+    FlatNormal,
     Frequency,
     Light,
     LightType,
@@ -51,9 +53,19 @@ _CHILD_TIMEOUT_S = 120.0
 # Set in the child before OpenGL is imported: PyOpenGL picks its platform then.
 _CHILD_ENV = {"PYOPENGL_PLATFORM": "egl", "EGL_PLATFORM": "surfaceless"}
 
-# (scene, width, height) or (scene, width, height, path of a shared library
-# compiled from app.codegen's C, which then sets the GL state instead).
-Job = tuple[Scene, int, int] | tuple[Scene, int, int, str]
+
+
+@dataclass(frozen=True)
+class Program:
+    """A shared library with light.c's reshape(w, h), init() and display()."""
+
+    library: str
+
+
+# (scene, width, height), (scene, width, height, path of a shared library
+# compiled from app.codegen's C, which then sets the GL state instead), or
+# (Program, width, height): a whole C program draws.
+Job = tuple[Scene, int, int] | tuple[Scene, int, int, str] | tuple[Program, int, int]
 
 
 # ---------------------------------------------------------------- the parent's side
@@ -96,7 +108,8 @@ def render_fixed_function(scene: Scene, width: int, height: int) -> np.ndarray:
 def render_fixed_function_many(jobs: Sequence[Job]) -> list[np.ndarray]:
     """Several renders in one child process (one context, one start-up)."""
     for job in jobs:
-        check_supported(job[0])
+        if isinstance(job[0], Scene):
+            check_supported(job[0])
     with tempfile.TemporaryDirectory(prefix="lightlab-ff-") as tmp:
         folder = Path(tmp)
         with (folder / _JOBS).open("wb") as f:
@@ -206,6 +219,9 @@ class _FixedFunction:
         camera = scene.camera
         view = view_matrix(camera)
         flat = scene.shading.frequency is Frequency.FLAT
+        # Face-normal flat shading is the textbook's; GL_FLAT lights the
+        # provoking vertex with its own normal, so that option needs no change.
+        unweld = flat and scene.shading.flat_normal is FlatNormal.FACE
         library = ctypes.CDLL(c_library) if c_library else None
         if library is None:
             gl.glClearColor(*scene.background, 1.0)
@@ -230,8 +246,6 @@ class _FixedFunction:
         # OpenGL's default, stated: a flat triangle takes its last vertex's colour.
         gl.glProvokingVertex(gl.GL_LAST_VERTEX_CONVENTION)
         gl.glFrontFace(gl.GL_CCW)
-        gl.glEnableClientState(gl.GL_VERTEX_ARRAY)
-        gl.glEnableClientState(gl.GL_NORMAL_ARRAY)
         for index, obj in enumerate(scene.objects):
             if library is None:
                 _load_matrix(gl, view @ model_matrix(obj.transform))
@@ -239,23 +253,95 @@ class _FixedFunction:
             else:
                 gl.glPushMatrix()
                 getattr(library, f"lab_object_{index}")()
-            resolution = obj.resolution or meshes.DEFAULT_RESOLUTION[obj.mesh]
-            mesh = meshes.build_mesh(obj.mesh, resolution)
-            if flat:
-                mesh = mesh.unwelded()  # each triangle's vertices carry its face normal
-            # float32, as the lab uploads them.
-            positions = np.ascontiguousarray(mesh.positions, dtype=np.float32)
-            normals = np.ascontiguousarray(mesh.normals, dtype=np.float32)
-            indices = np.ascontiguousarray(mesh.triangles, dtype=np.uint32)
-            gl.glVertexPointer(3, gl.GL_FLOAT, 0, positions)
-            gl.glNormalPointer(gl.GL_FLOAT, 0, normals)
-            gl.glDrawElements(gl.GL_TRIANGLES, indices.size, gl.GL_UNSIGNED_INT, indices)
+            if meshes.is_glu_sphere(obj) and not unweld:
+                # GLU's own sphere, drawn by Mesa's libGLU: not the lab's copy.
+                self._glu_sphere(obj.slices, obj.stacks)
+            else:
+                self._arrays(meshes.object_mesh(obj), unweld)
             if library is not None:
                 gl.glPopMatrix()
+        return self._read(width, height)
+
+    def _arrays(self, mesh: meshes.MeshData, unweld: bool) -> None:
+        gl = self.gl
+        if unweld:
+            mesh = mesh.unwelded()  # each triangle's vertices carry its face normal
+        # float32, as the lab uploads them.
+        positions = np.ascontiguousarray(mesh.positions, dtype=np.float32)
+        normals = np.ascontiguousarray(mesh.normals, dtype=np.float32)
+        indices = np.ascontiguousarray(mesh.triangles, dtype=np.uint32)
+        gl.glEnableClientState(gl.GL_VERTEX_ARRAY)
+        gl.glEnableClientState(gl.GL_NORMAL_ARRAY)
+        gl.glVertexPointer(3, gl.GL_FLOAT, 0, positions)
+        gl.glNormalPointer(gl.GL_FLOAT, 0, normals)
+        gl.glDrawElements(gl.GL_TRIANGLES, indices.size, gl.GL_UNSIGNED_INT, indices)
         gl.glDisableClientState(gl.GL_VERTEX_ARRAY)
         gl.glDisableClientState(gl.GL_NORMAL_ARRAY)
-        gl.glFinish()
 
+    def _glu_sphere(self, slices: int, stacks: int) -> None:
+        """gluSphere(q, 1.0, slices, stacks) as the original GLUT's glutSolidSphere calls it."""
+        from OpenGL import GLU
+
+        quadric = GLU.gluNewQuadric()
+        GLU.gluQuadricDrawStyle(quadric, GLU.GLU_FILL)
+        GLU.gluQuadricNormals(quadric, GLU.GLU_SMOOTH)
+        GLU.gluSphere(quadric, 1.0, slices, stacks)
+        GLU.gluDeleteQuadric(quadric)
+
+    def render_program(self, library_path: str, width: int, height: int) -> np.ndarray:
+        """A C program's reshape(w, h), init() and display() (light.c's shape), drawn."""
+        gl = self.gl
+        library = ctypes.CDLL(library_path)
+        gl.glBindFramebuffer(gl.GL_FRAMEBUFFER, self._framebuffer(width, height))
+        self._reset_state()
+        library.reshape(width, height)
+        library.init()
+        library.display()
+        return self._read(width, height)
+
+    def _reset_state(self) -> None:
+        """OpenGL's initial state for what a program may rely on (one context serves all jobs)."""
+        gl = self.gl
+        gl.glDisable(gl.GL_LIGHTING)
+        for i in range(MAX_LIGHTS):
+            gl.glDisable(gl.GL_LIGHT0 + i)
+        gl.glDisable(gl.GL_NORMALIZE)
+        gl.glDisable(gl.GL_DEPTH_TEST)
+        gl.glDisable(gl.GL_CULL_FACE)
+        gl.glDisable(gl.GL_BLEND)
+        gl.glDisable(gl.GL_SCISSOR_TEST)
+        gl.glDisable(gl.GL_COLOR_MATERIAL)
+        gl.glProvokingVertex(gl.GL_LAST_VERTEX_CONVENTION)
+        gl.glFrontFace(gl.GL_CCW)
+        gl.glClearDepth(1.0)
+        gl.glDepthFunc(gl.GL_LESS)
+        gl.glDepthMask(gl.GL_TRUE)
+        gl.glLightModelfv(gl.GL_LIGHT_MODEL_AMBIENT, (0.2, 0.2, 0.2, 1.0))
+        gl.glLightModeli(gl.GL_LIGHT_MODEL_LOCAL_VIEWER, 0)
+        gl.glLightModeli(gl.GL_LIGHT_MODEL_TWO_SIDE, 0)
+        face = gl.GL_FRONT_AND_BACK
+        gl.glMaterialfv(face, gl.GL_AMBIENT, (0.2, 0.2, 0.2, 1.0))
+        gl.glMaterialfv(face, gl.GL_DIFFUSE, (0.8, 0.8, 0.8, 1.0))
+        gl.glMaterialfv(face, gl.GL_SPECULAR, (0.0, 0.0, 0.0, 1.0))
+        gl.glMaterialfv(face, gl.GL_EMISSION, (0.0, 0.0, 0.0, 1.0))
+        gl.glMaterialf(face, gl.GL_SHININESS, 0.0)
+        # GL_LIGHT0's defaults (glLight's manual page): the others are disabled.
+        gl.glMatrixMode(gl.GL_MODELVIEW)
+        gl.glLoadIdentity()
+        gl.glLightfv(gl.GL_LIGHT0, gl.GL_POSITION, (0.0, 0.0, 1.0, 0.0))
+        gl.glLightfv(gl.GL_LIGHT0, gl.GL_AMBIENT, (0.0, 0.0, 0.0, 1.0))
+        gl.glLightfv(gl.GL_LIGHT0, gl.GL_DIFFUSE, (1.0, 1.0, 1.0, 1.0))
+        gl.glLightfv(gl.GL_LIGHT0, gl.GL_SPECULAR, (1.0, 1.0, 1.0, 1.0))
+        gl.glLightf(gl.GL_LIGHT0, gl.GL_SPOT_CUTOFF, 180.0)
+        gl.glLightf(gl.GL_LIGHT0, gl.GL_SPOT_EXPONENT, 0.0)
+        gl.glLightf(gl.GL_LIGHT0, gl.GL_CONSTANT_ATTENUATION, 1.0)
+        gl.glLightf(gl.GL_LIGHT0, gl.GL_LINEAR_ATTENUATION, 0.0)
+        gl.glLightf(gl.GL_LIGHT0, gl.GL_QUADRATIC_ATTENUATION, 0.0)
+        gl.glShadeModel(gl.GL_SMOOTH)
+
+    def _read(self, width: int, height: int) -> np.ndarray:
+        gl = self.gl
+        gl.glFinish()
         error = gl.glGetError()
         if error != gl.GL_NO_ERROR:
             raise RuntimeError(f"GL error 0x{error:x}")
@@ -323,8 +409,12 @@ def _child_main(folder: Path) -> None:
         jobs: list[Job] = pickle.load(f)
     gl = _FixedFunction()
     for i, job in enumerate(jobs):
-        library = job[3] if len(job) == 4 else None
-        np.save(folder / _image_name(i), gl.render(job[0], job[1], job[2], library))
+        if not isinstance(job[0], Scene):  # a Program (unpickled as tests.fixed_function's)
+            image = gl.render_program(job[0].library, job[1], job[2])
+        else:
+            library = job[3] if len(job) == 4 else None
+            image = gl.render(job[0], job[1], job[2], library)
+        np.save(folder / _image_name(i), image)
 
 
 if __name__ == "__main__":

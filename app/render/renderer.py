@@ -27,6 +27,7 @@ from app.render.blending import GL_CONSTANT_COLOR, GL_ONE_MINUS_CONSTANT_COLOR, 
 from app.render.programs import CompiledProgram, ProgramCache
 from app.scene import (
     Camera,
+    FlatNormal,
     Frequency,
     Light,
     LightType,
@@ -47,6 +48,8 @@ from app.transmission import drawing_order, is_transmissive
 from app.variants import Output, Variant, variant_for
 
 PixelType = Literal["u8", "f32"]
+# meshes.mesh_key(obj) and whether the mesh is unwelded for face-normal flat shading.
+_MeshKey = tuple[str, int, int, int, bool]
 
 # The caches are bounded, so a long session holds what it uses now and not
 # everything it ever drew (the soak in app/measure/soak.py checks the memory):
@@ -91,8 +94,8 @@ class Renderer:
         self.ctx = ctx
         self.specialise = specialise
         self.programs = ProgramCache(ctx, on_release=self._forget_vaos)
-        self._meshes: dict[tuple[str, int, bool], _GpuMesh] = {}
-        self._vaos: dict[tuple[int, tuple[str, int, bool]], moderngl.VertexArray] = {}
+        self._meshes: dict[_MeshKey, _GpuMesh] = {}
+        self._vaos: dict[tuple[int, _MeshKey], moderngl.VertexArray] = {}
         self._targets: dict[tuple[int, int, PixelType, int], _Offscreen] = {}
 
     # ------------------------------------------------------------ drawing
@@ -141,7 +144,11 @@ class Renderer:
         ia = scene.ambient_intensity() if used.term_ambient else None
 
         triangles = 0
-        flat = variant.frequency.value == "flat"
+        # Flat shading with the face normal draws each triangle's own three
+        # vertices carrying it; with the vertex normal (GL_FLAT) the mesh as it
+        # is, its last vertex's colour held over the triangle.
+        flat = (variant.frequency is Frequency.FLAT
+                and scene.shading.flat_normal is FlatNormal.FACE)
         for index in drawing_order(scene):
             obj = scene.objects[index]
             _upload_object(prog, obj, used, lights, ia)
@@ -174,11 +181,10 @@ class Renderer:
 
     def _vao(self, compiled: CompiledProgram, obj: SceneObject,
              flat: bool) -> tuple[moderngl.VertexArray, int]:
-        resolution = obj.resolution or meshes.DEFAULT_RESOLUTION[obj.mesh]
-        key = (obj.mesh, resolution, flat)
+        key = (*meshes.mesh_key(obj), flat)
         mesh = self._meshes.pop(key, None)
         if mesh is None:
-            mesh = self._upload_mesh(obj.mesh, resolution, flat)
+            mesh = self._upload_mesh(obj, flat)
         self._meshes[key] = mesh  # (re)inserted last: the dict's order is the LRU order
         if len(self._meshes) > MAX_MESHES:
             self._evict_mesh(next(iter(self._meshes)))
@@ -192,8 +198,8 @@ class Renderer:
             )
         return vao, mesh.triangles
 
-    def _upload_mesh(self, kind: str, resolution: int, flat: bool) -> _GpuMesh:
-        data = meshes.build_mesh(kind, resolution)
+    def _upload_mesh(self, obj: SceneObject, flat: bool) -> _GpuMesh:
+        data = meshes.object_mesh(obj)
         if flat:
             # Each triangle its own three vertices carrying the face normal.
             data = data.unwelded()
@@ -218,7 +224,7 @@ class Renderer:
                 t.nbytes for t in self._targets.values()) > MAX_TARGET_BYTES):
             self._targets.pop(next(iter(self._targets))).release()
 
-    def _evict_mesh(self, key: tuple[str, int, bool]) -> None:
+    def _evict_mesh(self, key: _MeshKey) -> None:
         mesh = self._meshes.pop(key)
         for vao_key in [k for k in self._vaos if k[1] == key]:
             self._vaos.pop(vao_key).release()
@@ -435,7 +441,10 @@ def _upload_term_view(prog: moderngl.Program, term: TermView, scene: Scene) -> N
     write_uniform(prog, "u_marker", term.marker)
     flat = prog.get("u_term_flat", None)
     if flat is not None:
-        flat.value = int(scene.shading.frequency is Frequency.FLAT)
+        # 0: the interpolated normal; 1: the face's; 2: the provoking vertex's (GL_FLAT).
+        is_flat = scene.shading.frequency is Frequency.FLAT
+        flat.value = (0 if not is_flat else 2 if scene.shading.flat_normal is FlatNormal.VERTEX
+                      else 1)
     write_uniform(prog, "u_term_eye", scene.camera.eye)
     light = term.light
     if light is None or light.type is LightType.AMBIENT:

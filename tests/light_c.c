@@ -1,0 +1,62 @@
+/* light.c from the OpenGL Programming Guide (the "Red Book", chapter 5), the
+ * course's first lighting program: its init(), display() and reshape() as
+ * printed, without main() (the test harness has no window: it calls
+ * reshape(500, 500), init() and display() in an offscreen context).
+ * glutSolidSphere is the original GLUT's (glut_shapes.c): a GLU quadric with
+ * GLU_FILL and GLU_SMOOTH, then gluSphere. */
+#include <GL/gl.h>
+#include <GL/glu.h>
+
+static GLUquadricObj *quadObj;
+
+void glutSolidSphere(GLdouble radius, GLint slices, GLint stacks)
+{
+   if (!quadObj)
+      quadObj = gluNewQuadric();
+   gluQuadricDrawStyle(quadObj, GLU_FILL);
+   gluQuadricNormals(quadObj, GLU_SMOOTH);
+   gluSphere(quadObj, radius, slices, stacks);
+}
+
+/*  Initialize material property, light source, lighting model,
+ *  and depth buffer.
+ */
+void init(void)
+{
+   GLfloat mat_specular[] = { 1.0, 1.0, 1.0, 1.0 };
+   GLfloat mat_shininess[] = { 50.0 };
+   GLfloat light_position[] = { 1.0, 1.0, 1.0, 0.0 };
+
+   glClearColor (0.0, 0.0, 0.0, 0.0);
+   glShadeModel (GL_SMOOTH);
+
+   glMaterialfv(GL_FRONT, GL_SPECULAR, mat_specular);
+   glMaterialfv(GL_FRONT, GL_SHININESS, mat_shininess);
+   glLightfv(GL_LIGHT0, GL_POSITION, light_position);
+
+   glEnable(GL_LIGHTING);
+   glEnable(GL_LIGHT0);
+   glEnable(GL_DEPTH_TEST);
+}
+
+void display(void)
+{
+   glClear (GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+   glutSolidSphere (1.0, 20, 16);
+   glFlush ();
+}
+
+void reshape (int w, int h)
+{
+   glViewport (0, 0, (GLsizei) w, (GLsizei) h);
+   glMatrixMode (GL_PROJECTION);
+   glLoadIdentity();
+   if (w <= h)
+      glOrtho (-1.5, 1.5, -1.5*(GLfloat)h/(GLfloat)w,
+         1.5*(GLfloat)h/(GLfloat)w, -10.0, 10.0);
+   else
+      glOrtho (-1.5*(GLfloat)w/(GLfloat)h,
+         1.5*(GLfloat)w/(GLfloat)h, -1.5, 1.5, -10.0, 10.0);
+   glMatrixMode(GL_MODELVIEW);
+   glLoadIdentity();
+}
