@@ -97,8 +97,10 @@ def glu_sphere_arrays(
         sin_a * sin_2b[rings], cos_a * sin_2b[rings], cos_2b[rings]), axis=-1)
     # The poles' normals are set before their fan's glBegin. The -z one reads
     # sinCache2a[stacks], which quad.c fills only for stacks <= slices (a
-    # slice cache indexed by a stack count); its product with sin(pi) is below
-    # 1e-7 either way, and 0 stands in for the unfilled entries.
+    # slice cache indexed by a stack count). Past that its x and y are
+    # uninitialised memory times sin(pi) (Mesa gave 1e-9 in one run and 7e20
+    # in another): undefined, so a GLU sphere with more stacks than slices
+    # lights its -z pole vertex as GLU cannot promise to; the lab takes 0.
     bottom_sin = sin_a[stacks] if stacks <= slices else _f32(0.0)
     bottom_cos = cos_a[stacks] if stacks <= slices else _f32(0.0)
     positions = np.concatenate([

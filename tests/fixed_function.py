@@ -62,10 +62,19 @@ class Program:
     library: str
 
 
+@dataclass(frozen=True)
+class Feedback:
+    """gluSphere(q, 1.0, slices, stacks) in GL_FEEDBACK mode: what GLU really emits."""
+
+    slices: int
+    stacks: int
+
+
 # (scene, width, height), (scene, width, height, path of a shared library
 # compiled from app.codegen's C, which then sets the GL state instead), or
 # (Program, width, height): a whole C program draws.
-Job = tuple[Scene, int, int] | tuple[Scene, int, int, str] | tuple[Program, int, int]
+Job = (tuple[Scene, int, int] | tuple[Scene, int, int, str] | tuple[Program, int, int]
+       | tuple[Feedback, int, int])
 
 
 # ---------------------------------------------------------------- the parent's side
@@ -129,6 +138,11 @@ def render_fixed_function_many(jobs: Sequence[Job]) -> list[np.ndarray]:
                 f"the fixed-function child failed (exit {done.returncode}):\n{done.stderr}"
             )
         return [np.load(folder / _image_name(i)) for i in range(len(jobs))]
+
+
+def glu_feedback(counts: Sequence[tuple[int, int]]) -> list[np.ndarray]:
+    """`_FixedFunction.feedback` of gluSphere for each (slices, stacks), in one child."""
+    return render_fixed_function_many([(Feedback(*c), 0, 0) for c in counts])
 
 
 def _image_name(i: int) -> str:
@@ -299,6 +313,50 @@ class _FixedFunction:
         library.display()
         return self._read(width, height)
 
+    def feedback(self, job: Feedback) -> np.ndarray:
+        """(T, 3, 6): per triangle and vertex, in the order Mesa emits them, the
+        object-space position and the normal (through GL_NORMAL_MAP texture
+        generation, which feedback reports as s, t, r). Feedback reports the
+        vertices' own colours even under GL_FLAT, so which vertex provokes is
+        left to the image tests (tests/test_fixed_function.py)."""
+        gl = self.gl
+        gl.glBindFramebuffer(gl.GL_FRAMEBUFFER, self._framebuffer(4, 4))
+        self._reset_state()
+        gl.glViewport(0, 0, 4, 4)
+        gl.glMatrixMode(gl.GL_PROJECTION)
+        gl.glLoadIdentity()
+        # Window coordinates (x + 2, y + 2, (z + 2) / 4): nothing of the unit sphere is clipped.
+        gl.glOrtho(-2.0, 2.0, -2.0, 2.0, 2.0, -2.0)
+        gl.glMatrixMode(gl.GL_MODELVIEW)
+        gl.glLoadIdentity()
+        texture = gl.glGenTextures(1)
+        gl.glBindTexture(gl.GL_TEXTURE_2D, texture)
+        gl.glTexImage2D(gl.GL_TEXTURE_2D, 0, gl.GL_RGBA, 1, 1, 0, gl.GL_RGBA,
+                        gl.GL_UNSIGNED_BYTE, b"\xff" * 4)
+        gl.glEnable(gl.GL_TEXTURE_2D)  # feedback reports texture coordinates only then
+        for coordinate, switch in ((gl.GL_S, gl.GL_TEXTURE_GEN_S), (gl.GL_T, gl.GL_TEXTURE_GEN_T),
+                                   (gl.GL_R, gl.GL_TEXTURE_GEN_R)):
+            gl.glTexGeni(coordinate, gl.GL_TEXTURE_GEN_MODE, gl.GL_NORMAL_MAP)
+            gl.glEnable(switch)
+        gl.glFeedbackBuffer(1 << 24, gl.GL_4D_COLOR_TEXTURE)
+        gl.glRenderMode(gl.GL_FEEDBACK)
+        self._glu_sphere(job.slices, job.stacks)
+        items = gl.glRenderMode(gl.GL_RENDER)
+        for switch in (gl.GL_TEXTURE_GEN_S, gl.GL_TEXTURE_GEN_T, gl.GL_TEXTURE_GEN_R,
+                       gl.GL_TEXTURE_2D):
+            gl.glDisable(switch)
+        gl.glDeleteTextures([texture])
+        out = np.zeros((len(items), 3, 6))
+        for k, item in enumerate(items):
+            token, *vertices = item
+            if token != gl.GL_POLYGON_TOKEN or len(vertices) != 3:
+                raise RuntimeError(f"feedback item {k}: expected a triangle, got {item!r}")
+            for v, vertex in enumerate(vertices):
+                x, y, z = (float(c) for c in vertex.vertex[:3])
+                out[k, v, :3] = (x - 2.0, y - 2.0, 4.0 * z - 2.0)
+                out[k, v, 3:] = [float(c) for c in vertex.texture[:3]]
+        return out
+
     def _reset_state(self) -> None:
         """OpenGL's initial state for what a program may rely on (one context serves all jobs)."""
         gl = self.gl
@@ -408,12 +466,17 @@ def _child_main(folder: Path) -> None:
     with (folder / _JOBS).open("rb") as f:
         jobs: list[Job] = pickle.load(f)
     gl = _FixedFunction()
+    # The jobs' Program and Feedback unpickle as tests.fixed_function's, not __main__'s.
+    from tests import fixed_function as this
+
     for i, job in enumerate(jobs):
-        if not isinstance(job[0], Scene):  # a Program (unpickled as tests.fixed_function's)
+        if isinstance(job[0], this.Feedback):
+            image = gl.feedback(job[0])
+        elif isinstance(job[0], this.Program):
             image = gl.render_program(job[0].library, job[1], job[2])
         else:
             library = job[3] if len(job) == 4 else None
-            image = gl.render(job[0], job[1], job[2], library)
+            image = gl.render(job[0], job[1], job[2], library)  # type: ignore[arg-type]
         np.save(folder / _image_name(i), image)
 
 

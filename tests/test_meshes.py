@@ -457,3 +457,97 @@ def test_resolution_must_be_an_integer() -> None:
         build_mesh("cube", True)
     # Any integer type will do (a slider may hand over a numpy integer).
     assert build_mesh("cube", np.int64(2)).triangles.shape == (48, 3)  # type: ignore[arg-type]
+
+
+# --------------------------------------------------------------------------
+# GLU's sphere against what Mesa's libGLU emits (GL_FEEDBACK mode)
+
+# Odd counts, the light.c sphere, stacks above slices (quad.c reads a slice
+# cache at index `stacks` for the -z pole's normal) and counts past GLU's cap.
+GLU_COUNTS = [(2, 2), (5, 4), (20, 16), (7, 30), (256, 300)]
+
+
+@pytest.fixture(scope="module")
+def glu_feedback_triangles() -> list[np.ndarray]:
+    from tests.fixed_function import glu_feedback
+
+    return glu_feedback(GLU_COUNTS)
+
+
+@pytest.mark.parametrize("index", range(len(GLU_COUNTS)), ids=[f"{a}x{b}" for a, b in GLU_COUNTS])
+def test_glu_sphere_is_the_one_mesas_glu_emits(
+    index: int, glu_feedback_triangles: list[np.ndarray]
+) -> None:
+    """Triangle for triangle, corner for corner: the count (GLU caps at 239),
+    the split of each quad and the fans, the winding and the vertex order
+    (the last vertex provokes GL_FLAT: tests/test_fixed_function.py checks
+    that on pixels), the positions and the smooth normals, the poles included."""
+    slices, stacks = GLU_COUNTS[index]
+    emitted = glu_feedback_triangles[index]
+    mesh = meshes.glu_sphere_mesh(min(slices, 239), min(stacks, 239))
+    assert emitted.shape == (len(mesh.triangles), 3, 6)
+    corners = mesh.triangles
+    # Feedback's window coordinates are float32 arithmetic on the positions: one ulp at 2.
+    np.testing.assert_allclose(emitted[:, :, :3], mesh.positions[corners], rtol=0, atol=5e-7)
+    # The normals pass through no arithmetic (identity modelview): bit for bit,
+    # but for the -z pole's when stacks > slices: quad.c multiplies sin(pi)
+    # by sinCache2a[stacks], a slice-cache entry it never filled, so its x and
+    # y are whatever the C stack held (1e-9 in one run, 7e20 in another); the
+    # lab takes 0 for that entry, and only the z component is defined.
+    exact = np.ones(corners.shape, dtype=bool)
+    if min(stacks, 239) > min(slices, 239):
+        exact = corners != 1
+    got, want = emitted[:, :, 3:], mesh.normals[corners].astype(np.float32)
+    np.testing.assert_array_equal(got[exact], want[exact])
+    np.testing.assert_array_equal(got[~exact][:, 2], want[~exact][:, 2])
+    # And this mesh is a sphere with its axis on z, poles at +-z, normals out.
+    assert np.abs(np.linalg.norm(mesh.positions, axis=1) - 1.0).max() < 1e-6
+    assert (mesh.positions[0] == (0.0, 0.0, 1.0)).all() and (mesh.positions[1] == (0, 0, -1)).all()
+    if slices >= 3:  # two slices make a flat lens, its two sides wound both ways
+        faces = mesh.face_normals()
+        centres = mesh.positions[corners].mean(axis=1)
+        assert (np.einsum("tk,tk->t", faces, centres) > 0).all()  # counter-clockwise outside
+
+
+def test_glu_sphere_counts_are_glus() -> None:
+    assert meshes.glu_sphere_mesh(20, 16).triangles.shape == (2 * 20 + 2 * 20 * 14, 3)
+    for slices, stacks in [(1, 4), (4, 1), (240, 4), (4, 0)]:
+        with pytest.raises(ValueError):
+            meshes.glu_sphere_mesh(slices, stacks)
+    # Without slices and stacks a sphere is the lab's own, y through the poles.
+    from app.scene import SceneObject
+
+    assert meshes.object_mesh(SceneObject(resolution=20)) is build_mesh("sphere", 20)
+    glu = meshes.object_mesh(SceneObject(slices=20, stacks=16))
+    assert glu is meshes.glu_sphere_mesh(20, 16)
+    assert meshes.mesh_key(SceneObject(slices=20, stacks=16)) != meshes.mesh_key(
+        SceneObject(resolution=20))
+
+
+# --------------------------------------------------------------------------
+# Teapot normals against the surface itself
+
+
+def test_teapot_normals_are_the_bezier_surfaces_by_finite_differences() -> None:
+    """Each patch's vertex normal against the cross product of central
+    differences of the patch's own points S(u, v) (not its derivative code),
+    away from the collapsed edges where the cross product vanishes."""
+    grids = meshes._teapot_grids()
+    t = np.linspace(0.05, 0.95, 7)
+    v, u = (a.ravel() for a in np.meshgrid(t, t, indexing="ij"))
+    h = 1e-5
+    worst = 0.0
+    for grid in grids:
+        def points(uu: np.ndarray, vv: np.ndarray, patch: np.ndarray = grid) -> np.ndarray:
+            return meshes._evaluate_patch(patch, uu, vv)[0]
+
+        du = (points(u + h, v) - points(u - h, v)) / (2 * h)
+        dv = (points(u, v + h) - points(u, v - h)) / (2 * h)
+        expected = np.cross(du, dv)
+        length = np.linalg.norm(expected, axis=1)
+        ok = length > 1e-3 * length.max()
+        expected = expected[ok] / length[ok, None]
+        got = meshes._patch_normals(grid, u, v)[ok]
+        worst = max(worst, float(np.degrees(np.arccos(np.clip(
+            np.einsum("nk,nk->n", got, expected), -1.0, 1.0))).max()))
+    assert worst < 0.01, f"a teapot normal is {worst:.4f} degrees off the surface's"
