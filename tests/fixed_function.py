@@ -70,11 +70,22 @@ class Feedback:
     stacks: int
 
 
+@dataclass(frozen=True)
+class MesaChange:
+    """A deliberate change on Mesa's side, for the negative controls of what
+    no scene field can change in the lab: the comparison must then fail."""
+
+    provoking_first: bool = False  # GL_FIRST_VERTEX_CONVENTION instead of OpenGL's last
+    # Normals lit as if transformed by the model matrix itself, not its
+    # inverse transpose: Mesa is fed M^T M n, which its (VM)^-T takes to V M n.
+    model_normals: bool = False
+
+
 # (scene, width, height), (scene, width, height, path of a shared library
 # compiled from app.codegen's C, which then sets the GL state instead), or
 # (Program, width, height): a whole C program draws.
 Job = (tuple[Scene, int, int] | tuple[Scene, int, int, str] | tuple[Program, int, int]
-       | tuple[Feedback, int, int])
+       | tuple[Feedback, int, int] | tuple[Scene, int, int, MesaChange])
 
 
 # ---------------------------------------------------------------- the parent's side
@@ -219,8 +230,9 @@ class _FixedFunction:
         return self._targets[key]
 
     def render(self, scene: Scene, width: int, height: int,
-               c_library: str | None = None) -> np.ndarray:
+               c_library: str | None = None, change: MesaChange | None = None) -> np.ndarray:
         gl = self.gl
+        change = change or MesaChange()
         check_supported(scene)
         gl.glBindFramebuffer(gl.GL_FRAMEBUFFER, self._framebuffer(width, height))
         gl.glViewport(0, 0, width, height)
@@ -258,7 +270,8 @@ class _FixedFunction:
         gl.glClear(gl.GL_COLOR_BUFFER_BIT | gl.GL_DEPTH_BUFFER_BIT)
         gl.glDisable(gl.GL_COLOR_MATERIAL)
         # OpenGL's default, stated: a flat triangle takes its last vertex's colour.
-        gl.glProvokingVertex(gl.GL_LAST_VERTEX_CONVENTION)
+        gl.glProvokingVertex(gl.GL_FIRST_VERTEX_CONVENTION if change.provoking_first
+                             else gl.GL_LAST_VERTEX_CONVENTION)
         gl.glFrontFace(gl.GL_CCW)
         for index, obj in enumerate(scene.objects):
             if library is None:
@@ -267,19 +280,24 @@ class _FixedFunction:
             else:
                 gl.glPushMatrix()
                 getattr(library, f"lab_object_{index}")()
-            if meshes.is_glu_sphere(obj) and not unweld:
+            if meshes.is_glu_sphere(obj) and not unweld and not change.model_normals:
                 # GLU's own sphere, drawn by Mesa's libGLU: not the lab's copy.
                 self._glu_sphere(obj.slices, obj.stacks)
             else:
-                self._arrays(meshes.object_mesh(obj), unweld)
+                mesh = meshes.object_mesh(obj)
+                if unweld:
+                    mesh = mesh.unwelded()  # each triangle's vertices carry its face normal
+                if change.model_normals:
+                    m = model_matrix(obj.transform)[:3, :3]
+                    mesh = meshes.MeshData(mesh.positions, mesh.normals @ (m.T @ m).T,
+                                           mesh.triangles)
+                self._arrays(mesh)
             if library is not None:
                 gl.glPopMatrix()
         return self._read(width, height)
 
-    def _arrays(self, mesh: meshes.MeshData, unweld: bool) -> None:
+    def _arrays(self, mesh: meshes.MeshData) -> None:
         gl = self.gl
-        if unweld:
-            mesh = mesh.unwelded()  # each triangle's vertices carry its face normal
         # float32, as the lab uploads them.
         positions = np.ascontiguousarray(mesh.positions, dtype=np.float32)
         normals = np.ascontiguousarray(mesh.normals, dtype=np.float32)
@@ -475,8 +493,10 @@ def _child_main(folder: Path) -> None:
         elif isinstance(job[0], this.Program):
             image = gl.render_program(job[0].library, job[1], job[2])
         else:
-            library = job[3] if len(job) == 4 else None
-            image = gl.render(job[0], job[1], job[2], library)  # type: ignore[arg-type]
+            extra = job[3] if len(job) == 4 else None
+            library = extra if isinstance(extra, str) else None
+            change = extra if isinstance(extra, this.MesaChange) else None
+            image = gl.render(job[0], job[1], job[2], library, change)  # type: ignore[arg-type]
         np.save(folder / _image_name(i), image)
 
 

@@ -3,17 +3,21 @@
 For every scene fixed function can express (Blinn specular, flat or Gouraud,
 one- or two-sided, all terms on; docs/lighting-model.md, "OpenGL's fixed
 function in these terms"), the lab's render and OpenGL's own glLight /
-glMaterial render (tests/fixed_function.py) must agree to 3/255 per channel on
-every interior pixel: covered by the same object in both images, and no pixel
-of its 3x3 neighbourhood showing the background or another object in either.
-Silhouette pixels are left out because the two pipelines transform vertices
-in a different order (view_proj @ world against projection @ modelview), so a
-pixel centre that lies on an edge may fall on either side of it.
+glMaterial render (tests/fixed_function.py) must agree to 1/255 per channel on
+every interior pixel (tests/ff_compare.py): covered by the same object in both
+images, and no pixel of its 3x3 neighbourhood showing the background or
+another object in either; the terminator and the spot cone's edge lie inside.
+Both sides get the same geometry: a GLU sphere is drawn by Mesa's own
+gluSphere, every other mesh through vertex arrays. GL_SMOOTH and GL_FLAT (the
+provoking vertex's own normal, and the textbook's face normal fed as
+unwelded triangles) are both compared.
 
-Coverage comes from an id pass through both pipelines: each object's material
-replaced by a pure emission that names the object, which both pipelines write
-exactly. The lab side draws with conftest's session renderer (``renderer``);
-the fixed-function side runs in one child process for the whole session.
+Each feature has a negative control near the tolerance (a shininess of 56
+for 50, a cutoff of 33 degrees for 30, ...) that must miss by at least twice
+the tolerance. The lab side draws with conftest's session renderer
+(``renderer``); the fixed-function side runs in one child process for the
+whole session. tests/test_fixed_function_random.py adds random scenes and
+light.c itself.
 """
 
 from __future__ import annotations
@@ -30,6 +34,7 @@ from app.render.renderer import Renderer
 from app.resources import presets_path
 from app.scene import (
     Camera,
+    FlatNormal,
     Frequency,
     Light,
     LightType,
@@ -44,18 +49,20 @@ from app.scene import (
     Transform,
 )
 from app.transforms import model_matrix
-from tests.fixed_function import check_supported, render_fixed_function_many
+from tests.ff_compare import compare, describe_worst, id_scene, worst_interior
+from tests.fixed_function import Job, MesaChange, check_supported, render_fixed_function_many
 
 WIDTH, HEIGHT = 160, 120
-TOLERANCE = 3  # in 8-bit steps: |lab - fixed function| <= 3/255 per channel
-# Each object's id colour in the id pass is (ID_STEP * (i + 1), 0, 0) / 255.
-ID_STEP = 40
-MAX_OBJECTS = 255 // ID_STEP
+# In 8-bit steps: |lab - fixed function| <= 1/255 per channel. Measured: 1
+# (rounding of float32 sums that land next to a step), 0 on most scenes.
+TOLERANCE = 1
 MIN_INTERIOR_FRACTION = 0.7  # of the pixels covered in both images
 MIN_INTERIOR_PIXELS = 1500
 MIN_INTERIOR_MEAN = 25 / 255  # the mean channel value over the interior
-# The negative controls must miss by far more than the tolerance.
-CONTROL_MIN_DIFFERENCE = 20
+# The negative controls near the tolerance must miss by at least twice it,
+# the far ones (a scene that does not exercise its feature) by far more.
+NEAR_MISS = 2 * TOLERANCE
+FAR_MISS = 20
 
 COURSE_INIT = "course-init"
 
@@ -276,6 +283,35 @@ def course_init_preset() -> Scene:
     return presets.load(PRESET_PATH)
 
 
+def glu_flat() -> Scene:
+    """GL_FLAT on GLU's sphere (Mesa draws gluSphere): each triangle the colour
+    its provoking vertex was lit with, that vertex's smooth normal included."""
+    return Scene(
+        title="GL_FLAT on gluSphere",
+        shading=Shading(frequency=Frequency.FLAT, flat_normal=FlatNormal.VERTEX),
+        lights=(
+            Light(type=LightType.DIRECTIONAL, direction=(-0.5, -0.8, -1.0)),
+            Light(type=LightType.POINT, position=(1.5, -0.5, 2.0), color=(0.5, 0.5, 0.2),
+                  attenuation=(1.0, 0.0, 0.1)),
+        ),
+        objects=(
+            SceneObject(
+                mesh="sphere", slices=20, stacks=16,
+                transform=Transform(rotation=(-60.0, 0.0, 20.0)),
+                material=Material(kd=(0.3, 0.6, 0.9), ks=(0.6, 0.6, 0.6), shininess=10.0),
+            ),
+        ),
+    )
+
+
+def torus_flat_vertex() -> Scene:
+    """GL_FLAT on a scaled torus through vertex arrays: the provoking vertex's normal
+    through the inverse transpose."""
+    scene = torus()
+    return dataclasses.replace(scene, title="GL_FLAT torus", shading=Shading(
+        frequency=Frequency.FLAT, flat_normal=FlatNormal.VERTEX))
+
+
 SCENES: dict[str, Callable[[], Scene]] = {
     PRESET_NAME: course_init_preset,
     "course-init-equivalent": course_init_equivalent,
@@ -284,88 +320,71 @@ SCENES: dict[str, Callable[[], Scene]] = {
     "local-viewer": local_viewer,
     "two-sided": two_sided,
     "flat-sphere": flat_sphere,
+    "glu-flat": glu_flat,
+    "torus-flat-vertex": torus_flat_vertex,
     "coloured-lights": coloured_lights,
     "torus": torus,
     "teapot": teapot,
 }
 
+
 def _with_shading(scene: Scene, **changes: object) -> Scene:
     return dataclasses.replace(scene, shading=dataclasses.replace(scene.shading, **changes))
 
 
-# The negative controls: the same fixed-function image, with the lab's scene
-# changed. The first two show the comparison can fail at all; the last two
-# that the local-viewer and two-sided scenes do exercise what they are named for.
-CONTROLS: dict[str, tuple[str, Scene]] = {
-    "shininess": (
-        "course-init-equivalent",
-        dataclasses.replace(
-            course_init_equivalent(),
-            objects=(
-                dataclasses.replace(
-                    course_init_equivalent().objects[0],
-                    material=Material(ks=(1.0, 1.0, 1.0), shininess=10.0),
-                ),
-            ),
-        ),
-    ),
-    "light-direction": (
-        "course-init-equivalent",
-        dataclasses.replace(
-            course_init_equivalent(),
-            lights=(Light(type=LightType.DIRECTIONAL, direction=(-1.0, -0.6, -1.0)),),
-        ),
-    ),
-    "infinite-viewer": ("local-viewer", _with_shading(local_viewer(), local_viewer=False)),
-    "one-sided": ("two-sided", _with_shading(two_sided(), sides=Sides.ONE)),
+def _with_material(scene: Scene, index: int = 0, **changes: object) -> Scene:
+    objects = list(scene.objects)
+    objects[index] = dataclasses.replace(
+        objects[index], material=dataclasses.replace(objects[index].material, **changes))
+    return dataclasses.replace(scene, objects=tuple(objects))
+
+
+def _with_light(scene: Scene, index: int = 0, **changes: object) -> Scene:
+    lights = list(scene.lights)
+    lights[index] = dataclasses.replace(lights[index], **changes)
+    return dataclasses.replace(scene, lights=tuple(lights))
+
+
+@dataclasses.dataclass(frozen=True)
+class Control:
+    """The comparison of ``reference``'s fixed-function image with the lab
+    drawing ``lab`` (the reference scene itself when None), Mesa changed by
+    ``mesa``; it must miss by at least ``miss``."""
+
+    reference: str
+    lab: Scene | None = None
+    mesa: MesaChange | None = None
+    miss: int = NEAR_MISS
+
+
+_SPOT = spot_on_plane()
+_POINT = point_over_plane()
+_COLOURED = coloured_lights()
+CONTROLS: dict[str, Control] = {
+    # One per feature, each a change near the tolerance.
+    "shininess-56-for-50": Control(PRESET_NAME, _with_material(course_init_preset(),
+                                                               shininess=56.0)),
+    "spot-cutoff-33-for-30": Control("spot-on-plane", _with_light(_SPOT, spot_cutoff=33.0)),
+    "kq-times-1.25": Control("point-over-plane", _with_light(
+        _POINT, attenuation=(*_POINT.lights[0].attenuation[:2],
+                             1.25 * _POINT.lights[0].attenuation[2]))),
+    "first-provoking-vertex": Control("glu-flat", mesa=MesaChange(provoking_first=True)),
+    "first-provoking-vertex-arrays": Control("torus-flat-vertex",
+                                             mesa=MesaChange(provoking_first=True)),
+    # A light's own GL_AMBIENT and GL_SPECULAR: light 0's (0.1, 0, 0) ambient
+    # and (1, 0.6, 0.6) specular, each taken as OpenGL's default for it.
+    "light-ambient": Control("coloured-lights", _with_light(_COLOURED, ambient=(0.0, 0.0, 0.0))),
+    "light-specular": Control("coloured-lights", _with_light(_COLOURED, specular=None)),
+    "emission": Control("coloured-lights", _with_material(_COLOURED, 1, emission=(0.0, 0.0, 0.0))),
+    "model-matrix-normals": Control("torus", mesa=MesaChange(model_normals=True)),
+    # Far changes: the local-viewer and two-sided scenes exercise what they are named for.
+    "infinite-viewer": Control("local-viewer", _with_shading(local_viewer(), local_viewer=False),
+                               miss=FAR_MISS),
+    "one-sided": Control("two-sided", _with_shading(two_sided(), sides=Sides.ONE),
+                         miss=FAR_MISS),
+    "flat-face-for-vertex": Control("glu-flat", _with_shading(glu_flat(),
+                                                              flat_normal=FlatNormal.FACE)),
 }
-
-
-def id_scene(scene: Scene) -> Scene:
-    """Every object a pure emission naming it, so that both pipelines write its id exactly."""
-    if len(scene.objects) > MAX_OBJECTS:
-        raise ValueError(f"at most {MAX_OBJECTS} objects get an id colour")
-    objects = tuple(
-        dataclasses.replace(
-            obj,
-            material=Material(ka=(0.0, 0.0, 0.0), kd=(0.0, 0.0, 0.0), ks=(0.0, 0.0, 0.0),
-                              shininess=1.0, emission=(ID_STEP * (i + 1) / 255.0, 0.0, 0.0)),
-        )
-        for i, obj in enumerate(scene.objects)
-    )
-    return dataclasses.replace(scene, background=(0.0, 0.0, 0.0), objects=objects)
-
-
-# ---------------------------------------------------------------- masks
-
-
-def object_ids(id_image: np.ndarray) -> np.ndarray:
-    """(H, W) int: 0 for the background, i + 1 where object i is drawn."""
-    ids = np.rint(id_image[..., 0].astype(np.float64) / ID_STEP).astype(np.int64)
-    return np.where(id_image.max(axis=-1) == 0, 0, ids)
-
-
-def interior_mask(lab_ids: np.ndarray, ff_ids: np.ndarray) -> np.ndarray:
-    """Pixels whose 3x3 neighbourhood is one and the same object in both id maps."""
-    padded_lab = np.pad(lab_ids, 1)
-    padded_ff = np.pad(ff_ids, 1)
-    height, width = lab_ids.shape
-    mask = lab_ids > 0
-    for dy in range(3):
-        for dx in range(3):
-            window = (slice(dy, dy + height), slice(dx, dx + width))
-            mask &= (padded_lab[window] == lab_ids) & (padded_ff[window] == lab_ids)
-    return mask
-
-
-def describe_worst(diff: np.ndarray, lab: np.ndarray, ff: np.ndarray) -> str:
-    y, x, c = np.unravel_index(int(np.argmax(diff)), diff.shape)
-    lab_rgb, ff_rgb = (tuple(int(v) for v in image[y, x]) for image in (lab, ff))
-    return (
-        f"max |lab - ff| = {diff.max()}/255 at pixel (x={x}, y={y}) channel {'RGB'[c]}: "
-        f"lab {lab_rgb}, fixed function {ff_rgb}; "
-        f"{int((diff > TOLERANCE).any(axis=-1).sum())} pixels over {TOLERANCE}/255"
-    )
 
 
 # ---------------------------------------------------------------- fixtures
@@ -373,7 +392,8 @@ def describe_worst(diff: np.ndarray, lab: np.ndarray, ff: np.ndarray) -> str:
 
 @pytest.fixture(scope="session")
 def ff_images() -> dict[str, tuple[np.ndarray, np.ndarray]]:
-    """Every scene's fixed-function image and id pass, from one child process.
+    """Every scene's fixed-function image and id pass, and each control's
+    changed-Mesa image, from one child process.
 
     A scene that cannot be built (the preset missing) is left out here; its own
     test then fails building it, with the reason."""
@@ -383,31 +403,18 @@ def ff_images() -> dict[str, tuple[np.ndarray, np.ndarray]]:
             scenes[name] = build()
         except presets.PresetError:
             continue
-    jobs = []
-    for scene in scenes.values():
+    jobs: list[Job] = []
+    names: list[str] = []
+    for name, scene in scenes.items():
         jobs += [(scene, WIDTH, HEIGHT), (id_scene(scene), WIDTH, HEIGHT)]
+        names.append(name)
+    for name, control in CONTROLS.items():
+        if control.mesa is not None and control.reference in scenes:
+            scene = scenes[control.reference]
+            jobs += [(scene, WIDTH, HEIGHT, control.mesa), (id_scene(scene), WIDTH, HEIGHT)]
+            names.append(f"control:{name}")
     images = render_fixed_function_many(jobs)
-    return {name: (images[2 * i], images[2 * i + 1]) for i, name in enumerate(scenes)}
-
-
-@dataclasses.dataclass(frozen=True)
-class Comparison:
-    lab: np.ndarray  # the lab's image (H, W, 3) uint8
-    diff: np.ndarray  # |lab - fixed function| per channel, (H, W, 3) int
-    interior: np.ndarray  # (H, W) bool: compared pixels
-    covered: np.ndarray  # (H, W) bool: the same object in both images
-    lab_ids: np.ndarray  # (H, W) int: the lab's id pass
-
-
-def compare(renderer: Renderer, lab_scene: Scene, ff_scene: Scene,
-            ff_image: np.ndarray, ff_id_image: np.ndarray) -> Comparison:
-    """The lab's render of ``lab_scene`` against fixed function's of ``ff_scene``."""
-    lab = renderer.render_image(lab_scene, WIDTH, HEIGHT)
-    lab_ids = object_ids(renderer.render_image(id_scene(ff_scene), WIDTH, HEIGHT))
-    ff_ids = object_ids(ff_id_image)
-    diff = np.abs(lab.astype(np.int16) - ff_image.astype(np.int16))
-    covered = (lab_ids > 0) & (ff_ids == lab_ids)
-    return Comparison(lab, diff, interior_mask(lab_ids, ff_ids), covered, lab_ids)
+    return {name: (images[2 * i], images[2 * i + 1]) for i, name in enumerate(names)}
 
 
 # ---------------------------------------------------------------- tests
@@ -434,21 +441,23 @@ def test_lab_matches_fixed_function(
     assert mean >= 255 * MIN_INTERIOR_MEAN, f"the interior's mean is only {mean:.1f}/255"
 
     interior = np.where(mask[..., None], result.diff, 0)
-    assert interior.max() <= TOLERANCE, f"{scene.title}: {describe_worst(interior, result.lab, ff)}"
+    assert interior.max() <= TOLERANCE, (
+        f"{scene.title}: {describe_worst(interior, result.lab, ff, TOLERANCE)}")
 
 
 @pytest.mark.parametrize("control", list(CONTROLS))
 def test_comparison_can_fail(
     control: str, renderer: Renderer, ff_images: dict[str, tuple[np.ndarray, np.ndarray]]
 ) -> None:
-    """The lab's scene changed alone: the same comparison must then miss by far."""
-    reference_name, changed = CONTROLS[control]
-    reference = SCENES[reference_name]()
-    ff, ff_id = ff_images[reference_name]
-    result = compare(renderer, changed, reference, ff, ff_id)
+    """One feature changed on one side alone: the same comparison must then miss."""
+    spec = CONTROLS[control]
+    reference = SCENES[spec.reference]()
+    key = f"control:{control}" if spec.mesa is not None else spec.reference
+    ff, ff_id = ff_images[key]
+    result = compare(renderer, spec.lab or reference, reference, ff, ff_id)
     assert result.interior.sum() >= MIN_INTERIOR_PIXELS
-    worst = np.where(result.interior[..., None], result.diff, 0).max()
-    assert worst >= CONTROL_MIN_DIFFERENCE, f"the changed scene still matches to {worst}/255"
+    worst = worst_interior(result)
+    assert worst >= spec.miss, f"the changed scene still matches to {worst}/255"
 
 
 def test_spot_cutoff_stays_off_the_vertices() -> None:
