@@ -71,6 +71,16 @@ class Feedback:
 
 
 @dataclass(frozen=True)
+class Matrices:
+    """Matrices as Mesa computes them: each entry a sequence of calls, each
+    (name, arguments) with name one of gluLookAt, gluPerspective, glOrtho,
+    glTranslated, glRotated, glScaled, applied to the identity; the result is
+    read back with glGetFloatv."""
+
+    calls: tuple[tuple[tuple[str, tuple[float, ...]], ...], ...]
+
+
+@dataclass(frozen=True)
 class MesaChange:
     """A deliberate change on Mesa's side, for the negative controls of what
     no scene field can change in the lab: the comparison must then fail."""
@@ -85,7 +95,8 @@ class MesaChange:
 # compiled from app.codegen's C, which then sets the GL state instead), or
 # (Program, width, height): a whole C program draws.
 Job = (tuple[Scene, int, int] | tuple[Scene, int, int, str] | tuple[Program, int, int]
-       | tuple[Feedback, int, int] | tuple[Scene, int, int, MesaChange])
+       | tuple[Feedback, int, int] | tuple[Matrices, int, int]
+       | tuple[Scene, int, int, MesaChange])
 
 
 # ---------------------------------------------------------------- the parent's side
@@ -149,6 +160,12 @@ def render_fixed_function_many(jobs: Sequence[Job]) -> list[np.ndarray]:
                 f"the fixed-function child failed (exit {done.returncode}):\n{done.stderr}"
             )
         return [np.load(folder / _image_name(i)) for i in range(len(jobs))]
+
+
+def mesa_matrices(calls: Sequence[Sequence[tuple[str, tuple[float, ...]]]]) -> np.ndarray:
+    """`_FixedFunction.matrices`: each call sequence's matrix, computed by Mesa."""
+    job = Matrices(tuple(tuple(c) for c in calls))
+    return render_fixed_function_many([(job, 0, 0)])[0]
 
 
 def glu_feedback(counts: Sequence[tuple[int, int]]) -> list[np.ndarray]:
@@ -375,6 +392,26 @@ class _FixedFunction:
                 out[k, v, 3:] = [float(c) for c in vertex.texture[:3]]
         return out
 
+    def matrices(self, job: Matrices) -> np.ndarray:
+        """(N, 4, 4) float32 matrices for column vectors (numpy order)."""
+        from OpenGL import GLU
+
+        gl = self.gl
+        functions = {"gluLookAt": GLU.gluLookAt, "gluPerspective": GLU.gluPerspective,
+                     "glOrtho": gl.glOrtho, "glTranslated": gl.glTranslated,
+                     "glRotated": gl.glRotated, "glScaled": gl.glScaled}
+        gl.glMatrixMode(gl.GL_MODELVIEW)
+        out = np.zeros((len(job.calls), 4, 4), dtype=np.float32)
+        for k, calls in enumerate(job.calls):
+            gl.glLoadIdentity()
+            for name, arguments in calls:
+                functions[name](*arguments)
+            # glGetFloatv is column-major: its transpose is the numpy matrix.
+            out[k] = np.asarray(gl.glGetFloatv(gl.GL_MODELVIEW_MATRIX),
+                                dtype=np.float32).reshape(4, 4).T
+        gl.glLoadIdentity()
+        return out
+
     def _reset_state(self) -> None:
         """OpenGL's initial state for what a program may rely on (one context serves all jobs)."""
         gl = self.gl
@@ -488,7 +525,9 @@ def _child_main(folder: Path) -> None:
     from tests import fixed_function as this
 
     for i, job in enumerate(jobs):
-        if isinstance(job[0], this.Feedback):
+        if isinstance(job[0], this.Matrices):
+            image = gl.matrices(job[0])
+        elif isinstance(job[0], this.Feedback):
             image = gl.feedback(job[0])
         elif isinstance(job[0], this.Program):
             image = gl.render_program(job[0].library, job[1], job[2])

@@ -10,7 +10,7 @@ import pytest
 
 from app import reference
 from app.render.renderer import Renderer
-from app.scene import Frequency, Scene, SceneObject
+from app.scene import FlatNormal, Frequency, Scene, SceneObject
 from tests.scenes import ALL, point_on_sphere_and_floor, with_shading
 
 W, H = 160, 120
@@ -88,3 +88,48 @@ def test_mesh_converges_to_exact_sphere(renderer: Renderer) -> None:
     exact = reference.render(scene, W, H, geometry="exact")
     mask = exact.interior(margin=2)
     assert np.abs(gpu - exact.color)[mask].max() < 5e-3
+
+
+@pytest.mark.parametrize("frequency", list(Frequency), ids=lambda f: f.value)
+def test_perturbed_shininess_fails_the_comparison(renderer: Renderer, frequency: Frequency) -> None:
+    """The control: the reference with n = 40.4 for the GPU's 40 (1 %) misses by
+    five times the tolerance or more (measured: 9 times), so the tolerance sees it."""
+    scene = with_shading(point_on_sphere_and_floor(), frequency=frequency)
+    objects = tuple(dataclasses.replace(o, material=dataclasses.replace(
+        o.material, shininess=o.material.shininess * 1.01)) for o in scene.objects)
+    assert any(o.material.ks != (0.0, 0.0, 0.0) for o in scene.objects)
+    gpu = renderer.render_image(scene, W, H, dtype="f32")
+    ref = reference.render(dataclasses.replace(scene, objects=objects), W, H)
+    err = np.abs(gpu.astype(np.float64) - ref.color)[_mask(ref, frequency)]
+    assert err.max() >= 5 * FLOAT_TOLERANCE, f"n * 1.01 still matches to {err.max():.1e}"
+
+
+def _glu_and_flat_vertex(frequency: Frequency, flat_normal: FlatNormal) -> Scene:
+    base = with_shading(point_on_sphere_and_floor(), frequency=frequency, flat_normal=flat_normal)
+    glu = dataclasses.replace(base.objects[0], slices=20, stacks=16, resolution=0,
+                              transform=dataclasses.replace(base.objects[0].transform,
+                                                            rotation=(-70.0, 10.0, 0.0)))
+    return dataclasses.replace(base, objects=(glu, *base.objects[1:]))
+
+
+@pytest.mark.parametrize(("frequency", "flat_normal"), [
+    (Frequency.PHONG, FlatNormal.FACE), (Frequency.GOURAUD, FlatNormal.FACE),
+    (Frequency.FLAT, FlatNormal.FACE), (Frequency.FLAT, FlatNormal.VERTEX)], ids=str)
+def test_glu_sphere_and_both_flat_normals_match_reference(
+    renderer: Renderer, frequency: Frequency, flat_normal: FlatNormal
+) -> None:
+    scene = _glu_and_flat_vertex(frequency, flat_normal)
+    gpu = renderer.render_image(scene, W, H, dtype="f32")
+    ref = reference.render(scene, W, H)
+    mask = _mask(ref, frequency)
+    assert mask.mean() > 0.1 and ref.color[mask].mean() > 0.05
+    err = np.abs(gpu.astype(np.float64) - ref.color)[mask]
+    assert err.max() <= FLOAT_TOLERANCE, f"max error {err.max():.2e}"
+
+
+def test_the_flat_normals_differ() -> None:
+    """face and vertex are different pictures (so the test above tells them apart)."""
+    face = reference.render(_glu_and_flat_vertex(Frequency.FLAT, FlatNormal.FACE), W, H)
+    vertex = reference.render(_glu_and_flat_vertex(Frequency.FLAT, FlatNormal.VERTEX), W, H)
+    mask = face.interior(margin=1) & vertex.interior(margin=1)
+    assert np.abs(face.color - vertex.color)[mask].max() > 0.05
