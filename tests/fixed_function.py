@@ -39,6 +39,7 @@ from app.scene import (
     LightType,
     Material,
     Scene,
+    SceneObject,
     Sides,
     SpecularModel,
 )
@@ -265,24 +266,21 @@ class _FixedFunction:
         # Face-normal flat shading is the textbook's; GL_FLAT lights the
         # provoking vertex with its own normal, so that option needs no change.
         unweld = flat and scene.shading.flat_normal is FlatNormal.FACE
-        library = ctypes.CDLL(c_library) if c_library else None
-        if library is None:
-            gl.glClearColor(*scene.background, 1.0)
-            gl.glMatrixMode(gl.GL_PROJECTION)
-            _load_matrix(gl, projection_matrix(camera, width / height))
-            gl.glMatrixMode(gl.GL_MODELVIEW)
-            # Lights are set under the viewing transform alone: their positions
-            # and spot directions are then world-space values, as in the lab.
-            _load_matrix(gl, view)
-            self._lights(scene)
-            self._light_model(scene)
-            gl.glEnable(gl.GL_LIGHTING)
-            gl.glEnable(gl.GL_NORMALIZE)  # the lab normalises after the normal matrix
-            gl.glShadeModel(gl.GL_FLAT if flat else gl.GL_SMOOTH)
-        else:
+        if c_library:
             # The C code app.codegen wrote sets every piece of GL state itself.
-            library.lab_reshape(width, height)
-            library.init()
+            return self.render_program(c_library, width, height, scene)
+        gl.glClearColor(*scene.background, 1.0)
+        gl.glMatrixMode(gl.GL_PROJECTION)
+        _load_matrix(gl, projection_matrix(camera, width / height))
+        gl.glMatrixMode(gl.GL_MODELVIEW)
+        # Lights are set under the viewing transform alone: their positions
+        # and spot directions are then world-space values, as in the lab.
+        _load_matrix(gl, view)
+        self._lights(scene)
+        self._light_model(scene)
+        gl.glEnable(gl.GL_LIGHTING)
+        gl.glEnable(gl.GL_NORMALIZE)  # the lab normalises after the normal matrix
+        gl.glShadeModel(gl.GL_FLAT if flat else gl.GL_SMOOTH)
         gl.glClearDepth(1.0)
         gl.glClear(gl.GL_COLOR_BUFFER_BIT | gl.GL_DEPTH_BUFFER_BIT)
         gl.glDisable(gl.GL_COLOR_MATERIAL)
@@ -290,28 +288,25 @@ class _FixedFunction:
         gl.glProvokingVertex(gl.GL_FIRST_VERTEX_CONVENTION if change.provoking_first
                              else gl.GL_LAST_VERTEX_CONVENTION)
         gl.glFrontFace(gl.GL_CCW)
-        for index, obj in enumerate(scene.objects):
-            if library is None:
-                _load_matrix(gl, view @ model_matrix(obj.transform))
-                self._material(obj.material)
-            else:
-                gl.glPushMatrix()
-                getattr(library, f"lab_object_{index}")()
+        for obj in scene.objects:
+            _load_matrix(gl, view @ model_matrix(obj.transform))
+            self._material(obj.material)
             if meshes.is_glu_sphere(obj) and not unweld and not change.model_normals:
                 # GLU's own sphere, drawn by Mesa's libGLU: not the lab's copy.
                 self._glu_sphere(obj.slices, obj.stacks)
             else:
-                mesh = meshes.object_mesh(obj)
-                if unweld:
-                    mesh = mesh.unwelded()  # each triangle's vertices carry its face normal
-                if change.model_normals:
-                    m = model_matrix(obj.transform)[:3, :3]
-                    mesh = meshes.MeshData(mesh.positions, mesh.normals @ (m.T @ m).T,
-                                           mesh.triangles)
-                self._arrays(mesh)
-            if library is not None:
-                gl.glPopMatrix()
+                self._arrays(self._mesh(obj, unweld, change))
         return self._read(width, height)
+
+    @staticmethod
+    def _mesh(obj: SceneObject, unweld: bool, change: MesaChange) -> meshes.MeshData:
+        mesh = meshes.object_mesh(obj)
+        if unweld:
+            mesh = mesh.unwelded()  # each triangle's vertices carry its face normal
+        if change.model_normals:
+            m = model_matrix(obj.transform)[:3, :3]
+            mesh = meshes.MeshData(mesh.positions, mesh.normals @ (m.T @ m).T, mesh.triangles)
+        return mesh
 
     def _arrays(self, mesh: meshes.MeshData) -> None:
         gl = self.gl
@@ -337,15 +332,30 @@ class _FixedFunction:
         GLU.gluSphere(quadric, 1.0, slices, stacks)
         GLU.gluDeleteQuadric(quadric)
 
-    def render_program(self, library_path: str, width: int, height: int) -> np.ndarray:
-        """A C program's reshape(w, h), init() and display() (light.c's shape), drawn."""
+    def render_program(self, library_path: str, width: int, height: int,
+                       scene: Scene | None = None) -> np.ndarray:
+        """A C program's init(), reshape(w, h) and display() (light.c's shape,
+        called in GLUT's order), drawn. Its `lab_draw_mesh(object)`, where it
+        has one, draws ``scene``'s object through vertex arrays."""
         gl = self.gl
         library = ctypes.CDLL(library_path)
         gl.glBindFramebuffer(gl.GL_FRAMEBUFFER, self._framebuffer(width, height))
         self._reset_state()
-        library.reshape(width, height)
+        callback = None
+        if scene is not None and hasattr(library, "lab_draw_mesh"):
+            unweld = (scene.shading.frequency is Frequency.FLAT
+                      and scene.shading.flat_normal is FlatNormal.FACE)
+
+            def draw_mesh(index: int) -> None:
+                self._arrays(self._mesh(scene.objects[index], unweld, MesaChange()))
+
+            callback = ctypes.CFUNCTYPE(None, ctypes.c_int)(draw_mesh)
+            pointer = ctypes.c_void_p.in_dll(library, "lab_draw_mesh")
+            pointer.value = ctypes.cast(callback, ctypes.c_void_p).value
         library.init()
+        library.reshape(width, height)
         library.display()
+        del callback  # kept alive until display() has drawn
         return self._read(width, height)
 
     def feedback(self, job: Feedback) -> np.ndarray:

@@ -1,22 +1,10 @@
 /* light.c from the OpenGL Programming Guide (the "Red Book", chapter 5), the
  * course's first lighting program: its init(), display() and reshape() as
  * printed, without main() (the test harness has no window: it calls
- * reshape(500, 500), init() and display() in an offscreen context).
- * glutSolidSphere is the original GLUT's (glut_shapes.c): a GLU quadric with
- * GLU_FILL and GLU_SMOOTH, then gluSphere. */
-#include <GL/gl.h>
-#include <GL/glu.h>
-
-static GLUquadricObj *quadObj;
-
-void glutSolidSphere(GLdouble radius, GLint slices, GLint stacks)
-{
-   if (!quadObj)
-      quadObj = gluNewQuadric();
-   gluQuadricDrawStyle(quadObj, GLU_FILL);
-   gluQuadricNormals(quadObj, GLU_SMOOTH);
-   gluSphere(quadObj, radius, slices, stacks);
-}
+ * init(), reshape(500, 500) and display() in an offscreen context).
+ * glutSolidSphere comes from tests/glut_sphere.c: the original GLUT's, which
+ * is gluSphere (freeglut's builds a mesh of its own). */
+#include <GL/glut.h>
 
 /*  Initialize material property, light source, lighting model,
  *  and depth buffer.

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
+import re
 import shutil
 import subprocess
 from pathlib import Path
@@ -13,12 +14,18 @@ import pytest
 from app import presets
 from app.codegen import fixed_function_c
 from app.render.renderer import Renderer
-from app.scene import Frequency, Sides, SpecularModel
+from app.scene import FlatNormal, Frequency, Sides, SpecularModel
 from tests.conftest import PRESETS
 from tests.fixed_function import render_fixed_function_many
+from tests.scenes import with_shading
 
 CC = shutil.which("cc") or shutil.which("gcc")
 needs_cc = pytest.mark.skipif(CC is None, reason="no C compiler (apt-get install gcc)")
+
+
+REPO = Path(__file__).resolve().parents[1]
+# The original GLUT's glutSolidSphere (gluSphere): freeglut's draws another mesh.
+GLUT_SPHERE = REPO / "tests" / "glut_sphere.c"
 
 
 def _compile(source: str, folder: Path, name: str, shared: bool) -> Path:
@@ -26,9 +33,9 @@ def _compile(source: str, folder: Path, name: str, shared: bool) -> Path:
     c.write_text(source)
     out = folder / (f"lib{name}.so" if shared else f"{name}.o")
     flags = ["-shared", "-fPIC"] if shared else ["-c"]
-    libs = ["-lOpenGL"] if shared else []
+    extra = [str(GLUT_SPHERE), "-lGL", "-lGLU"] if shared else []
     run = subprocess.run([CC, "-std=c99", "-Wall", "-Wextra", "-Werror", *flags, str(c), "-o",
-                          str(out), *libs], capture_output=True, text=True)
+                          str(out), *extra], capture_output=True, text=True)
     assert run.returncode == 0, run.stderr
     return out
 
@@ -61,9 +68,17 @@ def test_the_generated_code_draws_the_labs_image(tmp_path: Path, renderer: Rende
     names = ["course-init", "bulb-point", "warn-spotlight", "rgb-lights", "sides-two",
              "flat-faceted"]
     w, h = 128, 96
+    course = presets.load(PRESETS / "course-init.toml")
+    extra = {  # light.c under GL_FLAT, either flat normal
+        "course-init-gl-flat": with_shading(course, frequency=Frequency.FLAT,
+                                            flat_normal=FlatNormal.VERTEX),
+        "course-init-face-flat": with_shading(course, frequency=Frequency.FLAT,
+                                              flat_normal=FlatNormal.FACE),
+    }
+    names += list(extra)
     scenes, jobs = [], []
     for name in names:
-        scene = _fixed_function_version(presets.load(PRESETS / f"{name}.toml"))
+        scene = extra.get(name) or _fixed_function_version(presets.load(PRESETS / f"{name}.toml"))
         library = _compile(fixed_function_c(scene), tmp_path, name.replace("-", "_"), True)
         scenes.append(scene)
         jobs.append((scene, w, h, str(library)))
@@ -78,4 +93,25 @@ def test_the_generated_code_draws_the_labs_image(tmp_path: Path, renderer: Rende
                 interior &= np.roll(np.roll(covered, dy, 0), dx, 1)
         assert interior.mean() > 0.05, name
         diff = np.abs(lab - ff.astype(int)).max(axis=-1)[interior]
-        assert np.mean(diff <= 3) >= 0.995, f"{name}: {np.mean(diff > 3):.2%} differ by > 3/255"
+        assert diff.max() <= 1, f"{name}: {np.mean(diff > 1):.2%} differ by > 1/255"
+
+
+def _function(source: str, name: str) -> str:
+    """The text of C function ``name``, whitespace and comments aside."""
+    start = source.index(f"void {name}")
+    body = source[start:source.index("\n}", start) + 2]
+    body = re.sub(r"/\*.*?\*/", "", body, flags=re.S)
+    return " ".join(body.split())
+
+
+def test_course_init_is_light_c() -> None:
+    """The code view's C for course-init is light.c's init(), display() and
+    reshape(): the same calls in the same order with the same numbers, but
+    for glOrtho's near and far (the lab's eye sits at z = 5, light.c's at 0;
+    the same depth range of the scene)."""
+    ours = fixed_function_c(presets.load(PRESETS / "course-init.toml"))
+    light_c = (Path(__file__).parent / "light_c.c").read_text()
+    assert _function(ours, "init") == _function(light_c, "init")
+    assert _function(ours, "display") == _function(light_c, "display")
+    shifted = _function(ours, "reshape").replace("-4.9, 15.0", "-10.0, 10.0")
+    assert shifted == _function(light_c, "reshape")

@@ -259,7 +259,8 @@ def light_c(tmp_path_factory: pytest.TempPathFactory) -> str:
         pytest.skip("no C compiler (apt-get install gcc)")
     library = tmp_path_factory.mktemp("light_c") / "liblight.so"
     run = subprocess.run([CC, "-std=c99", "-Wall", "-Wextra", "-Werror", "-shared", "-fPIC",
-                          str(REPO / "tests" / "light_c.c"), "-o", str(library), "-lGL", "-lGLU"],
+                          str(REPO / "tests" / "light_c.c"), str(REPO / "tests" / "glut_sphere.c"),
+                          "-o", str(library), "-lGL", "-lGLU"],
                          capture_output=True, text=True, check=False)
     assert run.returncode == 0, run.stderr
     return str(library)
