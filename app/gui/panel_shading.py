@@ -8,15 +8,17 @@ from imgui_bundle import imgui
 
 from app.gui import widgets
 from app.gui.state import AppState
-from app.scene import Frequency, Shading, Sides, SpecularModel, Terms
+from app.scene import FlatNormal, Frequency, Shading, Sides, SpecularModel, Terms
 
 # The course notes' form: per-pixel, (R.V)^n, a local viewer, abs(N.L) (each
 # light sees the side turned to it, as in the notes' equation).
+# Flat shading, if chosen, lights each face with its own normal.
 TEXTBOOK = {"frequency": Frequency.PHONG, "specular": SpecularModel.PHONG,
-            "sides": Sides.ABS, "local_viewer": True}
-# What glShadeModel(GL_SMOOTH) + glLight computes with its defaults.
+            "sides": Sides.ABS, "local_viewer": True, "flat_normal": FlatNormal.FACE}
+# What glShadeModel(GL_SMOOTH) + glLight computes with its defaults; GL_FLAT,
+# if chosen, lights the provoking vertex with its own normal.
 FIXED_FUNCTION = {"frequency": Frequency.GOURAUD, "specular": SpecularModel.BLINN,
-                  "sides": Sides.ONE, "local_viewer": False}
+                  "sides": Sides.ONE, "local_viewer": False, "flat_normal": FlatNormal.VERTEX}
 VIEWS = {
     "Total": Terms(),
     "Ambient only": Terms(ambient=True, diffuse=False, specular=False, emission=False),
@@ -60,6 +62,10 @@ def draw(state: AppState) -> None:
     imgui.text("Frequency")
     _radio_row(state, "frequency", (("Flat", Frequency.FLAT), ("Gouraud", Frequency.GOURAUD),
                                     ("Phong##freq", Frequency.PHONG)))
+    if s.frequency is Frequency.FLAT:
+        imgui.text("Flat normal")
+        _radio_row(state, "flat_normal", (("Face (textbook)", FlatNormal.FACE),
+                                          ("Last vertex's (GL_FLAT)", FlatNormal.VERTEX)))
     imgui.text("Specular")
     _radio_row(state, "specular", (("Phong (R.V)^n", SpecularModel.PHONG),
                                    ("Blinn (N.H)^n", SpecularModel.BLINN)))
