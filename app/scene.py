@@ -123,12 +123,12 @@ class Transform:
 class SceneObject:
     mesh: str = "sphere"  # one of app.meshes.MESH_KINDS
     resolution: int = 0  # 0: the mesh's default resolution
+    transform: Transform = field(default_factory=Transform)
+    material: Material = field(default_factory=Material)
     # A sphere that gives both is GLU's: gluSphere(q, 1.0, slices, stacks), the
     # mesh glutSolidSphere draws (z through the poles; app.glu_sphere). 0: not.
     slices: int = 0
     stacks: int = 0
-    transform: Transform = field(default_factory=Transform)
-    material: Material = field(default_factory=Material)
 
 
 @dataclass(frozen=True)
@@ -138,10 +138,11 @@ class Camera:
     up: Vec3 = (0.0, 1.0, 0.0)
     fov_y: float = 45.0  # degrees, perspective
     ortho_height: float = 2.5  # world units across the view's height, orthographic
-    ortho_fit: OrthoFit = OrthoFit.HEIGHT  # or across its smaller side
     near: float = 0.1
     far: float = 100.0
     projection: Projection = Projection.PERSPECTIVE
+    # Which side `ortho_height` spans: the height, or the smaller side (light.c).
+    ortho_fit: OrthoFit = OrthoFit.HEIGHT  # or across its smaller side
 
 
 @dataclass(frozen=True)
@@ -157,12 +158,12 @@ class Terms:
 @dataclass(frozen=True)
 class Shading:
     frequency: Frequency = Frequency.GOURAUD  # GL_SMOOTH
-    flat_normal: FlatNormal = FlatNormal.FACE  # what `flat` lights with
     specular: SpecularModel = SpecularModel.BLINN  # OpenGL's half vector
     sides: Sides = Sides.ONE  # GL_LIGHT_MODEL_TWO_SIDE false
     local_viewer: bool = False  # GL_LIGHT_MODEL_LOCAL_VIEWER false
     global_ambient: Vec3 = (0.2, 0.2, 0.2)  # GL_LIGHT_MODEL_AMBIENT
     terms: Terms = field(default_factory=Terms)
+    flat_normal: FlatNormal = FlatNormal.FACE  # what `flat` lights with
 
 
 def _default_lights() -> tuple[Light, ...]:
