@@ -8,9 +8,10 @@ import itertools
 import numpy as np
 import pytest
 
-from app import reference
-from app.render.renderer import Renderer
+from app import reference, termviews
+from app.render.renderer import Renderer, TermView
 from app.scene import FlatNormal, Frequency, Scene, SceneObject
+from app.variants import Output
 from tests.scenes import ALL, point_on_sphere_and_floor, with_shading
 
 W, H = 160, 120
@@ -133,3 +134,25 @@ def test_the_flat_normals_differ() -> None:
     vertex = reference.render(_glu_and_flat_vertex(Frequency.FLAT, FlatNormal.VERTEX), W, H)
     mask = face.interior(margin=1) & vertex.interior(margin=1)
     assert np.abs(face.color - vertex.color)[mask].max() > 0.05
+
+
+def test_gl_flat_term_view_uses_the_provoking_vertexs_normal(renderer: Renderer) -> None:
+    """The GPU's N·L view of a GL_FLAT scene against app.termviews' (the probe's N)."""
+    scene = _glu_and_flat_vertex(Frequency.FLAT, FlatNormal.VERTEX)
+    dots = termviews.dot_images(scene, W, H, 0)
+    image = reference.render(scene, W, H)
+    # Face by face: on an edge the two may give a pixel to different triangles.
+    ids = np.where(image.object_id >= 0, image.object_id * 1_000_000 + image.triangle_id, -1)
+    inner = ids >= 0
+    for dy in (-1, 0, 1):
+        for dx in (-1, 0, 1):
+            inner &= np.roll(np.roll(ids, dy, 0), dx, 1) == ids
+    assert inner.sum() > 1000
+    gpu = renderer.render_image(scene, W, H, dtype="f32",
+                                term=TermView(Output.N_DOT_L, scene.lights[0]))
+    err = np.abs(gpu - termviews.signed_false_colour(dots.n_dot_l)).max(axis=-1)[inner]
+    assert err.max() < 1e-3, f"{err.max()}"
+    # The face normal's view is another picture: the check can tell them apart.
+    face = termviews.dot_images(_glu_and_flat_vertex(Frequency.FLAT, FlatNormal.FACE), W, H, 0)
+    other = termviews.signed_false_colour(face.n_dot_l)
+    assert np.abs(other - gpu).max(axis=-1)[inner].max() > 0.02

@@ -13,6 +13,7 @@ from app import probe as pr
 from app import reference
 from app.scene import (
     Camera,
+    FlatNormal,
     Frequency,
     Light,
     LightType,
@@ -372,3 +373,35 @@ def test_normal_segments_start_on_the_surface_along_the_lit_normals() -> None:
     np.testing.assert_allclose(flat[:, 0], geometry.corners.mean(axis=1), atol=0)
     np.testing.assert_allclose(flat[:, 1] - flat[:, 0], 0.25 * geometry.face_normals,
                                atol=1e-15)
+
+
+def _glu_gl_flat() -> Scene:
+    """GL_FLAT (the provoking vertex's own normal) on GLU's sphere over the floor."""
+    base = scenes.with_shading(scenes.point_on_sphere_and_floor(), frequency=Frequency.FLAT,
+                               flat_normal=FlatNormal.VERTEX)
+    glu = dataclasses.replace(base.objects[0], slices=12, stacks=9, resolution=0)
+    return dataclasses.replace(base, objects=(glu, *base.objects[1:]))
+
+
+def test_gl_flat_probe_equals_reference_and_lights_the_last_vertex_with_its_normal() -> None:
+    scene = _glu_gl_flat()
+    image = reference.render(scene, W, H)
+    geometry = pr.world_geometry(scene.objects)
+    checked = 0
+    for y in range(0, H, 4):
+        for x in range(0, W, 4):
+            p = pr.probe(scene, W, H, x, y)
+            if p is None:
+                continue
+            np.testing.assert_allclose(p.reference, image.color[y, x], atol=1e-12)
+            triangle = np.flatnonzero((geometry.triangle_object == p.object_index)
+                                      & (geometry.triangle_local == p.triangle))[0]
+            last = geometry.triangles[triangle][2]
+            np.testing.assert_allclose(p.vertices[0].point, geometry.positions[last], atol=0)
+            np.testing.assert_allclose(p.vertices[0].normal, geometry.normals[last], atol=0)
+            checked += 1
+    assert checked > 30
+    # ... which is not the face normal (the textbook's): the option changes the pixel.
+    face = dataclasses.replace(scene, shading=dataclasses.replace(scene.shading,
+                                                                  flat_normal=FlatNormal.FACE))
+    assert np.abs(reference.render(face, W, H).color - image.color).max() > 0.05

@@ -10,7 +10,7 @@ import pytest
 
 from app import probe as pr
 from app import reference, termviews
-from app.scene import Frequency, Light
+from app.scene import FlatNormal, Frequency, Light
 from tests import scenes
 
 W, H = 40, 30
@@ -98,3 +98,24 @@ def test_amplified_difference() -> None:
     diff = termviews.amplified_difference(a, b, gain=8.0)
     np.testing.assert_allclose(diff[0, 0], (80.0 / 255.0, 0.0, 1.0), atol=1e-15)
     assert not diff[1:].any() and not diff[0, 1].any()
+
+
+def test_gl_flat_dot_images_use_the_provoking_vertexs_normal() -> None:
+    """Under GL_FLAT a pixel's N is its triangle's last vertex's own normal."""
+    scene = scenes.with_shading(scenes.spot_and_sun(), frequency=Frequency.FLAT,
+                                flat_normal=FlatNormal.VERTEX)
+    dots = termviews.dot_images(scene, W, H, 0)
+    face = termviews.dot_images(dataclasses.replace(scene, shading=dataclasses.replace(
+        scene.shading, flat_normal=FlatNormal.FACE)), W, H, 0)
+    checked = 0
+    for y in range(0, H, 3):
+        for x in range(0, W, 3):
+            p = pr.probe(scene, W, H, x, y)
+            if p is None:
+                continue
+            (light,) = [li for li in p.at_pixel.lights if li.index == 0]
+            assert dots.n_dot_l[y, x] == pytest.approx(light.n_dot_l, abs=1e-12)
+            checked += 1
+    assert checked > 20
+    covered = ~np.isnan(dots.n_dot_l)
+    assert np.abs(dots.n_dot_l - face.n_dot_l)[covered].max() > 0.01
