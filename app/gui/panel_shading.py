@@ -34,7 +34,9 @@ def _set(state: AppState, key: str, **changes: object) -> None:
 
 
 def _matches(shading: Shading, convention: dict[str, object]) -> bool:
-    return all(getattr(shading, k) == v for k, v in convention.items())
+    # The flat normal only means something under flat shading.
+    return all(getattr(shading, k) == v for k, v in convention.items()
+               if k != "flat_normal" or shading.frequency is Frequency.FLAT)
 
 
 def _radio_row(state: AppState, field: str, options: tuple[tuple[str, object], ...]) -> None:
