@@ -205,11 +205,11 @@ def _light(i: int, light: Light, arrays: list[str], calls: list[str]) -> None:
                   f"   glLightf({gl}, GL_SPOT_EXPONENT, {_f(exponent)});",
                   f"   glLightf({gl}, GL_SPOT_CUTOFF, {_f(light.spot_cutoff)});"]
     if light.type is not LightType.DIRECTIONAL:
-        for gl_name, value, fallback in zip(
+        for term, k, k_default in zip(
                 ("GL_CONSTANT_ATTENUATION", "GL_LINEAR_ATTENUATION", "GL_QUADRATIC_ATTENUATION"),
                 light.attenuation, (1.0, 0.0, 0.0), strict=True):
-            if value != fallback:
-                calls.append(f"   glLightf({gl}, {gl_name}, {_f(value)});")
+            if k != k_default:
+                calls.append(f"   glLightf({gl}, {term}, {_f(k)});")
 
 
 def _light_model(scene: Scene) -> list[str]:

@@ -25,6 +25,7 @@ from __future__ import annotations
 import dataclasses
 import math
 from collections.abc import Callable
+from typing import Any
 
 import numpy as np
 import pytest
@@ -328,18 +329,18 @@ SCENES: dict[str, Callable[[], Scene]] = {
 }
 
 
-def _with_shading(scene: Scene, **changes: object) -> Scene:
+def _with_shading(scene: Scene, **changes: Any) -> Scene:
     return dataclasses.replace(scene, shading=dataclasses.replace(scene.shading, **changes))
 
 
-def _with_material(scene: Scene, index: int = 0, **changes: object) -> Scene:
+def _with_material(scene: Scene, index: int = 0, **changes: Any) -> Scene:
     objects = list(scene.objects)
     objects[index] = dataclasses.replace(
         objects[index], material=dataclasses.replace(objects[index].material, **changes))
     return dataclasses.replace(scene, objects=tuple(objects))
 
 
-def _with_light(scene: Scene, index: int = 0, **changes: object) -> Scene:
+def _with_light(scene: Scene, index: int = 0, **changes: Any) -> Scene:
     lights = list(scene.lights)
     lights[index] = dataclasses.replace(lights[index], **changes)
     return dataclasses.replace(scene, lights=tuple(lights))

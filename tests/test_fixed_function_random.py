@@ -132,6 +132,7 @@ def random_scene(rng: np.random.Generator, index: int) -> Scene:
                         ortho_height=float(rng.uniform(2.6, 3.4)), near=0.5, far=20.0)
     else:
         camera = Camera(eye=_vec(eye), fov_y=float(rng.uniform(35.0, 55.0)), near=0.5, far=20.0)
+    objects: tuple[SceneObject, ...]
     if rng.random() < 0.35:
         objects = (_random_object(rng, (-0.6, 0.0, 0.0), 0.5),
                    _random_object(rng, (0.6, 0.1, -0.2), 0.5))
