@@ -551,3 +551,27 @@ def test_teapot_normals_are_the_bezier_surfaces_by_finite_differences() -> None:
         worst = max(worst, float(np.degrees(np.arccos(np.clip(
             np.einsum("nk,nk->n", got, expected), -1.0, 1.0))).max()))
     assert worst < 0.01, f"a teapot normal is {worst:.4f} degrees off the surface's"
+
+
+@pytest.mark.parametrize(("objects", "key", "words"), [
+    ('mesh = "sphere"\nslices = 20', "objects[0].stacks", "together"),
+    ('mesh = "sphere"\nslices = 256\nstacks = 16', "objects[0].slices", "239"),
+    ('mesh = "sphere"\nslices = 20\nstacks = 1', "objects[0].stacks", "one stack draws nothing"),
+    ('mesh = "torus"\nslices = 20\nstacks = 16', "objects[0].slices", "a sphere only"),
+])
+def test_a_preset_with_bad_glu_counts_is_refused_in_one_line(objects: str, key: str,
+                                                             words: str) -> None:
+    from app import presets
+
+    with pytest.raises(presets.PresetError) as error:
+        presets.loads(f"[[objects]]\n{objects}\n", "test.toml")
+    message = str(error.value)
+    assert "\n" not in message and f"test.toml: {key}:" in message and words in message
+
+
+def test_a_preset_round_trips_its_glu_counts() -> None:
+    from app import presets
+
+    scene = presets.loads('[[objects]]\nmesh = "sphere"\nslices = 20\nstacks = 16\n')
+    assert (scene.objects[0].slices, scene.objects[0].stacks) == (20, 16)
+    assert presets.loads(presets.dumps(scene)) == scene
