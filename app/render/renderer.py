@@ -184,7 +184,11 @@ class Renderer:
         key = (*meshes.mesh_key(obj), flat)
         mesh = self._meshes.pop(key, None)
         if mesh is None:
-            mesh = self._upload_mesh(obj, flat)
+            kind, resolution, slices, stacks = meshes.mesh_key(obj)
+            if slices:
+                mesh = self._upload_mesh(obj.mesh, 0, flat, glu=(slices, stacks))
+            else:
+                mesh = self._upload_mesh(kind, resolution, flat)
         self._meshes[key] = mesh  # (re)inserted last: the dict's order is the LRU order
         if len(self._meshes) > MAX_MESHES:
             self._evict_mesh(next(iter(self._meshes)))
@@ -198,8 +202,11 @@ class Renderer:
             )
         return vao, mesh.triangles
 
-    def _upload_mesh(self, obj: SceneObject, flat: bool) -> _GpuMesh:
-        data = meshes.object_mesh(obj)
+    def _upload_mesh(self, kind: str, resolution: int, flat: bool,
+                     glu: tuple[int, int] | None = None) -> _GpuMesh:
+        """``glu``: GLU's sphere with these (slices, stacks) instead of ``kind``."""
+        data = (meshes.glu_sphere_mesh(*glu) if glu is not None
+                else meshes.build_mesh(kind, resolution))
         if flat:
             # Each triangle its own three vertices carrying the face normal.
             data = data.unwelded()
