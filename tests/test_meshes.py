@@ -528,21 +528,28 @@ def test_glu_sphere_counts_are_glus() -> None:
 # Teapot normals against the surface itself
 
 
+def _bezier_points(grid: np.ndarray, u: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """S(u, v) of a bicubic patch from the binomial form, independent of app.meshes'."""
+    def basis(t: np.ndarray) -> np.ndarray:
+        return np.stack([math.comb(3, k) * t**k * (1 - t) ** (3 - k) for k in range(4)], axis=1)
+
+    points: np.ndarray = np.einsum("ni,nj,ijk->nk", basis(v), basis(u), grid)
+    return points
+
+
 def test_teapot_normals_are_the_bezier_surfaces_by_finite_differences() -> None:
-    """Each patch's vertex normal against the cross product of central
-    differences of the patch's own points S(u, v) (not its derivative code),
-    away from the collapsed edges where the cross product vanishes."""
+    """Each patch's normal (as the teapot's vertices get them, orientation
+    fixed) against the cross product of central differences of the patch's
+    points S(u, v), evaluated here from the binomial form; away from the
+    collapsed edges, where the cross product vanishes."""
     grids = meshes._teapot_grids()
     t = np.linspace(0.05, 0.95, 7)
     v, u = (a.ravel() for a in np.meshgrid(t, t, indexing="ij"))
     h = 1e-5
     worst = 0.0
     for grid in grids:
-        def points(uu: np.ndarray, vv: np.ndarray, patch: np.ndarray = grid) -> np.ndarray:
-            return meshes._evaluate_patch(patch, uu, vv)[0]
-
-        du = (points(u + h, v) - points(u - h, v)) / (2 * h)
-        dv = (points(u, v + h) - points(u, v - h)) / (2 * h)
+        du = (_bezier_points(grid, u + h, v) - _bezier_points(grid, u - h, v)) / (2 * h)
+        dv = (_bezier_points(grid, u, v + h) - _bezier_points(grid, u, v - h)) / (2 * h)
         expected = np.cross(du, dv)
         length = np.linalg.norm(expected, axis=1)
         ok = length > 1e-3 * length.max()
@@ -551,6 +558,15 @@ def test_teapot_normals_are_the_bezier_surfaces_by_finite_differences() -> None:
         worst = max(worst, float(np.degrees(np.arccos(np.clip(
             np.einsum("nk,nk->n", got, expected), -1.0, 1.0))).max()))
     assert worst < 0.01, f"a teapot normal is {worst:.4f} degrees off the surface's"
+
+
+def test_teapot_vertices_lie_on_the_bezier_surfaces() -> None:
+    """The tessellated points are S(u, v) too (up to the teapot's uniform scale)."""
+    grid = meshes._teapot_grids()[5]
+    part = meshes._tessellate_patch(grid, 4)
+    t = np.linspace(0.0, 1.0, 5)
+    v, u = (a.ravel() for a in np.meshgrid(t, t, indexing="ij"))
+    np.testing.assert_allclose(part.positions, _bezier_points(grid, u, v), atol=1e-12)
 
 
 @pytest.mark.parametrize(("objects", "key", "words"), [
