@@ -302,7 +302,7 @@ def _folded_depth(scene: Scene) -> float | None:
     if cam.projection is not Projection.ORTHOGRAPHIC or scene.shading.local_viewer:
         return None
     view = view_matrix(cam)
-    if not (np.allclose(view[:3, :3], np.eye(3), atol=0.0) and view[0, 3] == view[1, 3] == 0.0):
+    if not ((view[:3, :3] == np.eye(3)).all() and view[0, 3] == view[1, 3] == 0.0):
         return None
     return float(view[2, 3])
 
