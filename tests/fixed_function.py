@@ -11,8 +11,13 @@ moderngl's EGL context is core profile, which has no glLight or glBegin, so
 this uses PyOpenGL's own EGL binding for a compatibility-profile context. Both
 libraries would fight over the current context in one process, so the
 rendering runs in a child process (``python -m tests.fixed_function DIR``):
-the parent pickles the jobs into DIR, the child writes one .npy image per job.
+the parent pickles the jobs into DIR, the child writes one .npy array per job.
 OpenGL is imported only in the child, after the environment selects EGL.
+
+Besides a Scene (with, for the negative controls, a MesaChange), a job may be
+a C program with light.c's init/reshape/display (Program), gluSphere in
+GL_FEEDBACK mode (Feedback: the vertices GLU really emits), or matrices
+built by gluLookAt / gluPerspective / glOrtho / glRotate (Matrices).
 """
 
 from __future__ import annotations
