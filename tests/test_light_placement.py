@@ -1,0 +1,167 @@
+"""A light keeps its meaning when its type changes (app/light_placement.py).
+
+The placement math is checked against geometry worked out by hand; then every
+light of every preset goes through every type change (directional, point and
+spot, each to each) and is rendered alone: the selected object's share of
+pixels the light lifts above the ambient picture must stay lit.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from app import presets
+from app.light_placement import (
+    SPOT_CONE_SHARE,
+    change_type,
+    exit_distance,
+    in_view,
+    new_light,
+    object_bounds,
+    target_of,
+    towards_light,
+)
+from app.render.renderer import Renderer
+from app.scene import Light, LightType, Material, Scene
+
+SIZE = 48
+ASPECT = 16 / 9
+# Every ordered pair of the three placed types, as one walk: D P S D S P D.
+WALK = (LightType.DIRECTIONAL, LightType.POINT, LightType.SPOT, LightType.DIRECTIONAL,
+        LightType.SPOT, LightType.POINT, LightType.DIRECTIONAL)
+# The share of the object's pixels lit after a change, at least (or, for a
+# light that lit less of it to begin with, at least this part of what it lit).
+# A spot's cone is narrower than the object on purpose (its edge must show).
+MIN_SHARE = {LightType.DIRECTIONAL: 0.3, LightType.POINT: 0.3, LightType.SPOT: 0.1}
+MIN_KEPT = 0.5
+# Below this the light did not light the visible side to begin with (a light
+# behind a one-sided plane, a preset with the diffuse and specular terms off).
+NOT_LIT = 0.05
+LIFT = 6  # u8 levels above the ambient picture that count as lit
+
+
+def _preset(name: str) -> Scene:
+    return presets.load(presets.find(name))
+
+
+def test_exit_distance_leaves_the_box_along_the_ray() -> None:
+    scene = _preset("course-init")  # the unit sphere: its box is [-1, 1]^3
+    bounds = object_bounds(scene)
+    d = np.array([1.0, 1.0, 1.0]) / math.sqrt(3.0)
+    assert exit_distance(np.zeros(3), d, bounds, 0.0) == pytest.approx(math.sqrt(3.0), rel=1e-3)
+    assert exit_distance(np.zeros(3), np.array([0.0, 0.0, 1.0]), bounds, 0.5) == \
+        pytest.approx(1.5, rel=1e-3)
+    # A ray starting outside and pointing away never meets the box.
+    assert exit_distance(np.array([0.0, 0.0, 5.0]), np.array([0.0, 0.0, 1.0]), bounds, 0.0) == 0
+
+
+def test_course_init_point_lands_where_its_rays_came_from_and_in_view() -> None:
+    scene = _preset("course-init")
+    light = change_type(scene, 0, LightType.POINT, 0, ASPECT)
+    p = np.asarray(light.position)
+    # Along GL_POSITION (1, 1, 1): the old direction reversed.
+    assert np.allclose(p / np.linalg.norm(p), np.ones(3) / math.sqrt(3.0), atol=1e-9)
+    assert np.all(np.abs(p) > 1.0), "inside the sphere's bounds"
+    assert in_view(scene.camera, ASPECT, p)
+    assert light.intensity == 1.0  # no attenuation: nothing to compensate
+
+
+def test_spot_is_aimed_at_the_target_with_a_cone_on_it() -> None:
+    scene = _preset("course-init")
+    point = change_type(scene, 0, LightType.POINT, 0, ASPECT)
+    spot = change_type(replace(scene, lights=(point,)), 0, LightType.SPOT, 0, ASPECT)
+    p = np.asarray(spot.position)
+    assert np.allclose(spot.position, point.position)
+    assert np.allclose(spot.direction, -p / np.linalg.norm(p))
+    angular = math.degrees(math.asin(1.0 / np.linalg.norm(p)))  # the unit sphere seen from p
+    assert spot.spot_cutoff == pytest.approx(SPOT_CONE_SHARE * angular)
+    assert spot.spot_cutoff < angular  # the cone's edge falls on the sphere
+    back = change_type(replace(scene, lights=(spot,)), 0, LightType.DIRECTIONAL, 0, ASPECT)
+    assert np.allclose(back.direction, np.asarray(scene.lights[0].direction) / math.sqrt(3.0))
+
+
+def test_attenuation_is_compensated_in_the_intensity() -> None:
+    scene = _preset("phong-full")  # a point light attenuated 1 / (1 + 0.02 d + 0.01 d^2)
+    light = scene.lights[0]
+    target, radius = target_of(scene, 0)
+    # At the sphere's near side: the centre's distance less its radius.
+    d = float(np.linalg.norm(np.asarray(light.position) - target)) - radius
+    sun = change_type(scene, 0, LightType.DIRECTIONAL, 0, ASPECT)
+    assert sun.intensity == pytest.approx(1.0 / (1.0 + 0.02 * d + 0.01 * d * d))
+    again = change_type(replace(scene, lights=(sun,)), 0, LightType.POINT, 0, ASPECT)
+    d2 = float(np.linalg.norm(np.asarray(again.position) - target)) - radius
+    kept = again.intensity / (1.0 + 0.02 * d2 + 0.01 * d2 * d2)
+    assert kept == pytest.approx(sun.intensity)
+
+
+def test_a_new_light_is_free_in_view_and_on_the_cameras_side() -> None:
+    for name in ("course-init", "phong-full", "teapot-brass"):
+        scene = _preset(name)
+        light, where = new_light(scene, 0, ASPECT)
+        assert where
+        target, _ = target_of(scene, 0)
+        assert in_view(scene.camera, ASPECT, np.asarray(light.position)), name
+        to_eye = np.asarray(scene.camera.eye) - target
+        d = towards_light(light, target)
+        assert d is not None and float(d @ to_eye) > 0.0, name
+        for other in scene.lights:
+            t = towards_light(other, target)
+            if t is not None:
+                assert math.degrees(math.acos(float(np.clip(d @ t, -1, 1)))) > 30.0, name
+
+
+# ------------------------------------------------------------ rendered
+
+
+def _mask_scene(scene: Scene, index: int) -> Scene:
+    """Object `index` glowing white, everything else black: its visible pixels."""
+    black = Material(ka=(0, 0, 0), kd=(0, 0, 0), ks=(0, 0, 0), emission=(0, 0, 0))
+    objects = tuple(replace(o, material=replace(black, emission=(1.0, 1.0, 1.0))
+                            if i == index else black) for i, o in enumerate(scene.objects))
+    return replace(scene, background=(0, 0, 0), objects=objects)
+
+
+def _lit_share(renderer: Renderer, scene: Scene, mask: np.ndarray, ambient: np.ndarray) -> float:
+    image = renderer.render_image(scene, SIZE, SIZE).astype(int)
+    lifted = (image - ambient).max(axis=-1) > LIFT
+    return float((lifted & mask).sum() / max(mask.sum(), 1))
+
+
+def _alone(scene: Scene, index: int, light: Light) -> Scene:
+    lights = tuple(light if i == index else replace(other, enabled=False)
+                   for i, other in enumerate(scene.lights))
+    return replace(scene, lights=lights)
+
+
+PLACED = (LightType.DIRECTIONAL, LightType.POINT, LightType.SPOT)
+CASES = [(name, i) for name in sorted(p.stem for p in presets.preset_dir().glob("*.toml"))
+         for i, light in enumerate(_preset(name).lights) if light.type in PLACED]
+
+
+@pytest.mark.parametrize(("name", "index"), CASES)
+def test_every_type_change_keeps_the_selected_object_lit(renderer: Renderer, name: str,
+                                                         index: int) -> None:
+    scene = _preset(name)
+    if not scene.objects:
+        pytest.skip("no object to light")
+    mask = renderer.render_image(_mask_scene(scene, 0), SIZE, SIZE).max(axis=-1) > 128
+    assert mask.sum() > 20, "the selected object is hardly in view"
+    ambient = renderer.render_image(replace(scene, lights=tuple(
+        replace(light, enabled=False) for light in scene.lights)), SIZE, SIZE).astype(int)
+    current = scene.lights[index]
+    before = _lit_share(renderer, _alone(scene, index, current), mask, ambient)
+    if before < NOT_LIT:
+        pytest.skip(f"light {index} does not light the visible side of object 0 to begin with")
+    start = WALK.index(current.type)
+    walk = WALK[start:-1] + WALK[:start + 1]
+    seen = []
+    for kind in walk[1:]:
+        current = change_type(_alone(scene, index, current), index, kind, 0, 1.0)
+        assert current.type is kind
+        share = _lit_share(renderer, _alone(scene, index, current), mask, ambient)
+        seen.append((kind.value, round(share, 3)))
+        assert share >= min(MIN_SHARE[kind], MIN_KEPT * before), (name, index, before, seen)
