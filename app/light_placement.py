@@ -237,7 +237,7 @@ def _inside_any(point: np.ndarray, bounds: list[Bounds]) -> bool:
     return any(bool(np.all(point >= b.low) and np.all(point <= b.high)) for b in bounds)
 
 
-def _unit(v: np.ndarray) -> np.ndarray:
+def _unit(v: np.ndarray | Vec3) -> np.ndarray:
     a = np.asarray(v, dtype=float)
     n = float(np.linalg.norm(a))
     return a / n if n > 1e-12 else np.array([0.0, 0.0, 1.0])

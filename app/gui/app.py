@@ -41,6 +41,7 @@ from app.gui import (
     panel_stats,
     panel_view,
     screenshots,
+    titles,
 )
 from app.gui.camera_control import orbit_light
 from app.gui.dialogs import Dialogs
@@ -151,7 +152,7 @@ class Lab:
 
     def confirm_exit(self) -> bool:
         # Called outside the ImGui frame: only raise a flag, the frame asks.
-        if not self.state.dirty:
+        if not self.state.unsaved_work:  # a camera moved is not work to lose
             return True
         self.state.want_exit_dialog = True
         return False
@@ -196,6 +197,7 @@ class Lab:
         if self.recovery_prompt is not None:
             self.recovery_prompt.draw(state)
         self._measure()
+        titles.show_in_window(self.window, state)
         if state.want_screenshot:
             state.want_screenshot = False
             self.take_screenshot()
@@ -225,6 +227,7 @@ class Lab:
         imgui.push_style_var(imgui.StyleVar_.window_padding, imgui.ImVec2(0, 0))
         imgui.push_style_var(imgui.StyleVar_.window_border_size, 0.0)
         imgui.begin(VIEW_WINDOW, None, NO_DECORATION)
+        self.state.view_aspect = max(w, 1.0) / max(h, 1.0)  # new lights are placed in view
         if self.viewport is not None:
             self.viewport.show(self.state, max(int(w), 1), max(int(h), 1), self.frame_ms)
         imgui.end()
@@ -266,8 +269,8 @@ class Lab:
         imgui.push_style_var(imgui.StyleVar_.window_padding,
                              imgui.ImVec2(imgui.get_style().item_spacing.x, 2))
         imgui.begin(STATUS_WINDOW, None, NO_DECORATION)
-        mark = "* " if self.state.dirty else ""
-        imgui.text(f"{mark}{self.state.status}")
+        mark = "* " if self.state.unsaved_work else ""
+        imgui.text(f"{mark}{self.state.status_line()}")
         imgui.end()
         imgui.pop_style_var()
 

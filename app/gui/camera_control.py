@@ -12,12 +12,32 @@ from dataclasses import replace
 
 import numpy as np
 
-from app.scene import Camera, Light, LightType, Vec3
+from app.scene import Camera, Light, LightType, Projection, Vec3
 
 ORBIT_DEGREES_PER_PIXEL = 0.4
 MAX_PITCH = 89.0
 MIN_DISTANCE = 0.05
 MAX_DISTANCE = 500.0
+# The orthographic view's height: zoom scales it, within these.
+MIN_ORTHO_HEIGHT = 0.1
+MAX_ORTHO_HEIGHT = 50.0
+# A press that moves less than this (pixels) before release is a click.
+DRAG_THRESHOLD_PX = 3.0
+# Wheel notches less than this far apart (seconds) are one gesture, one undo step.
+ZOOM_BURST_S = 0.6
+
+
+def drag_delta(pressed_now: bool, moved: bool, press: tuple[float, float],
+               mouse: tuple[float, float], delta: tuple[float, float]) -> tuple[float, float]:
+    """The mouse motion a drag should use this frame: none in the press frame
+    (its delta is the pointer's way from elsewhere, e.g. the panel), none
+    while the pointer is still within DRAG_THRESHOLD_PX of the press; then
+    the frame's own delta."""
+    if pressed_now:
+        return 0.0, 0.0
+    if not moved and math.hypot(mouse[0] - press[0], mouse[1] - press[1]) < DRAG_THRESHOLD_PX:
+        return 0.0, 0.0
+    return delta
 
 
 def _vec(v: np.ndarray) -> Vec3:
@@ -52,13 +72,19 @@ def pan(cam: Camera, dx_pixels: float, dy_pixels: float, view_height_pixels: int
     up = np.cross(right, forward)
     distance = float(np.linalg.norm(target - eye))
     # World units per pixel at the target's depth, so the scene follows the mouse.
-    world_height = 2.0 * distance * math.tan(math.radians(cam.fov_y) / 2.0)
+    world_height = cam.ortho_height if cam.projection is Projection.ORTHOGRAPHIC \
+        else 2.0 * distance * math.tan(math.radians(cam.fov_y) / 2.0)
     per_pixel = world_height / max(view_height_pixels, 1)
     shift = (-dx_pixels * right + dy_pixels * up) * per_pixel
     return replace(cam, eye=_vec(eye + shift), target=_vec(target + shift))
 
 
 def zoom(cam: Camera, wheel_steps: float) -> Camera:
+    """Closer by 10% a notch. An orthographic picture does not depend on the
+    eye's distance: there the view's height shrinks instead."""
+    if cam.projection is Projection.ORTHOGRAPHIC:
+        height = cam.ortho_height * 0.9 ** wheel_steps
+        return replace(cam, ortho_height=max(MIN_ORTHO_HEIGHT, min(MAX_ORTHO_HEIGHT, height)))
     eye = np.asarray(cam.eye, dtype=float)
     target = np.asarray(cam.target, dtype=float)
     offset = eye - target

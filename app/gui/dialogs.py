@@ -16,6 +16,7 @@ from pathlib import Path
 from imgui_bundle import hello_imgui, imgui
 from imgui_bundle import portable_file_dialogs as pfd
 
+from app import user_presets
 from app.gui import documents
 from app.gui.state import AppState
 
@@ -61,13 +62,17 @@ class Dialogs:
     def ask_save_as(self, state: AppState) -> None:
         def on_path(p: Path) -> None:
             self._save_checked(state, p)
+        # The user's own presets folder, listed in the picker (app.user_presets).
+        where = user_presets.ensure_folder() or Path.cwd()
         if self.native:
             # force_overwrite: the native dialog does not ask; the lab asks
             # itself, the same way on every platform.
-            self._pending_save = pfd.save_file("Save the scene as", str(Path.cwd()),
+            self._pending_save = pfd.save_file("Save the scene as", str(where),
                                                SAVE_FILTERS, pfd.opt.force_overwrite)
         else:
             self._ask_path("Save the scene as (.toml)", on_path)
+            self._path_text = str(where / (state.path.name if state.path else
+                                           f"{state.preset_name or 'my-scene'}.toml"))
 
     def save(self, state: AppState) -> None:
         if documents.can_save_in_place(state) and state.path is not None:
@@ -77,7 +82,7 @@ class Dialogs:
 
     def confirm_discard(self, state: AppState, action: Callable[[], None]) -> None:
         """Run `action` now if nothing is unsaved, else after the user agrees."""
-        if not state.dirty:
+        if not state.unsaved_work:  # a camera moved alone is not work to lose
             action()
             return
         self._after_discard = action

@@ -10,6 +10,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from app import presets
+from app.file_kinds import not_a_scene
 from app.files import write_file
 from app.gui.state import AppState
 from app.images import ImageWriteError, load_scene_from_png
@@ -21,6 +22,9 @@ def read_scene(path: Path) -> Scene:
     """A scene from a .toml preset or a PNG the lab wrote; PresetError otherwise."""
     if path.suffix.lower() == ".png":
         return load_scene_from_png(path)
+    why = not_a_scene(path)  # an OBJ, a photo...: say what it is, not "invalid TOML"
+    if why is not None:
+        raise PresetError(str(path), "", why)
     return presets.load(path)
 
 

@@ -7,6 +7,7 @@ from dataclasses import replace
 
 from imgui_bundle import imgui
 
+from app import light_placement
 from app.gui import widgets
 from app.gui.state import AppState
 from app.scene import MAX_LIGHTS, Light, LightType
@@ -38,9 +39,7 @@ def draw(state: AppState) -> None:
     full = len(scene.lights) >= MAX_LIGHTS
     imgui.begin_disabled(full)
     if imgui.button("Add light"):
-        new = Light(type=LightType.POINT, position=(2.0, 2.0, 2.0))
-        state.edit(replace(scene, lights=(*scene.lights, new)))
-        state.selected_light = len(state.scene.lights) - 1
+        add_light(state)
     imgui.same_line()
     if imgui.button("Duplicate") and scene.lights:
         copy = scene.lights[state.selected_light]
@@ -59,6 +58,40 @@ def draw(state: AppState) -> None:
     if state.scene.lights:
         imgui.separator()
         _editor(state, state.selected_light)
+
+
+def add_light(state: AppState) -> None:
+    """A new point light at a free angle, in view, lighting what the camera sees."""
+    scene = state.scene
+    light, where = light_placement.new_light(scene, state.selected_object, state.view_aspect)
+    state.edit(replace(scene, lights=(*scene.lights, light)))
+    state.selected_light = len(state.scene.lights) - 1
+    state.status = (f"Light {state.selected_light} added: a point light {where} "
+                    f"of the selected object, at {_fmt(light.position)}")
+
+
+def change_light_type(state: AppState, index: int, kind: LightType) -> None:
+    """The light as `kind`, keeping its meaning (app.light_placement)."""
+    before = state.scene.lights[index]
+    light = light_placement.change_type(state.scene, index, kind, state.selected_object,
+                                        state.view_aspect)
+    widgets.set_light(state, index, light, None)
+    if kind is LightType.DIRECTIONAL and before.type in (LightType.POINT, LightType.SPOT):
+        state.status = (f"Light {index} is now directional, shining the way it did from "
+                        f"{_fmt(before.position)} onto the selected object")
+    elif kind is LightType.SPOT:
+        state.status = (f"Light {index} is now a spot at {_fmt(light.position)}, aimed at the "
+                        f"selected object, cutoff {light.spot_cutoff:.0f} deg, p = "
+                        f"{light.spot_exponent:g}")
+    elif kind is LightType.POINT and before.type is not LightType.SPOT:
+        state.status = (f"Light {index} is now a point light at {_fmt(light.position)}, "
+                        "where its rays came from")
+    else:
+        state.status = f"Light {index} is now {kind.value}"
+
+
+def _fmt(v: tuple[float, float, float]) -> str:
+    return f"({v[0]:.2f}, {v[1]:.2f}, {v[2]:.2f})"
 
 
 def _list(state: AppState) -> None:
@@ -80,8 +113,8 @@ def _editor(state: AppState, index: int) -> None:
     light = state.scene.lights[index]
     imgui.push_id(f"light{index}")
     for kind in TYPES:
-        if imgui.radio_button(kind.value, light.type is kind):
-            widgets.edit_light(state, index, "type", type=kind)
+        if imgui.radio_button(kind.value, light.type is kind) and light.type is not kind:
+            change_light_type(state, index, kind)
         if kind is not TYPES[-1]:
             imgui.same_line()
     light = state.scene.lights[index]

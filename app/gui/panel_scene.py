@@ -6,7 +6,7 @@ import functools
 
 from imgui_bundle import hello_imgui, imgui
 
-from app import presets
+from app import presets, user_presets
 from app.gui import documents
 from app.gui.dialogs import Dialogs
 from app.gui.state import AppState, preset_names
@@ -27,26 +27,54 @@ def preset_catalogue() -> tuple[tuple[str, str, str], ...]:
     return tuple(out)
 
 
+def _user_presets(state: AppState) -> None:
+    """The user's own presets (app.user_presets), below the teaching ones."""
+    imgui.separator_text("Your presets")
+    mine = user_presets.listing()
+    if not mine:
+        imgui.text_disabled(f"none yet: Save As puts them in {user_presets.folder()}")
+        return
+    for path in mine:
+        current = state.path is not None and state.path == path
+        if imgui.selectable(f"{path.stem}###user:{path.name}", current)[0]:
+            documents.open_path(state, path)
+        imgui.set_item_tooltip(str(path))
+
+
+def _description(state: AppState) -> None:
+    text = state.scene.description.strip()
+    if not text:
+        return
+    imgui.push_text_wrap_pos(0.0)
+    if state.unsaved_work or state.restored_from is not None:
+        # The description is the one the scene was opened with: say so.
+        origin = state.restored_from or state.preset_name or (
+            state.path.name if state.path else "the scene as opened")
+        imgui.text_disabled(f"Edited since; {origin} was described as:")
+    imgui.text_disabled(text)
+    imgui.pop_text_wrap_pos()
+
+
 def draw(state: AppState, dialogs: Dialogs) -> None:
     if not imgui.collapsing_header("Scene", imgui.TreeNodeFlags_.default_open):
         return
     catalogue = preset_catalogue()
-    preview = next((f"{n}: {t}" for n, t, _ in catalogue if n == state.preset_name),
-                   state.path.name if state.path else "choose a preset")
+    # The picker names what is on show: a preset only while it is that preset.
+    preview = state.document_label()
+    showing_preset = state.preset_name if not state.unsaved_work \
+        and state.restored_from is None else None
     imgui.set_next_item_width(-1)
     if imgui.begin_combo("##preset", preview, imgui.ComboFlags_.height_large):
         for name, title, description in catalogue:
-            chosen, _ = imgui.selectable(f"{name}: {title}###{name}", name == state.preset_name)
+            chosen, _ = imgui.selectable(f"{name}: {title}###{name}", name == showing_preset)
             if description:
                 imgui.set_item_tooltip(description)
             if chosen:
                 # No question asked: the edited scene stays on the undo stack.
                 documents.open_preset(state, name)
+        _user_presets(state)
         imgui.end_combo()
-    if state.scene.description:
-        imgui.push_text_wrap_pos(0.0)
-        imgui.text_disabled(state.scene.description.strip())
-        imgui.pop_text_wrap_pos()
+    _description(state)
 
     width = hello_imgui.em_size(5.2)
     if imgui.button("Open...", imgui.ImVec2(width, 0)):
@@ -72,4 +100,4 @@ def draw(state: AppState, dialogs: Dialogs) -> None:
     imgui.end_disabled()
     where = str(state.path) if state.path else (f"preset {state.preset_name}"
                                                 if state.preset_name else "not saved")
-    imgui.text_disabled(f"{where}{' (edited)' if state.dirty else ''}")
+    imgui.text_disabled(f"{where}{' (edited)' if state.unsaved_work else ''}")

@@ -197,6 +197,7 @@ class RecoveryPrompt:
         assert item.scene is not None
         # An edit of the scene the lab opened on: dirty, and Ctrl+Z goes back to it.
         state.edit(item.scene)
+        state.mark_restored(f"'{item.scene.title}' from {item.saved_at:%Y-%m-%d %H:%M}")
         state.history.close()
         state.status = (f"Restored the unsaved work autosaved {item.saved_at:%Y-%m-%d %H:%M} "
                         "(Ctrl+Z returns to the scene the lab opened on)")

@@ -6,15 +6,20 @@ file handling is testable without a window.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+import time
+from dataclasses import dataclass, field, replace
 from enum import StrEnum
 from pathlib import Path
+from typing import Any
 
 from app import presets
 from app.gui.history import History
 from app.gui.instruments import SplitMode, TermMode
 from app.probe import Probe
 from app.scene import Scene
+
+# How long a status message stays before the line says what is on show again.
+STATUS_SECONDS = 8.0
 
 
 class ShotSize(StrEnum):
@@ -43,6 +48,13 @@ class AppState:
     selected_object: int = 0
     selected_light: int = 0
     status: str = ""
+    # When `status` was last set (time.monotonic): a status line is news, and
+    # after STATUS_SECONDS the line goes back to saying what is on show.
+    status_at: float = 0.0
+    # Where a restored autosave came from ("preset course-init, autosaved ..."), if one is on show.
+    restored_from: str | None = None
+    # The 3D view's width / height, as last drawn: new lights are placed in view.
+    view_aspect: float | None = None
     # View options: not part of the scene, never saved.
     show_glyphs: bool = True
     # While the scene changes frame after frame (a drag, the orbiting light)
@@ -79,6 +91,11 @@ class AppState:
     want_exit_dialog: bool = False
     want_fullscreen_toggle: bool = False
 
+    def __setattr__(self, name: str, value: Any) -> None:
+        if name == "status":
+            object.__setattr__(self, "status_at", time.monotonic())
+        object.__setattr__(self, name, value)
+
     @classmethod
     def from_scene(cls, scene: Scene, *, preset_name: str | None = None,
                    path: Path | None = None) -> AppState:
@@ -99,16 +116,55 @@ class AppState:
 
     @property
     def dirty(self) -> bool:
+        """The scene differs from the file, camera included (Save writes it)."""
         return self.scene != self.saved_scene
 
-    def edit(self, scene: Scene, key: str | None = None) -> None:
+    @property
+    def unsaved_work(self) -> bool:
+        """Differs in more than the camera: only this makes quitting ask. A
+        look around (orbit, zoom) is saved with the scene and undoable, but
+        is not work to lose."""
+        return replace(self.scene, camera=self.saved_scene.camera) != self.saved_scene
+
+    def edit(self, scene: Scene, key: str | None = None, *,
+             burst_s: float | None = None) -> None:
         """Replace the scene by an edited one; `key` names the widget so that
-        one drag is one undo step."""
+        one drag is one undo step, and with `burst_s` edits of that key less
+        than that many seconds apart are one step too (wheel notches)."""
         if scene == self.scene:
             return
-        self.history.record(self.scene, key)
+        self.history.record(self.scene, key, burst_s=burst_s)
         self.scene = scene
         self._clamp_selection()
+
+    def status_line(self, now: float | None = None) -> str:
+        """What the status line shows: the latest news while it is fresh, then
+        what is on show."""
+        now = time.monotonic() if now is None else now
+        if self.status and now - self.status_at < STATUS_SECONDS:
+            return self.status
+        return self.document_label(long=True)
+
+    def document_label(self, *, long: bool = False) -> str:
+        """What is on show, truthfully: a preset as it is, an edit of one,
+        a file, or a restored autosave and where it came from."""
+        edited = self.unsaved_work
+        if self.restored_from is not None:
+            return f"restored autosave of {self.restored_from}"
+        if self.path is not None:
+            name = self.path.name
+            return f"{name} (edited)" if edited else (
+                f"{name}: {self.scene.title}" if long else name)
+        if self.preset_name is not None:
+            if edited:
+                return f"edited from {self.preset_name}"
+            return f"{self.preset_name}: {self.scene.title}"
+        return "edited scene, not saved" if edited else self.scene.title
+
+    def mark_restored(self, where: str) -> None:
+        """A restored autosave is on show: the picker and title say so, not
+        the preset the lab was opened on."""
+        self.restored_from = where
 
     def undo(self) -> None:
         previous = self.history.undo(self.scene)
@@ -136,6 +192,7 @@ class AppState:
         self.history.close()
         self.scene = self.saved_scene = self.origin_scene = scene
         self.preset_name, self.path = preset_name, path
+        self.restored_from = None
         self.selected_object = self.selected_light = 0
         self.status = status
 
@@ -147,6 +204,7 @@ class AppState:
         self.saved_scene = self.scene
         self.path = path
         self.preset_name = None
+        self.restored_from = None
 
     def _clamp_selection(self) -> None:
         self.selected_object = min(self.selected_object, max(len(self.scene.objects) - 1, 0))

@@ -278,7 +278,8 @@ class Viewport:
         """Compile one not-yet-seen neighbouring variant; False when none is left."""
         if self._warm_source != (state.scene, state.selected_light):
             self._warm_source = (state.scene, state.selected_light)
-            self._warm_queue = warmup.neighbours(state.scene, state.selected_light)
+            self._warm_queue = warmup.neighbours(state.scene, state.selected_light,
+                                                 state.selected_object, state.view_aspect)
         while self._warm_queue:
             candidate = self._warm_queue.pop(0)
             variant = variant_for(candidate)
@@ -415,16 +416,20 @@ class Viewport:
         hovered = imgui.is_item_hovered()
         mx, my = io.mouse_pos.x - ox, io.mouse_pos.y - oy
         scene = state.scene
+        pressed = False
         if hovered and imgui.is_mouse_clicked(imgui.MouseButton_.left) and not io.key_shift:
+            pressed = True
             handle = picking.pick_handle(scene, width, height, mx, my)
             if handle is not None:
                 self._drag, self._handle = "light", handle
                 state.selected_light = handle.light
             else:
-                self._drag, self._press, self._moved = "orbit", (mx, my), False
+                self._drag = "orbit"
         elif hovered and (imgui.is_mouse_clicked(imgui.MouseButton_.middle)
                           or (imgui.is_mouse_clicked(imgui.MouseButton_.left) and io.key_shift)):
-            self._drag = "pan"
+            pressed, self._drag = True, "pan"
+        if pressed:
+            self._press, self._moved = (mx, my), False
         if self._drag is not None and not (imgui.is_mouse_down(imgui.MouseButton_.left)
                                            or imgui.is_mouse_down(imgui.MouseButton_.middle)):
             if self._drag == "orbit" and not self._moved:
@@ -434,7 +439,11 @@ class Viewport:
                     state.selected_object = picked
             self._drag = None
             state.history.close()
-        dx, dy = io.mouse_delta.x, io.mouse_delta.y
+        # The press frame's delta is the pointer's way from wherever it was
+        # (the panel): not a drag. Nor is anything within the drag threshold
+        # of the press point: a press without a drag selects.
+        dx, dy = camera_control.drag_delta(pressed, self._moved, self._press, (mx, my),
+                                           (io.mouse_delta.x, io.mouse_delta.y))
         if self._drag is not None and (dx or dy):
             self._moved = True
             if self._drag == "orbit":
@@ -455,7 +464,9 @@ class Viewport:
                 self._handle = fresh[0] if fresh else None
         if hovered and io.mouse_wheel:
             cam = camera_control.zoom(scene.camera, io.mouse_wheel)
-            state.edit(replace(state.scene, camera=cam), key="view-zoom")
+            # A burst of notches is one undo step.
+            state.edit(replace(state.scene, camera=cam), key="view-zoom",
+                       burst_s=camera_control.ZOOM_BURST_S)
 
     def release(self) -> None:
         self._release_halves()

@@ -26,3 +26,18 @@ def display() -> Iterator[str]:
                     "(apt-get install xvfb)")
     with private_display() as display:
         yield display
+
+
+@pytest.fixture(scope="session", autouse=True)
+def user_presets_folder(tmp_path_factory: pytest.TempPathFactory) -> Iterator[None]:
+    """Save As proposes the user's presets folder: in tests, a temporary one
+    (inherited by the lab's subprocesses), never the real home's."""
+    from app.user_presets import ENV
+
+    before = os.environ.get(ENV)
+    os.environ[ENV] = str(tmp_path_factory.mktemp("user-presets"))
+    yield
+    if before is None:
+        os.environ.pop(ENV, None)
+    else:
+        os.environ[ENV] = before
