@@ -72,6 +72,7 @@ class Viewport:
         self._handle: picking.Handle | None = None
         self._warm_source: tuple[Scene, int] | None = None
         self._warm_queue: list[Scene] = []
+        self._warm_pending = False  # the neighbours of _warm_source are still to be made
         self._warmed: set[tuple[object, ...]] = set()
         self._press = (0.0, 0.0)
         self._moved = False
@@ -277,15 +278,27 @@ class Viewport:
     def warm_up_one(self, state: AppState) -> bool:
         """Compile one not-yet-seen neighbouring variant; False when none is left."""
         if self._warm_source != (state.scene, state.selected_light):
+            # Not in the frame of a change: that frame is the click's, and
+            # must show it without a compile (or the neighbours' placement) in it.
             self._warm_source = (state.scene, state.selected_light)
+            self._warm_queue = []
+            self._warm_pending = True
+            return True
+        if self._warm_pending:
+            self._warm_pending = False
             self._warm_queue = warmup.neighbours(state.scene, state.selected_light,
                                                  state.selected_object, state.view_aspect)
+            return True
         while self._warm_queue:
             candidate = self._warm_queue.pop(0)
             variant = variant_for(candidate)
             meshes_key = tuple((o.mesh, o.resolution) for o in candidate.objects)
             key = (variant, meshes_key)
-            if key in self._warmed:
+            # Compiled once is not enough: the program cache may have evicted it
+            # since. One still there is touched, so that the cache (least
+            # recently used goes first) keeps every neighbour of the scene on show.
+            if key in self._warmed and variant in self.renderer.programs:
+                self.renderer.programs.get(variant)
                 continue
             self._warmed.add(key)
             self.screenshot_pixels(candidate, warmup.WARM_SIZE, warmup.WARM_SIZE)

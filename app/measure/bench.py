@@ -355,6 +355,8 @@ def format_results(r: dict[str, Any]) -> str:
 
 def format_gui(g: dict[str, Any]) -> list[str]:
     """The whole app's figures: frames per second with the GUI, cold start."""
+    from app.gui.bench import format_clicks
+
     w, h = g["size"]
     fps, cold = g["fps"], g["cold_start_s"]
     return [
@@ -365,6 +367,7 @@ def format_gui(g: dict[str, Any]) -> list[str]:
         f"  nothing changing            {g['fps_cached_scene']:6.1f} fps  (GUI alone, view reused)",
         f"  cold start to first frame   {cold:6.2f} s    (target <= 1.5 s: "
         f"{'met' if cold <= 1.5 else 'MISSED'})",
+        *(format_clicks(g["click_to_frame"]) if "click_to_frame" in g else []),
     ]
 
 

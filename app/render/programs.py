@@ -70,6 +70,10 @@ class ProgramCache:
     def __len__(self) -> int:
         return len(self._programs)
 
+    def __contains__(self, variant: object) -> bool:
+        """Compiled and still cached (the GUI's warm-up asks, app.gui.warmup)."""
+        return variant in self._programs
+
     def programs(self) -> list[CompiledProgram]:
         return list(self._programs.values())
 
