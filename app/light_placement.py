@@ -40,6 +40,9 @@ NEW_LIGHT_INTENSITY = 0.7
 # A light from above reads as natural (the sun, a lamp): a new light prefers
 # the upper directions unless a lower one is this much freer.
 UPPER_BONUS_DEGREES = 20.0
+# How far a new light leans towards the camera (1: 45 degrees): enough to light
+# the side the class sees, not so much that it sits in front of the lens.
+CAMERA_SIDE = 0.6
 
 
 @dataclass(frozen=True)
@@ -218,7 +221,7 @@ def new_light(scene: Scene, selected_object: int | None = 0,
              (-1, 0): "left", (1, 0): "right", (-1, -1): "lower left", (1, -1): "lower right"}
     best: tuple[float, np.ndarray, str] | None = None
     for (a, c), name in names.items():
-        d = _unit(a * 0.9 * right + c * 0.7 * up + back)
+        d = _unit(a * 0.9 * right + c * 0.7 * up + CAMERA_SIDE * back)
         # Farthest from every light there; above rather than below on ties.
         free = min((math.degrees(math.acos(float(np.clip(d @ t, -1.0, 1.0)))) for t in taken),
                    default=180.0)
