@@ -46,7 +46,7 @@ def _description(state: AppState) -> None:
     if not text:
         return
     imgui.push_text_wrap_pos(0.0)
-    if state.unsaved_work or state.restored_from is not None:
+    if state.unsaved_work:
         # The description is the one the scene was opened with: say so.
         origin = state.restored_from or state.preset_name or (
             state.path.name if state.path else "the scene as opened")
@@ -61,8 +61,7 @@ def draw(state: AppState, dialogs: Dialogs) -> None:
     catalogue = preset_catalogue()
     # The picker names what is on show: a preset only while it is that preset.
     preview = state.document_label()
-    showing_preset = state.preset_name if not state.unsaved_work \
-        and state.restored_from is None else None
+    showing_preset = state.preset_name if not state.unsaved_work else None
     imgui.set_next_item_width(-1)
     if imgui.begin_combo("##preset", preview, imgui.ComboFlags_.height_large):
         for name, title, description in catalogue:

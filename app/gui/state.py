@@ -149,7 +149,7 @@ class AppState:
         """What is on show, truthfully: a preset as it is, an edit of one,
         a file, or a restored autosave and where it came from."""
         edited = self.unsaved_work
-        if self.restored_from is not None:
+        if self.restored_from is not None and edited:  # Ctrl+Z back: the opened scene
             return f"restored autosave of {self.restored_from}"
         if self.path is not None:
             name = self.path.name

@@ -74,8 +74,15 @@ def test_titles_say_edited_from_the_preset_until_saved_under_a_name(tmp_path: Pa
     assert state.document_label() == "edited from course-init"
     assert save_to(state, tmp_path / "lecture.toml")
     assert state.document_label() == "lecture.toml"
-    state.mark_restored("'A teapot' from 2026-12-15 04:00")
-    assert "restored autosave of 'A teapot'" in state.document_label()
+    # A restored autosave is an edit of the scene the lab opened on.
+    state = _state("phong-full")
+    state.edit(load_preset("teapot-brass"))
+    state.mark_restored("'The Utah teapot in brass' from 2026-12-15 04:00")
+    assert state.document_label() == (
+        "restored autosave of 'The Utah teapot in brass' from 2026-12-15 04:00")
+    assert "phong-full" not in state.document_label()
+    state.undo()  # back to the scene the lab opened on: the label says so again
+    assert state.document_label().startswith("phong-full: ")
 
 
 def test_status_lines_expire() -> None:
