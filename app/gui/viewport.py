@@ -73,6 +73,7 @@ class Viewport:
         self._warm_source: tuple[Scene, int] | None = None
         self._warm_queue: list[Scene] = []
         self._warm_pending = False  # the neighbours of _warm_source are still to be made
+        self._warm_since = 0.0  # when _warm_source became the scene on show
         self._warmed: set[tuple[object, ...]] = set()
         self._press = (0.0, 0.0)
         self._moved = False
@@ -283,8 +284,13 @@ class Viewport:
             self._warm_source = (state.scene, state.selected_light)
             self._warm_queue = []
             self._warm_pending = True
+            self._warm_since = time.perf_counter()
             return True
         if self._warm_pending:
+            # Only once the scene has held still a moment: a run of quick
+            # clicks (or slider steps) compiles nothing between them.
+            if time.perf_counter() - self._warm_since < warmup.QUIET_S:
+                return True
             self._warm_pending = False
             self._warm_queue = warmup.neighbours(state.scene, state.selected_light,
                                                  state.selected_object, state.view_aspect)

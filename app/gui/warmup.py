@@ -21,6 +21,9 @@ from app.scene import MAX_LIGHTS, Frequency, Light, LightType, Scene, Sides, Spe
 
 # A tiny target: enough to compile, link and JIT the variant.
 WARM_SIZE = 8
+# The scene must hold still this long (seconds) before its neighbours are
+# compiled: a teacher's pause, not the gap between two quick clicks.
+QUIET_S = 0.25
 # The Lights panel's attenuation presets: "none" and one row of the table.
 SOME_ATTENUATION = (1.0, 0.09, 0.032)
 
