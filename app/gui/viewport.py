@@ -451,7 +451,9 @@ class Viewport:
             self._press, self._moved = (mx, my), False
         if self._drag is not None and not (imgui.is_mouse_down(imgui.MouseButton_.left)
                                            or imgui.is_mouse_down(imgui.MouseButton_.middle)):
-            if self._drag == "orbit" and not self._moved:
+            flick = camera_control.drag_delta(False, self._moved, self._press, (mx, my),
+                                              (1.0, 1.0)) != (0.0, 0.0)
+            if self._drag == "orbit" and not self._moved and not flick:
                 # A click, not a drag: select the object under the mouse.
                 picked = picking.pick_object(scene, width, height, *self._press)
                 if picked is not None:
