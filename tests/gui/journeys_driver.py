@@ -100,6 +100,14 @@ def zoom_journey(ctx: Ctx, lab: Lab, out: Path) -> dict[str, Any]:
     seen["undone"]["quit_asks"] = not lab.confirm_exit()
     ctx.yield_(3)
     seen["undone"]["asked"] = bool(ctx.item_exists("//Unsaved changes/Discard"))
+    # Zoom again, then the Camera panel's Reset: the view as the preset had it.
+    ctx.mouse_move_to_pos(imgui.ImVec2(w * 0.3, h * 0.3))
+    for _ in range(3):
+        ctx.mouse_wheel_y(1.0)
+        ctx.yield_(1)
+    ctx.item_open("//Controls/Camera")
+    ctx.item_click("//Controls/**/Reset camera")
+    seen["reset"] = _save(ctx, lab, out, "reset")
     return seen
 
 

@@ -161,6 +161,10 @@ def test_ten_notches_zoom_the_orthographic_view_and_one_undo_restores_it(
     assert np.array_equal(view_undone, view_before)
     assert not zoomed["quit_asks"] and not undone["quit_asks"] and not undone["asked"]
     assert not zoomed["unsaved_work"]
+    # Issue 17: Reset restores the orthographic height zoom changed.
+    assert z["reset"]["camera"] == before["camera"]
+    view_reset, _ = _view(run, "reset")
+    assert np.array_equal(view_reset, view_before)
 
 
 def test_a_real_pointer_from_the_panel_pressing_in_the_view_does_not_jump(
