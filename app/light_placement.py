@@ -236,6 +236,24 @@ def new_light(scene: Scene, selected_object: int | None = 0,
     return light, f"at the {name}" if name != "above" else "above"
 
 
+def duplicate(scene: Scene, index: int, selected_object: int | None = 0,
+              aspect: float | None = None) -> tuple[Light, str]:
+    """A copy of light `index` (type, colours, attenuation, cone) moved to the
+    free angle a new light would take, so that it is not hidden in the original."""
+    light = scene.lights[index]
+    if light.type is LightType.AMBIENT:
+        return light, "ambient, so it lights everything alike"
+    free, where = new_light(scene, selected_object, aspect)
+    target, _ = target_of(scene, selected_object)
+    towards_target = _unit(target - np.asarray(free.position, dtype=float))
+    if light.type is LightType.DIRECTIONAL:
+        return replace(light, direction=_vec(towards_target)), where
+    moved = replace(light, position=free.position)
+    if light.type is LightType.SPOT:
+        moved = replace(moved, direction=_vec(towards_target))
+    return moved, where
+
+
 def _inside_any(point: np.ndarray, bounds: list[Bounds]) -> bool:
     return any(bool(np.all(point >= b.low) and np.all(point <= b.high)) for b in bounds)
 

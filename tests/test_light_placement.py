@@ -18,6 +18,7 @@ from app import presets
 from app.light_placement import (
     SPOT_CONE_SHARE,
     change_type,
+    duplicate,
     exit_distance,
     in_view,
     new_light,
@@ -112,6 +113,17 @@ def test_a_new_light_is_free_in_view_and_on_the_cameras_side() -> None:
             t = towards_light(other, target)
             if t is not None:
                 assert math.degrees(math.acos(float(np.clip(d @ t, -1, 1)))) > 30.0, name
+
+
+def test_a_duplicate_keeps_everything_but_where_it_is() -> None:
+    scene = _preset("warn-spotlight")  # a spot with its own cutoff and exponent
+    copy, _ = duplicate(scene, 0, 0, ASPECT)
+    original = scene.lights[0]
+    assert replace(copy, position=original.position, direction=original.direction) == original
+    assert math.dist(copy.position, original.position) > 0.5  # not hidden in the original
+    target, _ = target_of(scene, 0)
+    aim = target - np.asarray(copy.position)
+    assert np.allclose(copy.direction, aim / np.linalg.norm(aim))
 
 
 # ------------------------------------------------------------ rendered

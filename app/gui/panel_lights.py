@@ -42,9 +42,12 @@ def draw(state: AppState) -> None:
         add_light(state)
     imgui.same_line()
     if imgui.button("Duplicate") and scene.lights:
-        copy = scene.lights[state.selected_light]
+        copy, where = light_placement.duplicate(scene, state.selected_light,
+                                                state.selected_object, state.view_aspect)
+        original = state.selected_light
         state.edit(replace(scene, lights=(*scene.lights, copy)))
         state.selected_light = len(state.scene.lights) - 1
+        state.status = f"Light {state.selected_light}: a copy of light {original}, {where}"
     imgui.end_disabled()
     if full:
         imgui.set_item_tooltip(f"At most {MAX_LIGHTS} lights (OpenGL's GL_MAX_LIGHTS)")

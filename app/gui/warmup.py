@@ -53,7 +53,8 @@ def neighbours(scene: Scene, selected_light: int, selected_object: int = 0,
         del lights[index]
         out.append(replace(scene, lights=tuple(lights)))  # Remove
         if len(scene.lights) < MAX_LIGHTS:
-            out.append(replace(scene, lights=(*scene.lights, light)))  # Duplicate
+            copy, _ = light_placement.duplicate(scene, index, selected_object, aspect)
+            out.append(replace(scene, lights=(*scene.lights, copy)))  # Duplicate
         if light.type in (LightType.POINT, LightType.SPOT):
             flipped = (1.0, 0.0, 0.0) if light.attenuated else SOME_ATTENUATION
             out.append(_with_light(scene, index, replace(light, attenuation=flipped)))
