@@ -72,6 +72,8 @@ class Viewport:
         self._handle: picking.Handle | None = None
         self._warm_source: tuple[Scene, int] | None = None
         self._warm_queue: list[Scene] = []
+        self._warm_pending = False  # the neighbours of _warm_source are still to be made
+        self._warm_since = 0.0  # when _warm_source became the scene on show
         self._warmed: set[tuple[object, ...]] = set()
         self._press = (0.0, 0.0)
         self._moved = False
@@ -277,14 +279,32 @@ class Viewport:
     def warm_up_one(self, state: AppState) -> bool:
         """Compile one not-yet-seen neighbouring variant; False when none is left."""
         if self._warm_source != (state.scene, state.selected_light):
+            # Not in the frame of a change: that frame is the click's, and
+            # must show it without a compile (or the neighbours' placement) in it.
             self._warm_source = (state.scene, state.selected_light)
-            self._warm_queue = warmup.neighbours(state.scene, state.selected_light)
+            self._warm_queue = []
+            self._warm_pending = True
+            self._warm_since = time.perf_counter()
+            return True
+        if self._warm_pending:
+            # Only once the scene has held still a moment: a run of quick
+            # clicks (or slider steps) compiles nothing between them.
+            if time.perf_counter() - self._warm_since < warmup.QUIET_S:
+                return True
+            self._warm_pending = False
+            self._warm_queue = warmup.neighbours(state.scene, state.selected_light,
+                                                 state.selected_object, state.view_aspect)
+            return True
         while self._warm_queue:
             candidate = self._warm_queue.pop(0)
             variant = variant_for(candidate)
             meshes_key = tuple((o.mesh, o.resolution) for o in candidate.objects)
             key = (variant, meshes_key)
-            if key in self._warmed:
+            # Compiled once is not enough: the program cache may have evicted it
+            # since. One still there is touched, so that the cache (least
+            # recently used goes first) keeps every neighbour of the scene on show.
+            if key in self._warmed and variant in self.renderer.programs:
+                self.renderer.programs.get(variant)
                 continue
             self._warmed.add(key)
             self.screenshot_pixels(candidate, warmup.WARM_SIZE, warmup.WARM_SIZE)
@@ -415,26 +435,36 @@ class Viewport:
         hovered = imgui.is_item_hovered()
         mx, my = io.mouse_pos.x - ox, io.mouse_pos.y - oy
         scene = state.scene
+        pressed = False
         if hovered and imgui.is_mouse_clicked(imgui.MouseButton_.left) and not io.key_shift:
+            pressed = True
             handle = picking.pick_handle(scene, width, height, mx, my)
             if handle is not None:
                 self._drag, self._handle = "light", handle
                 state.selected_light = handle.light
             else:
-                self._drag, self._press, self._moved = "orbit", (mx, my), False
+                self._drag = "orbit"
         elif hovered and (imgui.is_mouse_clicked(imgui.MouseButton_.middle)
                           or (imgui.is_mouse_clicked(imgui.MouseButton_.left) and io.key_shift)):
-            self._drag = "pan"
+            pressed, self._drag = True, "pan"
+        if pressed:
+            self._press, self._moved = (mx, my), False
         if self._drag is not None and not (imgui.is_mouse_down(imgui.MouseButton_.left)
                                            or imgui.is_mouse_down(imgui.MouseButton_.middle)):
-            if self._drag == "orbit" and not self._moved:
+            flick = camera_control.drag_delta(False, self._moved, self._press, (mx, my),
+                                              (1.0, 1.0)) != (0.0, 0.0)
+            if self._drag == "orbit" and not self._moved and not flick:
                 # A click, not a drag: select the object under the mouse.
                 picked = picking.pick_object(scene, width, height, *self._press)
                 if picked is not None:
                     state.selected_object = picked
             self._drag = None
             state.history.close()
-        dx, dy = io.mouse_delta.x, io.mouse_delta.y
+        # The press frame's delta is the pointer's way from wherever it was
+        # (the panel): not a drag. Nor is anything within the drag threshold
+        # of the press point: a press without a drag selects.
+        dx, dy = camera_control.drag_delta(pressed, self._moved, self._press, (mx, my),
+                                           (io.mouse_delta.x, io.mouse_delta.y))
         if self._drag is not None and (dx or dy):
             self._moved = True
             if self._drag == "orbit":
@@ -455,7 +485,9 @@ class Viewport:
                 self._handle = fresh[0] if fresh else None
         if hovered and io.mouse_wheel:
             cam = camera_control.zoom(scene.camera, io.mouse_wheel)
-            state.edit(replace(state.scene, camera=cam), key="view-zoom")
+            # A burst of notches is one undo step.
+            state.edit(replace(state.scene, camera=cam), key="view-zoom",
+                       burst_s=camera_control.ZOOM_BURST_S)
 
     def release(self) -> None:
         self._release_halves()
