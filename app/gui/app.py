@@ -25,6 +25,7 @@ from imgui_bundle import hello_imgui, imgui, immapp
 
 from app.gui import (
     documents,
+    fonts,
     panel_camera,
     panel_code,
     panel_compare,
@@ -41,6 +42,9 @@ from app.gui import (
     panel_stats,
     panel_view,
     screenshots,
+    settings,
+    shortcuts,
+    widgets,
 )
 from app.gui.camera_control import orbit_light
 from app.gui.dialogs import Dialogs
@@ -92,6 +96,8 @@ class Lab:
         self.first_frame_at: float | None = None
         self._last_frame = time.perf_counter()
         self.frame_ms = 0.0
+        self.work_ms: float | None = None  # the last frame's cost, start to swap
+        self._frame_started = self._last_frame
         self.last_screenshot: Path | None = None
         self._applied_scale = 0.0
         self.runner_params: hello_imgui.RunnerParams | None = None
@@ -101,6 +107,9 @@ class Lab:
         self._in_frame: list[Callable[[], None]] = []
         self.measurer = Measurer()
         self._heatmap_of: Measurement | None = None
+        # The user's remembered settings (app/gui/settings.py): `run` loads
+        # them and they are saved at exit; tests leave them None.
+        self.settings: settings.Settings | None = None
 
     def _measure(self) -> None:
         """Start a requested measurement; show its heat map once it is in."""
@@ -142,12 +151,27 @@ class Lab:
             self.state.status = f"(file drops and full screen unavailable: {e})"
 
     def before_exit(self) -> None:
+        self._save_settings()
         # A clean exit: the recovery file has nothing left to recover.
         if self.recovery is not None:
             self.recovery.finish()
         if self.viewport is not None:
             self.viewport.release()
             self.viewport = None
+
+    def _save_settings(self) -> None:
+        if self.settings is None:
+            return
+        remembered = replace(self.settings, ui_scale=self.state.ui_scale)
+        geometry = getattr(self.window, "geometry", lambda: None)()
+        if geometry is not None:
+            remembered = replace(remembered, window_size=geometry[0], window_pos=geometry[1])
+        if self.state.path is not None:
+            remembered = remembered.with_file(self.state.path)
+        try:
+            settings.save(remembered)
+        except OSError as e:
+            print(f"lightlab: settings not saved: {e}", file=sys.stderr)
 
     def confirm_exit(self) -> bool:
         # Called outside the ImGui frame: only raise a flag, the frame asks.
@@ -168,6 +192,7 @@ class Lab:
         now = time.perf_counter()
         dt = now - self._last_frame
         self.frame_ms, self._last_frame = dt * 1e3, now
+        self._frame_started = now
         state = self.state
         self._apply_ui_scale()
         self._shortcuts()
@@ -216,6 +241,7 @@ class Lab:
 
     def after_swap(self) -> None:
         # Wall-clock time, comparable across processes (the cold-start bench).
+        self.work_ms = (time.perf_counter() - self._frame_started) * 1e3
         if self.first_frame_at is None:
             self.first_frame_at = time.time()
 
@@ -251,7 +277,8 @@ class Lab:
             ("Code view", lambda: panel_code.draw(
                 state, self.viewport.sources if self.viewport is not None else None)),
             ("Stats", lambda: panel_stats.draw(self.viewport.stats, self.frame_ms, state,
-                                               self.measurer, self.viewport.size)
+                                               self.measurer, self.viewport.size,
+                                               self.work_ms)
              if self.viewport is not None else None),
             ("Help", panel_help.draw),
         )
@@ -370,30 +397,32 @@ class Lab:
         state.edit(replace(state.scene, lights=tuple(lights)), key="animation")
 
     def _shortcuts(self) -> None:
+        """The keys of app.gui.shortcuts' table (the Help panel lists the same)."""
         io = imgui.get_io()
         if io.want_text_input:
             return
+        shortcut = shortcuts.pressed(io)
+        if shortcut is None:
+            return
         state = self.state
-        ctrl = io.key_ctrl
-        pressed = imgui.is_key_pressed
-        if ctrl and pressed(imgui.Key.z, False):
-            state.redo() if io.key_shift else state.undo()
-        elif ctrl and pressed(imgui.Key.y, False):
-            state.redo()
-        elif ctrl and pressed(imgui.Key.s, False):
-            self.dialogs.save(state)
-        elif ctrl and pressed(imgui.Key.o, False):
-            self.dialogs.ask_open(state)
-        elif ctrl and pressed(imgui.Key.q, False):
-            self.dialogs.confirm_discard(state, self.request_exit)
-        if pressed(imgui.Key.f12, False):
-            state.want_screenshot = True
-        if pressed(imgui.Key.tab, False) and not imgui.is_any_item_active():
-            state.presentation = not state.presentation
-        if pressed(imgui.Key.f11, False):
-            state.want_fullscreen_toggle = True
-        if pressed(imgui.Key.f5, False):
-            self.reload_shaders()
+        actions: dict[str, Callable[[], None]] = {
+            "undo": state.undo, "redo": state.redo,
+            "save": lambda: self.dialogs.save(state),
+            "open": lambda: self.dialogs.ask_open(state),
+            "quit": lambda: self.dialogs.confirm_discard(state, self.request_exit),
+            "screenshot": lambda: setattr(state, "want_screenshot", True),
+            "presentation": self._toggle_presentation,
+            "fullscreen": lambda: setattr(state, "want_fullscreen_toggle", True),
+            "reload": self.reload_shaders,
+            # Keyboard navigation is off (Tab is ours), so ImGui itself does
+            # not close popups on Esc; a modal question keeps its own buttons.
+            "close-popups": imgui.internal.close_popups_except_modals,
+        }
+        actions[shortcut.action]()
+
+    def _toggle_presentation(self) -> None:
+        if not imgui.is_any_item_active():
+            self.state.presentation = not self.state.presentation
 
 
 def attach_context() -> moderngl.Context:
@@ -427,14 +456,21 @@ def runner_params(lab: Lab, size: tuple[int, int] = (1400, 860), *,
     # its own shapes and text, and the 3D view is a texture drawn 1:1.
     gl.anti_aliasing_samples = 0
     params.callbacks.show_gui = lab.gui
+    params.callbacks.load_additional_fonts = fonts.load
     params.callbacks.post_init = lab.post_init
     params.callbacks.before_exit = lab.before_exit
     params.callbacks.after_swap = lab.after_swap
     params.callbacks.confirm_exit = lab.confirm_exit
     # Tab is the lab's presentation key: keep ImGui's keyboard navigation off.
     params.callbacks.setup_imgui_config = _setup_imgui_config
+    params.callbacks.setup_imgui_style = _setup_imgui_style
     lab.runner_params = params
     return params
+
+
+def _setup_imgui_style() -> None:
+    hello_imgui.imgui_default_settings.setup_default_imgui_style()
+    widgets.projector_style()  # opaque popups
 
 
 def _setup_imgui_config() -> None:
@@ -456,7 +492,17 @@ def run(scene: Scene, *, preset_name: str | None = None, path: Path | None = Non
                        "from apt-get install xvfb); `lightlab render` works without one")
     state = AppState.from_scene(scene, preset_name=preset_name, path=path)
     lab = Lab(state, recovery=Recovery.for_user())
-    params = runner_params(lab, size)
+    lab.settings, problem = settings.load()
+    state.ui_scale = lab.settings.ui_scale
+    if problem is not None:
+        state.status = problem
+    params = runner_params(lab, lab.settings.window_size or size)
+    geometry = params.app_window_params.window_geometry
+    if lab.settings.window_size is not None:
+        geometry.window_size_measure_mode = hello_imgui.WindowSizeMeasureMode.screen_coords
+    if lab.settings.window_pos is not None:
+        geometry.position_mode = hello_imgui.WindowPositionMode.from_coords
+        geometry.position = lab.settings.window_pos
     try:
         # implot for the Plots panel (its context comes with the add-on).
         immapp.run(params, immapp.AddOnsParams(with_implot=True))

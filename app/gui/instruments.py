@@ -163,6 +163,11 @@ def angle_label(probe: Probe, light_index: int) -> str:
     return f"light {lp.index}: " + ", ".join(parts)
 
 
+def _r(x: float) -> str:
+    """A number in a legend: three significant figures are what a reader needs."""
+    return f"{x:.3g}"
+
+
 def _deg(a: float) -> str:
     return "-" if math.isnan(a) else f"{a:.1f} deg"
 
@@ -212,9 +217,9 @@ def plots(scene: Scene, material: Material, light_index: int, probe: Probe | Non
         other, other_n = SpecularModel.BLINN, teaching.blinn_exponent_matching_phong(n)
     else:
         other, other_n = SpecularModel.PHONG, teaching.phong_exponent_matching_blinn(n)
-    own = Curve(f"{model.value} n={n:g}", ANGLES,
+    own = Curve(f"{model.value} n = {_r(n)}", ANGLES,
                 teaching.specular_lobe(n, ANGLES, model, axis="mirror"))
-    match = Curve(f"{other.value} n={other_n:.3g} (matched)", ANGLES,
+    match = Curve(f"{other.value} n = {_r(other_n)} (matched)", ANGLES,
                   teaching.specular_lobe(other_n, ANGLES, other, axis="mirror"))
     mark = None
     if lp is not None and lp.n_dot_l > 0.0:
@@ -233,12 +238,14 @@ def plots(scene: Scene, material: Material, light_index: int, probe: Probe | Non
         reach = max(10.0, 1.5 * (lp.distance or 0.0) if lp is not None else 10.0)
         d = np.linspace(0.0, reach, 401)
         k = light.attenuation
-        att = Curve(f"1/({k[0]:g} + {k[1]:g}d + {k[2]:g}d^2)", d, teaching.attenuation_curve(k, d))
+        att = Curve(f"1/({_r(k[0])} + {_r(k[1])}·d + {_r(k[2])}·d²)", d,
+                    teaching.attenuation_curve(k, d))
         mark = (lp.distance, lp.attenuation) if lp is not None and lp.distance is not None \
             else None
         out.append(Plot("Attenuation", "distance d", "factor", (att,), mark, reach))
     if light is not None and light.type is LightType.SPOT:
-        warn = Curve(f"cos^{light.spot_exponent:g}, cutoff {light.spot_cutoff:g}", ANGLES,
+        warn = Curve(f"cos(\u03b3)^{_r(light.spot_exponent)}, cutoff "
+                     f"{_r(light.spot_cutoff)}°", ANGLES,
                      teaching.warn_falloff(light.spot_exponent, light.spot_cutoff, ANGLES))
         mark = (lp.spot_angle, lp.spot) if lp is not None and lp.spot_angle is not None \
             else None

@@ -7,7 +7,7 @@ from dataclasses import replace
 
 from imgui_bundle import imgui
 
-from app.gui import widgets
+from app.gui import tooltips, widgets
 from app.gui.state import AppState
 from app.scene import MAX_LIGHTS, Light, LightType
 
@@ -65,7 +65,7 @@ def _list(state: AppState) -> None:
     for index, light in enumerate(state.scene.lights):
         imgui.push_id(f"light-row{index}")
         changed, enabled = imgui.checkbox("##on", light.enabled)
-        imgui.set_item_tooltip("Switch this light on or off")
+        tooltips.tip("light.enabled")
         if changed:
             widgets.edit_light(state, index, "enabled", enabled=enabled)
         imgui.same_line()
@@ -82,23 +82,28 @@ def _editor(state: AppState, index: int) -> None:
     for kind in TYPES:
         if imgui.radio_button(kind.value, light.type is kind):
             widgets.edit_light(state, index, "type", type=kind)
+        tooltips.tip("light.type")
         if kind is not TYPES[-1]:
             imgui.same_line()
     light = state.scene.lights[index]
     changed, colour = widgets.colour("Colour", light.color, "Light", "color", hdr=True)
+    tooltips.tip("light.color")
     if changed:
         widgets.edit_light(state, index, "color", color=colour)
     changed, value = widgets.slider("Intensity", light.intensity, "Light", "intensity",
                                     high=10.0, fmt="%.2f")
+    tooltips.tip("light.intensity")
     if changed:
         widgets.edit_light(state, index, "intensity", intensity=value)
     if light.type in (LightType.POINT, LightType.SPOT):
         changed, pos = widgets.drag3("Position", light.position, "Light", "position", 0.02)
+        tooltips.tip("light.position")
         if changed:
             widgets.edit_light(state, index, "position", position=pos)
     if light.type in (LightType.DIRECTIONAL, LightType.SPOT):
         label = "Direction" if light.type is LightType.DIRECTIONAL else "Axis"
         changed, d = widgets.drag3(label, light.direction, "Light", "direction", 0.01)
+        tooltips.tip("light.direction" if light.type is LightType.DIRECTIONAL else "light.axis")
         # A zero vector has no direction; the loader rejects it, so the GUI must too.
         if changed and math.hypot(*d) > 1e-6:
             widgets.edit_light(state, index, "direction", direction=d)
@@ -106,6 +111,7 @@ def _editor(state: AppState, index: int) -> None:
     if light.type is not LightType.AMBIENT:
         changed, amb = widgets.colour("Own ambient", light.ambient, "Light", "ambient",
                                       hdr=True)
+        tooltips.tip("light.ambient")
         if changed:
             widgets.edit_light(state, index, "ambient", ambient=amb)
         widgets.help_marker("GL_AMBIENT of this light: added as Ia ka wherever it shines.")
@@ -114,10 +120,12 @@ def _editor(state: AppState, index: int) -> None:
     if light.type is LightType.SPOT:
         changed, cutoff = widgets.slider("Cutoff", light.spot_cutoff, "Light", "spot_cutoff",
                                          fmt="%.1f deg")
+        tooltips.tip("light.spot_cutoff")
         if changed:
             widgets.edit_light(state, index, "spot_cutoff", spot_cutoff=cutoff)
         changed, p = widgets.slider("Warn exponent p", light.spot_exponent, "Light",
                                     "spot_exponent", high=128.0, log=True, fmt="%.2f")
+        tooltips.tip("light.spot_exponent")
         if changed:
             widgets.edit_light(state, index, "spot_exponent", spot_exponent=p)
         widgets.help_marker("Warn's model: I cos^p(gamma) inside the cutoff cone, 0 outside.")
@@ -132,6 +140,7 @@ def _attenuation(state: AppState, index: int, light: Light) -> None:
                                              ("kq", kq, 2.0))):
         changed, v = widgets.slider(name, value, "Light", "attenuation", high=high,
                                     log=i > 0, fmt="%.5f")
+        tooltips.tip(f"light.{name}")
         if changed:
             new[i] = v
     # kc = kl = kq = 0 divides by zero: keep at least the constant term.
@@ -148,4 +157,5 @@ def _attenuation(state: AppState, index: int, light: Light) -> None:
             if imgui.selectable(f"range {r}: {c:g}, {lin:g}, {q:g}", current == f"range {r}")[0]:
                 widgets.edit_light(state, index, "attenuation", attenuation=(c, lin, q))
         imgui.end_combo()
+    tooltips.tip("light.range")
     widgets.help_marker("The Ogre/LearnOpenGL table: the light fades out near that distance.")

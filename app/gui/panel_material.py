@@ -1,18 +1,29 @@
-"""Material panel: ka, kd, ks, shininess (logarithmic), emission, transmission, and the
-classic library."""
+"""Material panel: ka, kd, ks, shininess (logarithmic, or typed), emission,
+transmission, and the classic library."""
 
 from __future__ import annotations
 
 from dataclasses import replace
 
-from imgui_bundle import imgui
+from imgui_bundle import hello_imgui, imgui
 
-from app.gui import widgets
+from app.gui import tooltips, widgets
 from app.gui.state import AppState
+from app.limits import clamp
 from app.materials import LIBRARY, energy_excess
+from app.scene import Material
 
-SHININESS_MAX = 1e4
+# The slider spans the exponents a lecture uses, three decades over its width
+# (about 10% more n per 2 px at 1x); the box beside it takes any value the
+# preset loader accepts.
+SHININESS_SLIDER = (1.0, 1000.0)
 WARNING_COLOUR = imgui.ImVec4(1.0, 0.75, 0.2, 1.0)
+CUSTOM = "custom (choose a classic)"
+
+
+def library_name(m: Material) -> str | None:
+    """The library material `m` is, if it is one (whatever its emission and transmission)."""
+    return next((e.name for e in LIBRARY if e.material(m.emission, m.transmission) == m), None)
 
 
 def draw(state: AppState) -> None:
@@ -23,30 +34,30 @@ def draw(state: AppState) -> None:
         return
     index = state.selected_object
     m = state.scene.objects[index].material
-    imgui.text_disabled(f"of object {index}")
+    imgui.text_disabled(f"of {widgets.object_name(state, index)} (click an object to choose)")
     imgui.push_id(f"material{index}")
-    if imgui.begin_combo("Library", "choose a classic material", imgui.ComboFlags_.height_large):
+    current = library_name(m)
+    if imgui.begin_combo("Library", current or CUSTOM, imgui.ComboFlags_.height_large):
         for entry in LIBRARY:
-            if imgui.selectable(entry.name, False)[0]:
+            if imgui.selectable(entry.name, entry.name == current)[0]:
                 chosen = entry.material(m.emission, m.transmission)
                 widgets.edit_material(state, index, "library", chosen)
         imgui.end_combo()
+    tooltips.tip("material.library")
     widgets.help_marker("OpenGL's teapots table (McReynolds & Blythe, Advanced Graphics "
                         "Programming Using OpenGL; devernay.free.fr's materials page).")
+    m = state.scene.objects[index].material
     for name, label in (("ka", "ka (ambient)"), ("kd", "kd (diffuse)"), ("ks", "ks (specular)"),
-                        ("emission", "Emission"), ("transmission", "Transmission")):
+                        ("emission", "ke (emission)"), ("transmission", "t (transmission)")):
         changed, value = widgets.colour(label, getattr(m, name), "Material", name)
+        tooltips.tip(f"material.{name}")
         if changed:
             m = replace(m, **{name: value})
             widgets.edit_material(state, index, name, m)
-    changed, n = widgets.slider("Shininess", m.shininess, "Material", "shininess",
-                                high=SHININESS_MAX, log=True, fmt="%.1f")
-    if changed:
-        widgets.edit_material(state, index, "shininess", replace(m, shininess=n))
-    widgets.help_marker("The specular exponent n: larger is a smaller, sharper highlight.")
+    _shininess(state, index, m)
     if any(m.transmission):
         imgui.push_text_wrap_pos(0.0)
-        imgui.text_disabled("Transmissive: drawn over what lies behind as (1 - t) I + t "
+        imgui.text_disabled("Transmissive: drawn over what lies behind as (1 - t)·I + t·"
                             "behind; not an OpenGL material parameter.")
         imgui.pop_text_wrap_pos()
     excess = energy_excess(m)
@@ -56,3 +67,27 @@ def draw(state: AppState) -> None:
                            "can leave this surface than arrives.")
         imgui.pop_text_wrap_pos()
     imgui.pop_id()
+
+
+def _shininess(state: AppState, index: int, m: Material) -> None:
+    """A logarithmic slider over SHININESS_SLIDER and a box for a typed n."""
+    spacing = imgui.get_style().item_inner_spacing.x
+    box = hello_imgui.em_size(4.0)
+    imgui.begin_group()
+    imgui.set_next_item_width(max(imgui.calc_item_width() - box - spacing, box))
+    low, high = SHININESS_SLIDER
+    changed, n = widgets.slider("##shininess", m.shininess, "Material", "shininess",
+                                low=low, high=high, log=True, fmt="%.1f")
+    tooltips.tip("material.shininess")
+    imgui.same_line(0, spacing)
+    imgui.set_next_item_width(box)
+    typed, t = imgui.input_float("##shininess-typed", float(m.shininess), 0.0, 0.0, "%.1f",
+                                 imgui.InputTextFlags_.enter_returns_true)
+    tooltips.tip("material.shininess")
+    imgui.same_line(0, spacing)
+    imgui.text("Shininess n")
+    imgui.end_group()
+    if typed:
+        changed, n = True, clamp("Material", "shininess", t)
+    if changed and n != m.shininess:
+        widgets.edit_material(state, index, "shininess", replace(m, shininess=n))

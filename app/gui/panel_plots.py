@@ -25,15 +25,22 @@ def draw(state: AppState) -> None:
     if not scene.objects:
         imgui.text_disabled("No object")
         return
+    # The selected object, as the Material and Energy panels (probing an
+    # object selects it, app.gui.panel_probe).
     index = state.selected_object
     material = scene.objects[index].material
     probe = state.current_probe()
-    if probe is not None:
-        # The probed pixel's own surface: its marks are that material's numbers.
-        material = scene.objects[probe.object_index].material
-        index = probe.object_index
-    imgui.text_disabled(f"object {index}, light {state.selected_light}"
-                        + ("" if probe is not None else "; Ctrl+click the view to mark a pixel"))
+    if probe is None:
+        hint = "; Ctrl+click the view to mark a pixel"
+    elif probe.object_index != index:
+        hint = f"; the probed pixel is on object {probe.object_index}, not marked"
+        probe = None
+    else:
+        hint = ""
+    imgui.push_text_wrap_pos(0.0)
+    imgui.text_disabled(f"{widgets.object_name(state, index)}, light {state.selected_light}"
+                        + hint)
+    imgui.pop_text_wrap_pos()
     _convert_button(state, index)
     drawn = instruments.plots(scene, material, state.selected_light, probe)
     state.plot_marks = {p.title: p.mark for p in drawn}
@@ -75,8 +82,10 @@ def _plot(plot: instruments.Plot, height: float) -> None:
     for curve in plot.curves:
         implot.plot_line(curve.label, curve.x, curve.y)
     if plot.mark is not None:
+        # Every colour the item has, so the legend's swatch is the marker's.
         spec = implot.Spec(marker=implot.Marker_.circle, marker_size=5,
-                           line_color=MARK_COLOUR, marker_fill_color=MARK_COLOUR)
-        implot.plot_scatter(f"pixel ({plot.mark[0]:.1f}, {plot.mark[1]:.3f})",
+                           line_color=MARK_COLOUR, fill_color=MARK_COLOUR,
+                           marker_line_color=MARK_COLOUR, marker_fill_color=MARK_COLOUR)
+        implot.plot_scatter(f"pixel ({plot.mark[0]:.1f}, {plot.mark[1]:.3g})",
                             np.array([plot.mark[0]]), np.array([plot.mark[1]]), spec)
     implot.end_plot()

@@ -19,7 +19,23 @@ from app.scene import SpecularModel
 WARNING_COLOUR = imgui.ImVec4(1.0, 0.75, 0.2, 1.0)
 
 
+_selected_for: list[tuple[int, int] | None] = [None]  # the pixel that last chose the object
+
+
+def follow_probe(state: AppState) -> None:
+    """Probing a pixel selects the object under it, once per new pixel, so the
+    Material, Energy and Plots panels all show that object; a later click on
+    another object still selects that one."""
+    result = state.current_probe()
+    if result is None or state.probe_pixel == _selected_for[0]:
+        return
+    _selected_for[0] = state.probe_pixel
+    if 0 <= result.object_index < len(state.scene.objects):
+        state.selected_object = result.object_index
+
+
 def draw(state: AppState) -> None:
+    follow_probe(state)
     if not imgui.collapsing_header("Pixel probe", imgui.TreeNodeFlags_.default_open):
         return
     result = state.current_probe()
@@ -98,13 +114,13 @@ def _light_table(result: Probe, lp: LightProbe, selected: bool) -> None:
         imgui.text_colored(imgui.ImVec4(*VECTOR_COLOURS[name], 1.0), name)
         imgui.same_line()
         imgui.text(f"= {_v(vec)}")
-    imgui.text(f"N.L = {lp.n_dot_l:.4f} ({_deg(lp.angle_nl)})")
-    imgui.text(f"R.V = {lp.r_dot_v:.4f} ({_deg(lp.angle_rv)})")
-    imgui.text(f"N.H = {lp.n_dot_h:.4f} ({_deg(lp.angle_nh)})")
+    imgui.text(f"N·L = {lp.n_dot_l:.4f} ({_deg(lp.angle_nl)})")
+    imgui.text(f"R·V = {lp.r_dot_v:.4f} ({_deg(lp.angle_rv)})")
+    imgui.text(f"N·H = {lp.n_dot_h:.4f} ({_deg(lp.angle_nh)})")
     if lp.distance is not None:
         imgui.text(f"d = {lp.distance:.4f}, att = {lp.attenuation:.4f}")
     if lp.spot_angle is not None:
-        imgui.text(f"gamma = {_deg(lp.spot_angle)}, spot = {lp.spot:.4f}")
+        imgui.text(f"\u03b3 = {_deg(lp.spot_angle)}, spot = {lp.spot:.4f}")
     imgui.text(f"diffuse factor {lp.diffuse_factor:.4f}, specular factor "
                f"{lp.specular_factor:.4f}")
     imgui.text(f"ambient {_c(lp.ambient)} diffuse {_c(lp.diffuse)}")
@@ -121,4 +137,4 @@ def _c(v: tuple[float, float, float], digits: int = 3) -> str:
 
 
 def _deg(a: float) -> str:
-    return "no angle" if math.isnan(a) else f"{a:.2f} deg"
+    return "no angle" if math.isnan(a) else f"{a:.2f}°"

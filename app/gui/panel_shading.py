@@ -6,7 +6,7 @@ from dataclasses import replace
 
 from imgui_bundle import imgui
 
-from app.gui import widgets
+from app.gui import tooltips, widgets
 from app.gui.state import AppState
 from app.scene import Frequency, Shading, Sides, SpecularModel, Terms
 
@@ -48,15 +48,14 @@ def draw(state: AppState) -> None:
     if not imgui.collapsing_header("Shading", imgui.TreeNodeFlags_.default_open):
         return
     s = state.scene.shading
-    imgui.text("Conventions:")
-    imgui.same_line()
+    # One convention a line: side by side they do not fit the panel at 1x.
+    imgui.text("Convention")
     if imgui.radio_button("Textbook Phong", _matches(s, TEXTBOOK)):
         _set(state, "convention", **TEXTBOOK)
-    widgets.help_marker("Course notes: per pixel, (R.V)^n, local viewer, |N.L|.")
-    imgui.same_line()
+    widgets.help_marker("Course notes: per pixel, (R·V)ⁿ, local viewer, |N·L|.")
     if imgui.radio_button("OpenGL fixed function", _matches(s, FIXED_FUNCTION)):
         _set(state, "convention", **FIXED_FUNCTION)
-    widgets.help_marker("glLight defaults: Gouraud, Blinn (N.H)^n, infinite viewer, one side.")
+    widgets.help_marker("glLight defaults: Gouraud, Blinn (N·H)ⁿ, infinite viewer, one side.")
     imgui.text("Frequency")
     _radio_row(state, "frequency", (("Flat", Frequency.FLAT), ("Gouraud", Frequency.GOURAUD),
                                     ("Phong##freq", Frequency.PHONG)))
@@ -73,6 +72,7 @@ def draw(state: AppState) -> None:
         if i:
             imgui.same_line()
         changed, on = imgui.checkbox(name.capitalize(), getattr(terms, name))
+        tooltips.tip(f"shading.{name}")
         if changed:
             _set(state, "terms", terms=replace(terms, **{name: on}))
     view = next((label for label, t in VIEWS.items() if t == terms), "Custom")
@@ -83,6 +83,7 @@ def draw(state: AppState) -> None:
         imgui.end_combo()
     changed, ga = widgets.colour("Global ambient", s.global_ambient, "Shading",
                                  "global_ambient", hdr=True)
+    tooltips.tip("shading.global_ambient")
     if changed:
         _set(state, "global_ambient", global_ambient=ga)
     changed, bg = widgets.colour("Background", state.scene.background, "Scene", "background")

@@ -4,10 +4,10 @@ from __future__ import annotations
 
 from imgui_bundle import imgui
 
-from app.gui import widgets
+from app.gui import settings, widgets
 from app.gui.state import SHOT_SIZES, AppState, ShotSize
 
-UI_SCALES = (1.0, 1.25, 1.5, 2.0, 2.5, 3.0)
+UI_SCALES = settings.SCALES
 
 
 def draw(state: AppState) -> None:

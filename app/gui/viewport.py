@@ -15,7 +15,7 @@ import numpy as np
 from imgui_bundle import imgui
 
 from app import probe as probing
-from app.gui import camera_control, instruments, picking, warmup
+from app.gui import camera_control, instruments, picking, view_labels, warmup
 from app.gui.instruments import SplitMode
 from app.gui.state import AppState
 from app.render.compositing import Compositor
@@ -112,9 +112,11 @@ class Viewport:
         if self._query_pending:
             self.stats = replace(self.stats, gpu_ms=self._query.elapsed / 1e6)
             self._query_pending = False
+        before = self.size
         self._resize(width, height)
+        view_labels.keep_probe(state, before, self.size)
         key = (state.scene, width, height, state.show_glyphs, state.selected_light,
-               _instrument_key(state))
+               state.ui_scale, _instrument_key(state))
         changed = key != self._drawn_key
         if not changed and not self.reduced:
             return
@@ -146,7 +148,8 @@ class Viewport:
                 self._update_probe(state, target, plain)
                 self._draw_overlays(state, target)
                 if state.show_glyphs:
-                    self.glyphs.draw(state.scene, target, state.selected_light)
+                    self.glyphs.draw(state.scene, target, state.selected_light,
+                                     line_px=self._line_px(state, target))
         except (ShaderCompileError, ValueError, moderngl.Error) as e:
             # Keep the last good picture and say why; never lose the scene.
             previous.use()
@@ -237,14 +240,20 @@ class Viewport:
         if state.show_normals and scene.objects:
             segments = probing.normal_segments(scene, state.normal_length)
             self.lines.draw(scene, target, [(segments, instruments.NORMALS_COLOUR)],
-                            depth_test=True)
+                            depth_test=True, line_px=0.5 * self._line_px(state, target))
         result = state.probe
         if state.show_vectors and result is not None:
             origin = np.asarray(result.at_pixel.point)
             view = np.asarray(result.at_pixel.view)
             groups = [(instruments.arrow(origin, d, view), colour)
                       for _, d, colour in instruments.probe_vectors(result, state.selected_light)]
-            self.lines.draw(scene, target, groups, depth_test=False)
+            self.lines.draw(scene, target, groups, depth_test=False,
+                            line_px=self._line_px(state, target))
+
+    def _line_px(self, state: AppState, target: moderngl.Framebuffer) -> float:
+        """Glyph and arrow width in `target`'s pixels: 2 px at 1x UI scale, in
+        proportion in a reduced-resolution motion frame."""
+        return 2.0 * state.ui_scale * target.size[0] / max(self.size[0], 1)
 
     def _adapt_motion_scale(self, frame_ms: float) -> None:
         """Feedback on the measured frame time: shrink while over budget, grow
@@ -353,34 +362,9 @@ class Viewport:
         self._gestures(state, origin.x, origin.y, width, height)
 
     def _labels(self, state: AppState, ox: float, oy: float, width: int, height: int) -> None:
-        """Text over the image (ImGui's draw list, not the texture): the
-        arrows' names and angles, the probed pixel's cross, the split line."""
-        draw = imgui.get_window_draw_list()
-        result = state.current_probe()
-        if result is not None and state.probe_pixel is not None:
-            px, py = state.probe_pixel
-            cross = imgui.get_color_u32(imgui.ImVec4(1.0, 1.0, 0.0, 1.0))
-            c = imgui.ImVec2(ox + px + 0.5, oy + py + 0.5)
-            draw.add_line(imgui.ImVec2(c.x - 6, c.y), imgui.ImVec2(c.x + 6, c.y), cross)
-            draw.add_line(imgui.ImVec2(c.x, c.y - 6), imgui.ImVec2(c.x, c.y + 6), cross)
-            if state.show_vectors:
-                origin = np.asarray(result.at_pixel.point)
-                for name, d, colour in instruments.probe_vectors(result, state.selected_light):
-                    tip = origin + instruments.ARROW_LENGTH * 1.1 * np.asarray(d)
-                    at = picking.screen_position(state.scene, width, height,
-                                                 (float(tip[0]), float(tip[1]), float(tip[2])))
-                    if at is not None:
-                        col = imgui.get_color_u32(imgui.ImVec4(*colour, 1.0))
-                        draw.add_text(imgui.ImVec2(ox + at[0] - 4, oy + at[1] - 8), col, name)
-                draw.add_text(imgui.ImVec2(c.x + 10, c.y + 8), cross,
-                              instruments.angle_label(result, state.selected_light))
-        if state.split_mode is not SplitMode.OFF and not state.split_difference:
-            x = ox + state.split_x * width
-            white = imgui.get_color_u32(imgui.ImVec4(1.0, 1.0, 1.0, 0.9))
-            draw.add_line(imgui.ImVec2(x, oy), imgui.ImVec2(x, oy + height), white, 2.0)
-            a, b = str(state.split_mode.value).split(" | ")
-            draw.add_text(imgui.ImVec2(x - 8 - imgui.calc_text_size(a).x, oy + 6), white, a)
-            draw.add_text(imgui.ImVec2(x + 8, oy + 6), white, b)
+        """Text and marks over the image (ImGui's draw list, not the texture):
+        app.gui.view_labels."""
+        view_labels.draw(state, ox, oy, width, height)
 
     def _instrument_gestures(self, state: AppState, ox: float, oy: float, width: int) -> bool:
         """Ctrl+click (or Ctrl+drag) probes a pixel; dragging the split line

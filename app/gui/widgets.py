@@ -31,7 +31,36 @@ def colour(label: str, value: Vec3, owner: str, name: str, *,
     if hdr:
         flags |= imgui.ColorEditFlags_.hdr
     changed, new = imgui.color_edit3(label, list(value), flags)
+    keep_picker_inside(label)
     return changed, _clamp3(_vec(new), owner, name)
+
+
+def keep_picker_inside(label: str) -> None:
+    """Move the colour picker of the ColorEdit just drawn inside the window.
+
+    ImGui opens it below the swatch at a position it sets itself, which is
+    not clamped to the window: at the bottom or right of the side panel it
+    was cut off. Its popup window is found by ImGui's own name for it."""
+    imgui.push_id(label)
+    popup_id = imgui.get_id("picker")
+    imgui.pop_id()
+    window = imgui.internal.find_window_by_name(f"##Popup_{popup_id:08x}")
+    if window is None or not window.active:
+        return
+    display = imgui.get_io().display_size
+    x = min(max(window.pos.x, 0.0), max(display.x - window.size.x, 0.0))
+    y = min(max(window.pos.y, 0.0), max(display.y - window.size.y, 0.0))
+    if (x, y) != (window.pos.x, window.pos.y):
+        imgui.internal.set_window_pos(window, imgui.ImVec2(x, y))
+
+
+def projector_style() -> None:
+    """Opaque popups, menus and tooltips: see-through ones over the 3D view
+    cannot be read on a projector."""
+    style = imgui.get_style()
+    for col in (imgui.Col_.popup_bg, imgui.Col_.window_bg):
+        c = style.color_(col)
+        style.set_color_(col, imgui.ImVec4(c.x, c.y, c.z, 1.0))
 
 
 def drag3(label: str, value: Vec3, owner: str, name: str, speed: float = 0.01) -> tuple[bool, Vec3]:
@@ -116,3 +145,16 @@ def edit_material(state: AppState, index: int, key: str, material: Material) -> 
 
 def edit_transform(state: AppState, index: int, obj: SceneObject, key: str, **changes: Any) -> None:
     edit_object(state, index, f"transform.{key}", transform=replace(obj.transform, **changes))
+
+
+def object_name(state: AppState, index: int) -> str:
+    """How the panels name an object: its number and mesh ("object 1: teapot")."""
+    objects = state.scene.objects
+    return f"object {index}: {objects[index].mesh}" if 0 <= index < len(objects) \
+        else f"object {index}"
+
+
+def ui_thickness() -> float:
+    """A line's width in the window's pixels: 2 px at 1x, growing with the UI
+    scale (the font's size), so lines stay visible on a projector."""
+    return max(2.0, imgui.get_font_size() / 7.5)

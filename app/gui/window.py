@@ -47,3 +47,15 @@ class GlfwWindow:
         mode = glfw.get_video_mode(monitor)
         glfw.set_window_monitor(self.handle, monitor, 0, 0, mode.size.width, mode.size.height,
                                 mode.refresh_rate)
+
+    def geometry(self) -> tuple[tuple[int, int], tuple[int, int]] | None:
+        """The windowed size and position in screen coordinates (the size it
+        had before full screen, when full screen), for the settings."""
+        if self.fullscreen:
+            if self._windowed is None:
+                return None
+            x, y, w, h = self._windowed
+            return (w, h), (x, y)
+        w, h = glfw.get_window_size(self.handle)
+        x, y = glfw.get_window_pos(self.handle)
+        return (int(w), int(h)), (int(x), int(y))

@@ -16,6 +16,7 @@ import moderngl
 import numpy as np
 
 from app import meshes
+from app.render import wide_lines
 from app.render.source import assemble
 from app.scene import Light, LightType, Scene
 from app.transforms import projection_matrix, view_direction, view_matrix
@@ -26,6 +27,7 @@ ARROW_DISTANCE = 1.6  # from the camera's target, against the light's travel
 CONE_LENGTH = 0.7
 CONE_SEGMENTS = 24
 MAX_DRAWN_CUTOFF = 80.0  # a 90-degree "cone" is a plane: draw it as 80
+LINE_PX = 2.0  # the narrowest a glyph's line is drawn (at 1x UI scale)
 
 
 class LightGlyphs:
@@ -45,27 +47,34 @@ class LightGlyphs:
         self._lines_vbo = ctx.buffer(reserve=6 * 4 * 4096, dynamic=True)
         self._lines = ctx.vertex_array(
             self.program, [(self._lines_vbo, "3f 3f", "in_position", "in_normal")])
+        self._view_proj = np.eye(4)
+        self._size = (1, 1)
 
     def draw(self, scene: Scene, framebuffer: moderngl.Framebuffer,
-             selected_light: int | None = None) -> None:
+             selected_light: int | None = None, line_px: float = LINE_PX) -> None:
+        """`line_px`: the arrows' and cones' width in the framebuffer's pixels
+        (the viewport scales it with the UI scale)."""
         framebuffer.use()
         self.ctx.enable_only(moderngl.DEPTH_TEST)
         width, height = framebuffer.size
         cam = scene.camera
         view_proj = projection_matrix(cam, width / max(height, 1)) @ view_matrix(cam)
+        self._view_proj, self._size = view_proj, (width, height)
         self._write("u_view_proj", view_proj.T)
         self._write("u_view_dir", view_direction(cam))
         for index, light in enumerate(scene.lights):
             if not light.enabled or light.type is LightType.AMBIENT:
                 continue
-            color = _display_colour(light)
+            color = display_colour(light)
             scale = 1.6 if index == selected_light else 1.0
+            width = line_px * (1.5 if index == selected_light else 1.0)
             if light.type in (LightType.POINT, LightType.SPOT):
                 self._draw_sphere(light.position, SPHERE_RADIUS * scale, color)
             if light.type is LightType.DIRECTIONAL:
-                self._draw_lines(_arrow(light, np.asarray(cam.target, dtype=float)), color)
+                self._draw_lines(_arrow(light, np.asarray(cam.target, dtype=float)), color,
+                                 width)
             elif light.type is LightType.SPOT:
-                self._draw_lines(_cone(light), color)
+                self._draw_lines(_cone(light), color, width)
 
     def _draw_sphere(self, center: tuple[float, float, float], radius: float,
                      color: tuple[float, float, float]) -> None:
@@ -75,17 +84,24 @@ class LightGlyphs:
         self._write("u_color", color)
         self._sphere.render(moderngl.TRIANGLES)
 
-    def _draw_lines(self, segments: np.ndarray, color: tuple[float, float, float]) -> None:
-        if len(segments) == 0:
+    def _draw_lines(self, segments: np.ndarray, color: tuple[float, float, float],
+                    width: float) -> None:
+        """Segments (pairs of points, flattened) as quads `width` px wide."""
+        corners = wide_lines.quads(segments.reshape(-1, 2, 3), self._view_proj, self._size,
+                                   width)
+        if len(corners) == 0:
             return
-        data = np.hstack([segments, np.zeros_like(segments)]).astype("f4")
+        data = np.hstack([corners, np.zeros_like(corners)]).astype("f4")
         raw = data.tobytes()
         if len(raw) > self._lines_vbo.size:
             self._lines_vbo.orphan(len(raw))
         self._lines_vbo.write(raw)
+        # The corners are in NDC already.
+        self._write("u_view_proj", np.eye(4))
         self._write("u_model", np.eye(4))
         self._write("u_color", color)
-        self._lines.render(moderngl.LINES, vertices=len(segments))
+        self._lines.render(moderngl.TRIANGLES, vertices=len(corners))
+        self._write("u_view_proj", self._view_proj.T)
 
     def _write(self, name: str, value: object) -> None:
         uniform = self.program.get(name, None)
@@ -98,7 +114,7 @@ class LightGlyphs:
             obj.release()
 
 
-def _display_colour(light: Light) -> tuple[float, float, float]:
+def display_colour(light: Light) -> tuple[float, float, float]:
     """The light's colour brought into [0, 1] (an intensity of 50 is still
     drawn as its hue); a black light is drawn grey so it stays visible."""
     c = np.asarray(light.color, dtype=float)

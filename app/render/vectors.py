@@ -11,6 +11,7 @@ from collections.abc import Sequence
 import moderngl
 import numpy as np
 
+from app.render import wide_lines
 from app.render.source import assemble
 from app.scene import Scene
 from app.transforms import projection_matrix, view_direction, view_matrix
@@ -32,8 +33,10 @@ class OverlayLines:
             self.program, [(self._vbo, "3f 3f", "in_position", "in_normal")])
 
     def draw(self, scene: Scene, framebuffer: moderngl.Framebuffer,
-             groups: Sequence[tuple[np.ndarray, Colour]], *, depth_test: bool = True) -> None:
-        """Each group: world-space segments (K, 2, 3) in one colour.
+             groups: Sequence[tuple[np.ndarray, Colour]], *, depth_test: bool = True,
+             line_px: float = 2.0) -> None:
+        """Each group: world-space segments (K, 2, 3) in one colour, drawn as
+        quads `line_px` wide in the framebuffer's pixels (app.render.wide_lines).
 
         depth_test=False for the probe's arrows: they start on the surface and
         would be half hidden by it at grazing angles; the normals are tested,
@@ -43,11 +46,12 @@ class OverlayLines:
         width, height = framebuffer.size
         cam = scene.camera
         view_proj = projection_matrix(cam, width / max(height, 1)) @ view_matrix(cam)
-        self._write("u_view_proj", view_proj.T)
+        # The quads' corners come in NDC: identity matrices.
+        self._write("u_view_proj", np.eye(4))
         self._write("u_view_dir", view_direction(cam))
         self._write("u_model", np.eye(4))
         for segments, colour in groups:
-            points = np.asarray(segments, dtype=np.float64).reshape(-1, 3)
+            points = wide_lines.quads(segments, view_proj, (width, height), line_px)
             if len(points) == 0:
                 continue
             data = np.hstack([points, np.zeros_like(points)]).astype("f4").tobytes()
@@ -55,7 +59,7 @@ class OverlayLines:
                 self._vbo.orphan(len(data))
             self._vbo.write(data)
             self._write("u_color", colour)
-            self._vao.render(moderngl.LINES, vertices=len(points))
+            self._vao.render(moderngl.TRIANGLES, vertices=len(points))
 
     def _write(self, name: str, value: object) -> None:
         uniform = self.program.get(name, None)

@@ -76,7 +76,7 @@ def step_shininess(ctx: Ctx, lab: Lab, out: Path) -> dict[str, Any]:
     settle(ctx)
     before_n = lab.state.scene.objects[0].material.shininess
     before = highlight_pixels(ctx, lab, out / "shininess-before.npy")
-    ctx.item_drag_with_delta("**/Shininess", imgui.ImVec2(60, 0))
+    ctx.item_drag_with_delta("**/##shininess", imgui.ImVec2(60, 0))
     settle(ctx)
     after_n = lab.state.scene.objects[0].material.shininess
     after = highlight_pixels(ctx, lab, out / "shininess-after.npy")

@@ -1,0 +1,158 @@
+"""What the lab remembers per user between runs: UI scale, the window's size
+and position, the last folder and the recent files.
+
+One small TOML file in the platform's config folder: $LIGHTLAB_SETTINGS (a
+file path, for tests) if set, else $XDG_CONFIG_HOME/lightlab/settings.toml,
+else ~/.config/lightlab/settings.toml (%APPDATA%\\lightlab on Windows,
+~/Library/Application Support/lightlab on macOS). A file that cannot be read
+as settings is set aside beside itself (settings.toml.bad-YYYYMMDD-HHMMSS),
+never deleted, and the lab starts with the defaults. Written only through
+app.files.write_file.
+"""
+
+from __future__ import annotations
+
+import datetime as dt
+import os
+import sys
+import tomllib
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+from typing import Any
+
+import tomli_w
+
+from app import files
+
+ENV_FILE = "LIGHTLAB_SETTINGS"
+MAX_BYTES = 64 << 10  # a settings file is a few hundred bytes
+MAX_RECENT = 10
+SCALES = (1.0, 1.25, 1.5, 2.0, 2.5, 3.0)
+MIN_WINDOW, MAX_WINDOW = 320, 16384
+MAX_POSITION = 1 << 15
+
+
+@dataclass(frozen=True)
+class Settings:
+    ui_scale: float = 1.0
+    window_size: tuple[int, int] | None = None
+    window_pos: tuple[int, int] | None = None
+    last_folder: str | None = None
+    recent_files: tuple[str, ...] = field(default_factory=tuple)
+
+    def with_file(self, path: Path) -> Settings:
+        """`path` first among the recent files, and its folder the last folder."""
+        name = str(path.resolve())
+        recent = (name, *(r for r in self.recent_files if r != name))[:MAX_RECENT]
+        return replace(self, recent_files=recent, last_folder=str(Path(name).parent))
+
+
+def path() -> Path:
+    override = os.environ.get(ENV_FILE)
+    if override:
+        return Path(override).expanduser()
+    if sys.platform == "win32" and os.environ.get("APPDATA"):
+        base = Path(os.environ["APPDATA"])
+    elif sys.platform == "darwin":
+        base = Path.home() / "Library" / "Application Support"
+    else:
+        xdg = os.environ.get("XDG_CONFIG_HOME")
+        base = Path(xdg).expanduser() if xdg else Path.home() / ".config"
+    return base / "lightlab" / "settings.toml"
+
+
+class SettingsError(ValueError):
+    """Why a settings file was not used, in one line."""
+
+
+def load(where: Path | None = None) -> tuple[Settings, str | None]:
+    """The saved settings (defaults if there are none) and, when the file was
+    bad and set aside, one line saying so."""
+    where = where or path()
+    try:
+        return parse(_read_limited(where, MAX_BYTES)), None
+    except FileNotFoundError:
+        return Settings(), None
+    except OSError as e:
+        return Settings(), f"Settings not read: {where}: {e.strerror}"
+    except SettingsError as e:
+        kept = _set_aside(where)
+        return Settings(), f"Settings {where} not used ({e}); kept as {kept.name}"
+
+
+def parse(raw: bytes) -> Settings:
+    try:
+        data = tomllib.loads(raw.decode("utf-8"))
+    except (UnicodeDecodeError, tomllib.TOMLDecodeError) as e:
+        raise SettingsError(f"not TOML: {e}") from None
+    s = Settings()
+    scale = data.get("ui_scale", s.ui_scale)
+    if not isinstance(scale, int | float) or isinstance(scale, bool) \
+            or float(scale) not in SCALES:
+        raise SettingsError(f"ui_scale must be one of {', '.join(f'{x:g}' for x in SCALES)}")
+    return Settings(
+        ui_scale=float(scale),
+        window_size=_pair(data, "window_size", MIN_WINDOW, MAX_WINDOW),
+        window_pos=_pair(data, "window_pos", -MAX_POSITION, MAX_POSITION),
+        last_folder=_text(data.get("last_folder"), "last_folder"),
+        recent_files=tuple(_text(r, "recent_files") or "" for r in
+                           _list(data.get("recent_files", []), "recent_files"))[:MAX_RECENT])
+
+
+def save(settings: Settings, where: Path | None = None) -> None:
+    data: dict[str, Any] = {"ui_scale": settings.ui_scale,
+                            "recent_files": list(settings.recent_files)}
+    if settings.window_size is not None:
+        data["window_size"] = list(settings.window_size)
+    if settings.window_pos is not None:
+        data["window_pos"] = list(settings.window_pos)
+    if settings.last_folder is not None:
+        data["last_folder"] = settings.last_folder
+    files.write_file(where or path(), "# Lighting Lab's settings, written at exit.\n"
+                     + tomli_w.dumps(data))
+
+
+def _pair(data: dict[str, Any], key: str, low: int, high: int) -> tuple[int, int] | None:
+    value = data.get(key)
+    if value is None:
+        return None
+    if not (isinstance(value, list) and len(value) == 2
+            and all(isinstance(v, int) and not isinstance(v, bool) and low <= v <= high
+                    for v in value)):
+        raise SettingsError(f"{key} must be two whole numbers from {low} to {high}")
+    return (value[0], value[1])
+
+
+def _list(value: object, key: str) -> list[object]:
+    if not isinstance(value, list) or len(value) > 100:
+        raise SettingsError(f"{key} must be a list of at most 100 paths")
+    return value
+
+
+def _text(value: object, key: str) -> str | None:
+    if value is None:
+        return None
+    if not isinstance(value, str) or len(value) > 4096:
+        raise SettingsError(f"{key} must be a path (text)")
+    return value
+
+
+# The two file helpers below are app.files' to have (read_limited,
+# set_aside); kept small here until they are.
+
+def _read_limited(where: Path, limit: int) -> bytes:
+    with where.open("rb") as f:
+        raw = f.read(limit + 1)
+    if len(raw) > limit:
+        raise SettingsError(f"larger than {limit} bytes")
+    return raw
+
+
+def _set_aside(where: Path) -> Path:
+    stamp = dt.datetime.now().strftime("%Y%m%d-%H%M%S")
+    for n in range(100):
+        target = where.with_name(f"{where.name}.bad-{stamp}" + (f"-{n}" if n else ""))
+        if not target.exists():
+            where.rename(target)
+            return target
+    raise FileExistsError(f"{where}: no free name to set it aside")

@@ -1,0 +1,219 @@
+"""What the 3D view draws over its picture with ImGui's draw list: the probe's
+cross and labels (each on a dark backing box, readable on a highlight), the
+split line, the term views' colour key, and a marker at the view's edge for
+each light whose glyph lies outside the view, pointing towards it in its
+colour. Widths follow the UI scale (app.gui.widgets.ui_thickness)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from imgui_bundle import imgui
+
+from app.gui import instruments, picking, widgets
+from app.gui.instruments import SplitMode, TermMode
+from app.gui.state import AppState
+from app.render.glyphs import ARROW_DISTANCE, ARROW_LENGTH, display_colour
+from app.scene import LightType, Scene
+from app.termviews import COOLWARM
+from app.transforms import projection_matrix, view_matrix
+
+BACKING = imgui.ImVec4(0.0, 0.0, 0.0, 0.72)
+PROBE_COLOUR = imgui.ImVec4(1.0, 1.0, 0.0, 1.0)
+TERM_NAMES = {TermMode.N_DOT_L: "N·L", TermMode.R_DOT_V: "R·V", TermMode.N_DOT_H: "N·H"}
+
+
+def draw(state: AppState, ox: float, oy: float, width: int, height: int) -> None:
+    draw_list = imgui.get_window_draw_list()
+    scale = imgui.get_font_size() / 15.0
+    _probe(state, draw_list, ox, oy, width, height, scale)
+    _split(state, draw_list, ox, oy, width, height)
+    _term_key(state, draw_list, ox, oy, height, scale)
+    if state.show_glyphs:
+        for light_index, (x, y), colour in off_view_markers(state.scene, width, height):
+            _edge_marker(draw_list, ox, oy, width, height, x, y, colour, scale, light_index)
+
+
+def label(draw_list: imgui.ImDrawList, x: float, y: float, colour: int, text: str) -> None:
+    """Text at (x, y) on a dark box a little larger than it."""
+    pad = max(2.0, imgui.get_font_size() * 0.15)
+    size = imgui.calc_text_size(text)
+    draw_list.add_rect_filled(imgui.ImVec2(x - pad, y - pad * 0.5),
+                              imgui.ImVec2(x + size.x + pad, y + size.y + pad * 0.5),
+                              imgui.get_color_u32(BACKING), pad)
+    draw_list.add_text(imgui.ImVec2(x, y), colour, text)
+
+
+def _probe(state: AppState, draw_list: imgui.ImDrawList, ox: float, oy: float, width: int,
+           height: int, scale: float) -> None:
+    result = state.current_probe()
+    if result is None or state.probe_pixel is None:
+        return
+    px, py = state.probe_pixel
+    cross = imgui.get_color_u32(PROBE_COLOUR)
+    thick = widgets.ui_thickness()
+    c = imgui.ImVec2(ox + px + 0.5, oy + py + 0.5)
+    arm = 7.0 * scale
+    dark = imgui.get_color_u32(BACKING)
+    for colour, w in ((dark, thick + 2.0), (cross, thick)):
+        draw_list.add_line(imgui.ImVec2(c.x - arm, c.y), imgui.ImVec2(c.x + arm, c.y), colour, w)
+        draw_list.add_line(imgui.ImVec2(c.x, c.y - arm), imgui.ImVec2(c.x, c.y + arm), colour, w)
+    if not state.show_vectors:
+        return
+    origin = np.asarray(result.at_pixel.point)
+    half = imgui.get_font_size() / 2.0
+    for name, d, colour in instruments.probe_vectors(result, state.selected_light):
+        tip = origin + instruments.ARROW_LENGTH * 1.1 * np.asarray(d)
+        at = picking.screen_position(state.scene, width, height,
+                                     (float(tip[0]), float(tip[1]), float(tip[2])))
+        if at is not None:
+            col = imgui.get_color_u32(imgui.ImVec4(*colour, 1.0))
+            label(draw_list, ox + at[0] - half * 0.5, oy + at[1] - half, col, name)
+    label(draw_list, c.x + 10 * scale, c.y + 8 * scale, cross,
+          instruments.angle_label(result, state.selected_light))
+
+
+def _split(state: AppState, draw_list: imgui.ImDrawList, ox: float, oy: float, width: int,
+           height: int) -> None:
+    if state.split_mode is SplitMode.OFF or state.split_difference:
+        return
+    x = ox + state.split_x * width
+    thick = widgets.ui_thickness()
+    white = imgui.get_color_u32(imgui.ImVec4(1.0, 1.0, 1.0, 0.95))
+    dark = imgui.get_color_u32(BACKING)
+    draw_list.add_line(imgui.ImVec2(x, oy), imgui.ImVec2(x, oy + height), dark, thick + 2.0)
+    draw_list.add_line(imgui.ImVec2(x, oy), imgui.ImVec2(x, oy + height), white, thick)
+    a, b = str(state.split_mode.value).split(" | ")
+    gap = imgui.get_font_size() * 0.6
+    label(draw_list, x - gap - imgui.calc_text_size(a).x, oy + gap, white, a)
+    label(draw_list, x + gap, oy + gap, white, b)
+
+
+def _term_key(state: AppState, draw_list: imgui.ImDrawList, ox: float, oy: float,
+              height: int, scale: float) -> None:
+    """The false colours' key in a corner of the view, so the class can read
+    a term view without the panel (presentation mode)."""
+    font = imgui.get_font_size()
+    pad = font * 0.5
+    x0, y1 = ox + pad, oy + height - pad
+    white = imgui.get_color_u32(imgui.ImVec4(1.0, 1.0, 1.0, 1.0))
+    if state.term_mode in TERM_NAMES:
+        bar_w, bar_h = 12.0 * font, font
+        title = f"{TERM_NAMES[state.term_mode]} of light {state.term_light}"
+        top = y1 - 2 * font - bar_h - pad
+        draw_list.add_rect_filled(imgui.ImVec2(x0 - pad * 0.5, top - pad * 0.5),
+                                  imgui.ImVec2(x0 + bar_w + pad * 0.5, y1 + pad * 0.5),
+                                  imgui.get_color_u32(BACKING), pad * 0.5)
+        draw_list.add_text(imgui.ImVec2(x0, top), white, title)
+        bar_top = top + font * 1.1
+        step = bar_w / (len(COOLWARM) - 1)
+        for i in range(len(COOLWARM) - 1):
+            left = imgui.get_color_u32(imgui.ImVec4(*COOLWARM[i], 1.0))
+            right = imgui.get_color_u32(imgui.ImVec4(*COOLWARM[i + 1], 1.0))
+            draw_list.add_rect_filled_multi_color(
+                imgui.ImVec2(x0 + i * step, bar_top), imgui.ImVec2(x0 + (i + 1) * step,
+                                                                   bar_top + bar_h),
+                left, right, right, left)
+        ticks_y = bar_top + bar_h + font * 0.1
+        for text, at in (("-1", 0.0), ("0", 0.5), ("+1", 1.0)):
+            w = imgui.calc_text_size(text).x
+            draw_list.add_text(imgui.ImVec2(x0 + at * bar_w - at * w, ticks_y), white, text)
+    elif state.term_mode is TermMode.OVEREXPOSURE:
+        text = "clipped: sum above 1 before clamping"
+        swatch = font
+        w = imgui.calc_text_size(text).x
+        top = y1 - font
+        draw_list.add_rect_filled(imgui.ImVec2(x0 - pad * 0.5, top - pad * 0.5),
+                                  imgui.ImVec2(x0 + swatch + pad + w + pad * 0.5,
+                                               y1 + pad * 0.5),
+                                  imgui.get_color_u32(BACKING), pad * 0.5)
+        draw_list.add_rect_filled(imgui.ImVec2(x0, top), imgui.ImVec2(x0 + swatch, top + swatch),
+                                  imgui.get_color_u32(imgui.ImVec4(*state.marker_colour, 1.0)))
+        draw_list.add_text(imgui.ImVec2(x0 + swatch + pad, top), white, text)
+
+
+# ---------------------------------------------------------------- lights out of view
+
+
+def glyph_points(scene: Scene) -> list[tuple[int, np.ndarray]]:
+    """Where each drawn light glyph is in the world: a point or spot light's
+    sphere, a directional light's arrow (its middle), as app.render.glyphs draws."""
+    out = []
+    target = np.asarray(scene.camera.target, dtype=np.float64)
+    for i, light in enumerate(scene.lights):
+        if not light.enabled or light.type is LightType.AMBIENT:
+            continue
+        if light.type is LightType.DIRECTIONAL:
+            d = np.asarray(light.direction, dtype=np.float64)
+            d = d / max(float(np.linalg.norm(d)), 1e-12)
+            out.append((i, target - d * (ARROW_DISTANCE + 0.5 * ARROW_LENGTH)))
+        else:
+            out.append((i, np.asarray(light.position, dtype=np.float64)))
+    return out
+
+
+def off_view_markers(scene: Scene, width: int, height: int
+                     ) -> list[tuple[int, tuple[float, float], tuple[float, float, float]]]:
+    """(light, the direction from the view's centre towards its glyph on the
+    screen (unit, y down), its display colour) for each glyph outside the view."""
+    cam = scene.camera
+    view_proj = projection_matrix(cam, width / max(height, 1)) @ view_matrix(cam)
+    out = []
+    for i, point in glyph_points(scene):
+        clip = view_proj @ np.array([*point, 1.0])
+        w = float(clip[3])
+        if w > 1e-6:
+            nx, ny = clip[0] / w, clip[1] / w
+            if abs(nx) <= 1.0 and abs(ny) <= 1.0:
+                continue  # in view
+            dx, dy = float(nx), float(-ny)
+        else:
+            # Behind the camera: the screen direction is mirrored.
+            dx, dy = float(-clip[0]), float(clip[1])
+            if math.hypot(dx, dy) < 1e-9:
+                dx, dy = 0.0, 1.0
+        dx *= width / 2.0
+        dy *= height / 2.0
+        n = math.hypot(dx, dy)
+        out.append((i, (dx / n, dy / n), display_colour(scene.lights[i])))
+    return out
+
+
+def _edge_marker(draw_list: imgui.ImDrawList, ox: float, oy: float, width: int, height: int,
+                 dx: float, dy: float, colour: tuple[float, float, float], scale: float,
+                 light_index: int) -> None:
+    """A triangle just inside the view's edge, pointing out towards the light."""
+    size = 14.0 * scale
+    margin = size * 1.3
+    cx, cy = width / 2.0, height / 2.0
+    # From the centre along (dx, dy) to the rectangle shrunk by the margin.
+    tx = (cx - margin) / abs(dx) if abs(dx) > 1e-9 else math.inf
+    ty = (cy - margin) / abs(dy) if abs(dy) > 1e-9 else math.inf
+    t = max(min(tx, ty), 0.0)
+    x, y = ox + cx + dx * t, oy + cy + dy * t
+    px, py = -dy, dx
+    tip = imgui.ImVec2(x + dx * size, y + dy * size)
+    left = imgui.ImVec2(x - dx * size * 0.3 + px * size * 0.6,
+                        y - dy * size * 0.3 + py * size * 0.6)
+    right = imgui.ImVec2(x - dx * size * 0.3 - px * size * 0.6,
+                         y - dy * size * 0.3 - py * size * 0.6)
+    col = imgui.get_color_u32(imgui.ImVec4(*colour, 1.0))
+    dark = imgui.get_color_u32(BACKING)
+    draw_list.add_triangle_filled(tip, left, right, col)
+    draw_list.add_triangle(tip, left, right, dark, max(1.0, scale))
+    text = f"light {light_index}"
+    tw = imgui.calc_text_size(text)
+    label(draw_list, x - dx * size * 0.9 - tw.x / 2, y - dy * size * 0.9 - tw.y / 2, col, text)
+
+
+def keep_probe(state: AppState, before: tuple[int, int], after: tuple[int, int]) -> None:
+    """When the view changes size (presentation mode, a resized window), move
+    the probed pixel to where its surface point now is, so the probe and its
+    vectors stay on the same point instead of landing on the background."""
+    result = state.probe
+    if before == after or 0 in before or state.probe_pixel is None or result is None:
+        return
+    at = picking.screen_position(state.scene, after[0], after[1], result.at_pixel.point)
+    if at is not None and 0 <= at[0] < after[0] and 0 <= at[1] < after[1]:
+        state.probe_pixel = (int(at[0]), int(at[1]))

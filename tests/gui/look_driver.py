@@ -1,0 +1,304 @@
+"""What the class sees (issue 12's items 4 and 6, issue 17's 6), in the real window:
+
+    python tests/gui/look_driver.py OUT_DIR
+
+- every string the panels draw, at 1x and 2x UI scale, checked against the
+  loaded font's glyphs at the size it is drawn at (no fallback character);
+- the glyph arrow's width in the view's pixels at 1x and 2x;
+- an open combo's list is opaque (its pixels are the popup colour exactly),
+  and Esc closes it;
+- a light outside the view gets a marker in its colour at the view's edge.
+
+Results go to OUT_DIR/look.json; tests/gui/test_look.py asserts on them.
+"""
+
+from __future__ import annotations
+
+import functools
+import json
+import sys
+import traceback
+from collections.abc import Callable
+from dataclasses import replace
+from pathlib import Path
+from typing import Any
+
+ROOT = Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(ROOT))
+
+import numpy as np  # noqa: E402
+from imgui_bundle import imgui, implot  # noqa: E402
+from imgui_bundle.immapp import testing  # noqa: E402
+from PIL import Image  # noqa: E402
+
+from app.gui import fonts, shortcuts, tooltips  # noqa: E402
+from app.gui.app import PANEL_WINDOW, Lab, run_with_test  # noqa: E402
+from app.gui.state import AppState, load_preset  # noqa: E402
+from app.scene import Camera, Light, LightType, Material, SceneObject  # noqa: E402
+from tests.gui.frames import view_pixels  # noqa: E402
+
+WINDOW = (1280, 720)
+Ctx = Any
+HEADERS = ("Scene", "Lights", "Objects", "Material", "Shading", "Camera", "View and classroom",
+           "Pixel probe", "Plots", "Split and term views", "Energy budget", "Code view",
+           "Stats", "Help")
+# The calls that draw a caller's text, and which of their arguments are text.
+TEXT_CALLS: dict[str, tuple[int, ...]] = {
+    "text": (0,), "text_disabled": (0,), "text_colored": (1,), "text_wrapped": (0,),
+    "button": (0,), "small_button": (0,), "checkbox": (0,), "radio_button": (0,),
+    "selectable": (0,), "begin_combo": (0, 1), "collapsing_header": (0,),
+    "tree_node_ex": (0,), "set_tooltip": (0,), "set_item_tooltip": (0,),
+    "slider_float": (0, 4), "drag_float": (0, 5), "color_edit3": (0,), "input_float": (0,),
+    "begin_table": (0,),
+}
+PLOT_CALLS: dict[str, tuple[int, ...]] = {
+    "begin_plot": (0,), "setup_axes": (0, 1), "plot_line": (0,), "plot_scatter": (0,),
+}
+
+
+class Recorder:
+    """Wraps ImGui's text-drawing calls; each string is checked at the font
+    size it is drawn at, on the GUI thread, inside the frame."""
+
+    def __init__(self) -> None:
+        self.seen: dict[str, list[str]] = {}
+        self.on = False
+
+    def check(self, text: str) -> None:
+        shown = text.split("##")[0]
+        if shown and self.on:
+            key = f"{imgui.get_font_size():.0f}px: {shown}"
+            if key not in self.seen:
+                self.seen[key] = fonts.missing(shown)
+
+    def wrap(self, module: Any, name: str, positions: tuple[int, ...]) -> None:
+        original: Callable[..., Any] = getattr(module, name)
+
+        @functools.wraps(original)
+        def wrapped(*args: Any, **kwargs: Any) -> Any:
+            for i in positions:
+                if i < len(args) and isinstance(args[i], str):
+                    self.check(args[i])
+            return original(*args, **kwargs)
+        setattr(module, name, wrapped)
+
+    def install(self) -> None:
+        for name, positions in TEXT_CALLS.items():
+            self.wrap(imgui, name, positions)
+        for name, positions in PLOT_CALLS.items():
+            self.wrap(implot, name, positions)
+        self.wrap(imgui.ImDrawList, "add_text", (2,))
+
+
+RECORDER = Recorder()
+
+
+def settle(ctx: Ctx, frames: int = 3) -> None:
+    ctx.yield_(frames)
+
+
+def in_frame(ctx: Ctx, lab: Lab, fn: Callable[[], Any]) -> Any:
+    box: list[Any] = []
+    lab.call_in_frame(lambda: box.append(fn()))
+    for _ in range(30):
+        ctx.yield_()
+        if box:
+            return box[0]
+    raise RuntimeError("the GUI thread did not run the call")
+
+
+def capture(ctx: Ctx, out: Path, name: str) -> np.ndarray:
+    path = out / f"{name}.png"
+    testing.capture(ctx, str(path))
+    return np.asarray(Image.open(path).convert("RGB"))
+
+
+# ---------------------------------------------------------------- steps
+
+
+def step_every_string(ctx: Ctx, lab: Lab, out: Path) -> dict[str, Any]:
+    state = lab.state
+    # A bright spot, so the probed pixel clips and its equation shows "→".
+    scene = load_preset("warn-spotlight")
+    bright = tuple(replace(light, intensity=4.0) for light in scene.lights)
+    state.replace_document(replace(scene, lights=bright), preset_name=None, path=None,
+                           status="")
+    ctx.set_ref(f"//{PANEL_WINDOW}")
+    for header in HEADERS:
+        ctx.item_open(header)
+    result: dict[str, Any] = {}
+    for scale in (1.0, 2.0):
+        state.ui_scale = scale
+        settle(ctx, 4)
+        px = view_pixels(ctx, lab).astype(int)
+        y, x = np.unravel_index(int(np.argmax(px.sum(axis=-1))), px.shape[:2])
+        state.probe_pixel = (int(x), int(y))  # the brightest: it clips
+        settle(ctx, 6)
+        RECORDER.on = True
+        settle(ctx, 4)
+        RECORDER.on = False
+        # Tooltips show only on hover: check their table's every text too,
+        # and the help table, at this scale's size.
+        extra = [*tooltips.TIPS.values(), tooltips.EQUATION,
+                 *(s.keys + " " + s.does for s in shortcuts.TABLE)]
+        missing_extra = in_frame(ctx, lab, lambda extra=extra: {
+            t: fonts.missing(t) for t in extra if fonts.missing(t)})
+        result[f"{scale:g}x"] = {"probed": state.current_probe() is not None,
+                                 "font_px": in_frame(ctx, lab, imgui.get_font_size),
+                                 "missing_extra": missing_extra}
+    state.ui_scale = 1.0
+    state.probe_pixel = None
+    settle(ctx, 3)
+    result["strings"] = len(RECORDER.seen)
+    result["missing"] = {k: v for k, v in RECORDER.seen.items() if v}
+    result["characters"] = "".join(sorted({ch for k in RECORDER.seen for ch in k}))
+    result["sizes"] = sorted({k.split("px")[0] for k in RECORDER.seen})
+    return result
+
+
+def _arrow_scene(state: AppState) -> None:
+    scene = load_preset("phong-full")
+    state.replace_document(replace(
+        scene, lights=(Light(type=LightType.DIRECTIONAL, direction=(1.0, 0.0, 0.0),
+                             color=(0.0, 1.0, 0.0)),),
+        objects=(SceneObject(material=Material(kd=(0.2, 0.2, 0.2))),),
+        camera=Camera(eye=(0.0, 0.0, 6.0)), background=(0.0, 0.0, 0.0)),
+        preset_name=None, path=None, status="")
+
+
+def step_glyph_width(ctx: Ctx, lab: Lab, out: Path) -> dict[str, Any]:
+    """The arrow glyph (a horizontal shaft left of the target) in the view's
+    pixels: its thickness per column, at 1x and 2x UI scale."""
+    state = lab.state
+    _arrow_scene(state)
+    result: dict[str, Any] = {}
+    for scale in (1.0, 2.0):
+        state.ui_scale = scale
+        state.show_glyphs = False
+        settle(ctx, 4)
+        off = view_pixels(ctx, lab).astype(int)
+        state.show_glyphs = True
+        settle(ctx, 4)
+        on = view_pixels(ctx, lab).astype(int)
+        green = (on[..., 1] > 100) & (np.abs(on - off).sum(axis=-1) > 60)
+        cols = np.nonzero(green.any(axis=0))[0]
+        # The shaft: the middle half of the arrow's columns (no head, no tail end).
+        span = cols[len(cols) // 4: 3 * len(cols) // 4] if len(cols) else cols
+        counts = [int(green[:, c].sum()) for c in span]
+        result[f"{scale:g}x"] = {"columns": len(cols),
+                                 "median_width": float(np.median(counts)) if counts else 0.0}
+    state.ui_scale = 1.0
+    settle(ctx, 3)
+    return result
+
+
+def step_popup_opaque(ctx: Ctx, lab: Lab, out: Path) -> dict[str, Any]:
+    """An open combo's list over the panel: its empty pixels are the popup
+    colour itself, not a blend with what is behind; Esc closes it."""
+    ctx.set_ref(f"//{PANEL_WINDOW}")
+    for header in HEADERS:
+        ctx.item_close(header)
+    ctx.item_open("Material")
+    lab.state.selected_object = 0
+    # Red behind the list: any transparency in it would show red.
+    style = imgui.get_style()
+    panel_bg = style.color_(imgui.Col_.window_bg)
+    in_frame(ctx, lab, lambda: style.set_color_(imgui.Col_.window_bg,
+                                                imgui.ImVec4(1.0, 0.0, 0.0, 1.0)))
+    settle(ctx)
+    ctx.item_click("material0/Library")
+    settle(ctx, 3)
+    popup = in_frame(ctx, lab, lambda: _top_popup())
+    shot = capture(ctx, out, "popup-open")
+    bg = in_frame(ctx, lab, lambda: tuple(imgui.get_style().color_(imgui.Col_.popup_bg)))
+    result: dict[str, Any] = {"popup": popup, "popup_bg": list(bg)}
+    if popup is not None:
+        x0, y0, x1, y1 = (int(v) for v in popup)
+        # A strip right of the names, left of the scroll bar.
+        xa = x0 + int(0.6 * (x1 - x0))
+        patch = shot[y0 + 6:y1 - 6, xa:xa + 8].reshape(-1, 3).astype(int)
+        expected = np.round(np.asarray(bg[:3]) * 255).astype(int)
+        diff = np.abs(patch - expected).max(axis=1)
+        result["share_exact"] = float((diff <= 1).mean())
+    ctx.key_press(imgui.Key.escape)
+    settle(ctx, 3)
+    in_frame(ctx, lab, lambda: style.set_color_(imgui.Col_.window_bg, panel_bg))
+    result["open_after_esc"] = in_frame(ctx, lab, lambda: imgui.is_popup_open(
+        "", imgui.PopupFlags_.any_popup_id | imgui.PopupFlags_.any_popup_level))
+    return result
+
+
+def _top_popup() -> tuple[float, float, float, float] | None:
+    g = imgui.get_current_context()
+    for window in g.windows:
+        if window.active and window.name.startswith("##Combo_"):
+            return (window.pos.x, window.pos.y, window.pos.x + window.size.x,
+                    window.pos.y + window.size.y)
+    return None
+
+
+def step_off_view_marker(ctx: Ctx, lab: Lab, out: Path) -> dict[str, Any]:
+    """A green point light far left of the view: a green marker at the view's
+    left edge, level with the light; none with the glyphs hidden."""
+    state = lab.state
+    _arrow_scene(state)
+    light = Light(type=LightType.POINT, position=(-30.0, 0.0, 0.0), color=(0.0, 1.0, 0.0))
+    state.replace_document(replace(state.scene, lights=(light,)), preset_name=None, path=None,
+                           status="")
+    result: dict[str, Any] = {}
+    for glyphs in (True, False):
+        state.show_glyphs = glyphs
+        settle(ctx, 4)
+        shot = capture(ctx, out, f"off-view-{glyphs}").astype(int)
+        w, h = lab.viewport.size if lab.viewport else (0, 0)
+        band = shot[h // 2 - 40: h // 2 + 40, 0:40]
+        right = shot[h // 2 - 40: h // 2 + 40, w - 40:w]
+        green = (band[..., 1] > 180) & (band[..., 0] < 80) & (band[..., 2] < 80)
+        green_right = (right[..., 1] > 180) & (right[..., 0] < 80) & (right[..., 2] < 80)
+        result[str(glyphs)] = {"left_edge": int(green.sum()), "right_edge": int(green_right.sum())}
+    state.show_glyphs = True
+    return result
+
+
+STEPS: tuple[tuple[str, Callable[[Ctx, Lab, Path], dict[str, Any]]], ...] = (
+    ("every_string", step_every_string),
+    ("glyph_width", step_glyph_width),
+    ("popup_opaque", step_popup_opaque),
+    ("off_view_marker", step_off_view_marker),
+)
+
+
+def main(out: Path) -> int:
+    out.mkdir(parents=True, exist_ok=True)
+    RECORDER.install()
+    state = AppState.from_scene(load_preset("phong-full"), preset_name="phong-full")
+    lab = Lab(state, screenshot_dir=out / "screenshots")
+    lab.dialogs.native = False
+    lab.strict = True
+    lab.warm_up = False  # keep the two cores for the steps
+    results: dict[str, Any] = {}
+
+    def test(ctx: Ctx) -> None:
+        ctx.yield_(5)
+        for name, step in STEPS:
+            try:
+                data = step(ctx, lab, out)
+                data["engine_error"] = bool(ctx.is_error())
+                results[name] = data
+            except Exception:
+                results[name] = {"exception": traceback.format_exc()}
+            if ctx.is_error():
+                break
+
+    error = None
+    try:
+        run_with_test(lab, test, WINDOW)
+    except Exception as e:
+        error = str(e)
+    results["_engine"] = {"error": error, "frames": lab.frames}
+    (out / "look.json").write_text(json.dumps(results, indent=2, default=str))
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main(Path(sys.argv[1]).resolve()))

@@ -1,0 +1,72 @@
+"""What the class sees, in the real window (tests/gui/look_driver.py): every
+string drawable at 1x and 2x, lines a projector shows, opaque popups that Esc
+closes, and a marker for a light outside the view."""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[2]
+DRIVER = Path(__file__).with_name("look_driver.py")
+
+
+@pytest.fixture(scope="module")
+def look(display: str, tmp_path_factory: pytest.TempPathFactory) -> dict[str, Any]:
+    out = tmp_path_factory.mktemp("look")
+    env = {**os.environ, "DISPLAY": display, "PYTHONPATH": str(ROOT)}
+    proc = subprocess.run([sys.executable, str(DRIVER), str(out)], env=env, cwd=ROOT,
+                          capture_output=True, text=True, timeout=120)
+    results = out / "look.json"
+    assert results.exists(), f"the lab did not finish:\n{proc.stdout[-3000:]}{proc.stderr[-3000:]}"
+    return dict(json.loads(results.read_text()))
+
+
+def step(look: dict[str, Any], name: str) -> dict[str, Any]:
+    assert name in look, f"step {name} did not run: {look.get('_engine')}"
+    data = look[name]
+    assert "exception" not in data, data["exception"]
+    assert not data["engine_error"], look["_engine"]
+    return dict(data)
+
+
+def test_every_string_drawn_has_its_glyphs_at_1x_and_2x(look: dict[str, Any]) -> None:
+    data = step(look, "every_string")
+    assert data["sizes"] == ["15", "30"], "drawn at both UI scales"
+    assert data["1x"]["probed"] and data["2x"]["probed"], "the probe's equation was drawn"
+    assert data["strings"] > 300, "every panel was open"
+    # DroidSans alone lacks "→" (the clipped probe's equation): the merged
+    # symbols font must supply it, at both sizes.
+    assert "→" in data["characters"] and "·" in data["characters"]
+    assert data["missing"] == {}, data["missing"]
+    assert data["1x"]["missing_extra"] == {} and data["2x"]["missing_extra"] == {}
+
+
+def test_glyph_lines_are_at_least_2px_and_scale_with_the_ui(look: dict[str, Any]) -> None:
+    data = step(look, "glyph_width")
+    one, two = data["1x"]["median_width"], data["2x"]["median_width"]
+    assert data["1x"]["columns"] > 50, "the arrow is in the view"
+    assert one >= 2.0, f"the arrow's shaft is {one} px wide at 1x"
+    assert 1.6 * one <= two <= 2.6 * one, f"1x: {one} px, 2x: {two} px"
+
+
+def test_popups_are_opaque_and_esc_closes_them(look: dict[str, Any]) -> None:
+    data = step(look, "popup_opaque")
+    assert data["popup"] is not None, "the Library list opened"
+    assert data["popup_bg"][3] == 1.0
+    assert data["share_exact"] == 1.0, "red behind the list shows through it"
+    assert data["open_after_esc"] is False
+
+
+def test_a_light_out_of_view_gets_a_marker_at_the_edge_in_its_colour(
+        look: dict[str, Any]) -> None:
+    data = step(look, "off_view_marker")
+    assert data["True"]["left_edge"] >= 20, "a green marker at the left edge"
+    assert data["True"]["right_edge"] == 0, "and only on the light's side"
+    assert data["False"]["left_edge"] == 0, "no marker with the glyphs hidden"
