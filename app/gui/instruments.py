@@ -157,9 +157,9 @@ def angle_label(probe: Probe, light_index: int) -> str:
     lp = light_probe(probe, light_index)
     if lp is None:
         return "no light"
-    parts = [f"N-L {_deg(lp.angle_nl)}", f"R-V {_deg(lp.angle_rv)}"]
+    parts = [f"∠NL {_deg(lp.angle_nl)}", f"∠RV {_deg(lp.angle_rv)}"]
     if probe.specular_model is SpecularModel.BLINN:
-        parts.append(f"N-H {_deg(lp.angle_nh)}")
+        parts.append(f"∠NH {_deg(lp.angle_nh)}")
     return f"light {lp.index}: " + ", ".join(parts)
 
 
@@ -169,7 +169,7 @@ def _r(x: float) -> str:
 
 
 def _deg(a: float) -> str:
-    return "-" if math.isnan(a) else f"{a:.1f} deg"
+    return "-" if math.isnan(a) else f"{a:.1f}°"
 
 
 # ---------------------------------------------------------------- the plots
@@ -227,12 +227,12 @@ def plots(scene: Scene, material: Material, light_index: int, probe: Probe | Non
         x = lp.angle_rv if model is SpecularModel.PHONG else 2.0 * lp.angle_nh
         if not math.isnan(x):
             mark = (x, lp.specular_factor)
-    out.append(Plot("Specular lobe", "alpha (deg from R)", "factor", (own, match), mark, 90.0))
+    out.append(Plot("Specular lobe", "\u03b1 (° from R)", "factor", (own, match), mark, 90.0))
     # Lambert's cosine against the angle between N and L.
     wide = np.linspace(0.0, 180.0, 361)
     lambert = Curve("max(cos, 0)", wide, teaching.lambert(wide))
     mark = (lp.angle_nl, lp.diffuse_factor) if lp is not None else None
-    out.append(Plot("Lambert", "N-L angle (deg)", "factor", (lambert,), mark, 180.0))
+    out.append(Plot("Lambert", "∠NL (°)", "factor", (lambert,), mark, 180.0))
     light = scene.lights[light_index] if 0 <= light_index < len(scene.lights) else None
     if light is not None and light.type in (LightType.POINT, LightType.SPOT):
         reach = max(10.0, 1.5 * (lp.distance or 0.0) if lp is not None else 10.0)
@@ -249,5 +249,5 @@ def plots(scene: Scene, material: Material, light_index: int, probe: Probe | Non
                      teaching.warn_falloff(light.spot_exponent, light.spot_cutoff, ANGLES))
         mark = (lp.spot_angle, lp.spot) if lp is not None and lp.spot_angle is not None \
             else None
-        out.append(Plot("Warn spot", "gamma (deg from axis)", "factor", (warn,), mark, 90.0))
+        out.append(Plot("Warn spot", "\u03b3 (° from the axis)", "factor", (warn,), mark, 90.0))
     return out
