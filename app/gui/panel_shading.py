@@ -38,8 +38,7 @@ def _matches(shading: Shading, convention: dict[str, object]) -> bool:
 def _radio_row(state: AppState, field: str, options: tuple[tuple[str, object], ...]) -> None:
     current = getattr(state.scene.shading, field)
     for i, (label, value) in enumerate(options):
-        if i:
-            imgui.same_line()
+        widgets.flow(i == 0, label)
         if imgui.radio_button(label, current == value):
             _set(state, field, **{field: value})
 
@@ -69,8 +68,7 @@ def draw(state: AppState) -> None:
     imgui.separator()
     terms = s.terms
     for i, name in enumerate(("ambient", "diffuse", "specular", "emission")):
-        if i:
-            imgui.same_line()
+        widgets.flow(i == 0, name.capitalize())
         changed, on = imgui.checkbox(name.capitalize(), getattr(terms, name))
         tooltips.tip(f"shading.{name}")
         if changed:

@@ -35,10 +35,15 @@ def draw(state: AppState, ox: float, oy: float, width: int, height: int) -> None
             _edge_marker(draw_list, ox, oy, width, height, x, y, colour, scale, light_index)
 
 
-def label(draw_list: imgui.ImDrawList, x: float, y: float, colour: int, text: str) -> None:
-    """Text at (x, y) on a dark box a little larger than it."""
+def label(draw_list: imgui.ImDrawList, x: float, y: float, colour: int, text: str,
+          inside: tuple[float, float, float, float] | None = None) -> None:
+    """Text at (x, y) on a dark box a little larger than it; moved inside the
+    rectangle `inside` (x0, y0, x1, y1: the view) where it would run out."""
     pad = max(2.0, imgui.get_font_size() * 0.15)
     size = imgui.calc_text_size(text)
+    if inside is not None:
+        x = max(min(x, inside[2] - size.x - pad), inside[0] + pad)
+        y = max(min(y, inside[3] - size.y - pad), inside[1] + pad)
     draw_list.add_rect_filled(imgui.ImVec2(x - pad, y - pad * 0.5),
                               imgui.ImVec2(x + size.x + pad, y + size.y + pad * 0.5),
                               imgui.get_color_u32(BACKING), pad)
@@ -69,9 +74,15 @@ def _probe(state: AppState, draw_list: imgui.ImDrawList, ox: float, oy: float, w
                                      (float(tip[0]), float(tip[1]), float(tip[2])))
         if at is not None:
             col = imgui.get_color_u32(imgui.ImVec4(*colour, 1.0))
-            label(draw_list, ox + at[0] - half * 0.5, oy + at[1] - half, col, name)
-    label(draw_list, c.x + 10 * scale, c.y + 8 * scale, cross,
-          instruments.angle_label(result, state.selected_light))
+            label(draw_list, ox + at[0] - half * 0.5, oy + at[1] - half, col, name,
+                  (ox, oy, ox + width, oy + height))
+    # The angles in the view's top left corner (below the split line's
+    # names), where they cover no arrow.
+    pad = imgui.get_font_size() * 0.6
+    top = oy + pad + (imgui.get_font_size() * 1.6 if state.split_mode is not SplitMode.OFF
+                      else 0.0)
+    label(draw_list, ox + pad, top, cross, instruments.angle_label(result, state.selected_light),
+          (ox, oy, ox + width, oy + height))
 
 
 def _split(state: AppState, draw_list: imgui.ImDrawList, ox: float, oy: float, width: int,
@@ -204,7 +215,10 @@ def _edge_marker(draw_list: imgui.ImDrawList, ox: float, oy: float, width: int, 
     draw_list.add_triangle(tip, left, right, dark, max(1.0, scale))
     text = f"light {light_index}"
     tw = imgui.calc_text_size(text)
-    label(draw_list, x - dx * size * 0.9 - tw.x / 2, y - dy * size * 0.9 - tw.y / 2, col, text)
+    # The name beside the triangle, on its inner side, clear of it.
+    away = size * 0.6 + abs(dx) * tw.x / 2 + abs(dy) * tw.y / 2 + size * 0.3
+    label(draw_list, x - dx * away - tw.x / 2, y - dy * away - tw.y / 2, col, text,
+          (ox, oy, ox + width, oy + height))
 
 
 def keep_probe(state: AppState, before: tuple[int, int], after: tuple[int, int]) -> None:

@@ -158,3 +158,17 @@ def ui_thickness() -> float:
     """A line's width in the window's pixels: 2 px at 1x, growing with the UI
     scale (the font's size), so lines stay visible on a projector."""
     return max(2.0, imgui.get_font_size() / 7.5)
+
+
+def flow(first: bool, label: str) -> None:
+    """Before a checkbox or radio button in a row: stay on the line if it
+    fits, else start a new one (a row cut at the panel's edge at 2x UI scale
+    hid its last choice)."""
+    if first:
+        return
+    style = imgui.get_style()
+    width = imgui.get_frame_height() + style.item_inner_spacing.x \
+        + imgui.calc_text_size(label.split("##")[0]).x
+    right = imgui.get_cursor_screen_pos().x + imgui.get_content_region_avail().x
+    if imgui.get_item_rect_max().x + style.item_spacing.x + width <= right:
+        imgui.same_line()
