@@ -405,7 +405,7 @@ class Lab:
         if shortcut is None:
             return
         state = self.state
-        actions: dict[str, Callable[[], None]] = {
+        actions: dict[str, Callable[[], object]] = {
             "undo": state.undo, "redo": state.redo,
             "save": lambda: self.dialogs.save(state),
             "open": lambda: self.dialogs.ask_open(state),

@@ -7,6 +7,7 @@ colour. Widths follow the UI scale (app.gui.widgets.ui_thickness)."""
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 
 import numpy as np
 from imgui_bundle import imgui
@@ -33,6 +34,10 @@ def draw(state: AppState, ox: float, oy: float, width: int, height: int) -> None
     if state.show_glyphs:
         for light_index, (x, y), colour in off_view_markers(state.scene, width, height):
             _edge_marker(draw_list, ox, oy, width, height, x, y, colour, scale, light_index)
+
+
+def _rgba(rgb: Sequence[float]) -> imgui.ImVec4:
+    return imgui.ImVec4(float(rgb[0]), float(rgb[1]), float(rgb[2]), 1.0)
 
 
 def label(draw_list: imgui.ImDrawList, x: float, y: float, colour: int, text: str,
@@ -68,12 +73,12 @@ def _probe(state: AppState, draw_list: imgui.ImDrawList, ox: float, oy: float, w
         return
     origin = np.asarray(result.at_pixel.point)
     half = imgui.get_font_size() / 2.0
-    for name, d, colour in instruments.probe_vectors(result, state.selected_light):
+    for name, d, rgb in instruments.probe_vectors(result, state.selected_light):
         tip = origin + instruments.ARROW_LENGTH * 1.1 * np.asarray(d)
         at = picking.screen_position(state.scene, width, height,
                                      (float(tip[0]), float(tip[1]), float(tip[2])))
         if at is not None:
-            col = imgui.get_color_u32(imgui.ImVec4(*colour, 1.0))
+            col = imgui.get_color_u32(_rgba(rgb))
             label(draw_list, ox + at[0] - half * 0.5, oy + at[1] - half, col, name,
                   (ox, oy, ox + width, oy + height))
     # The angles in the view's top left corner (below the split line's
@@ -120,8 +125,8 @@ def _term_key(state: AppState, draw_list: imgui.ImDrawList, ox: float, oy: float
         bar_top = top + font * 1.1
         step = bar_w / (len(COOLWARM) - 1)
         for i in range(len(COOLWARM) - 1):
-            left = imgui.get_color_u32(imgui.ImVec4(*COOLWARM[i], 1.0))
-            right = imgui.get_color_u32(imgui.ImVec4(*COOLWARM[i + 1], 1.0))
+            left = imgui.get_color_u32(_rgba(COOLWARM[i]))
+            right = imgui.get_color_u32(_rgba(COOLWARM[i + 1]))
             draw_list.add_rect_filled_multi_color(
                 imgui.ImVec2(x0 + i * step, bar_top), imgui.ImVec2(x0 + (i + 1) * step,
                                                                    bar_top + bar_h),
@@ -140,7 +145,7 @@ def _term_key(state: AppState, draw_list: imgui.ImDrawList, ox: float, oy: float
                                                y1 + pad * 0.5),
                                   imgui.get_color_u32(BACKING), pad * 0.5)
         draw_list.add_rect_filled(imgui.ImVec2(x0, top), imgui.ImVec2(x0 + swatch, top + swatch),
-                                  imgui.get_color_u32(imgui.ImVec4(*state.marker_colour, 1.0)))
+                                  imgui.get_color_u32(_rgba(state.marker_colour)))
         draw_list.add_text(imgui.ImVec2(x0 + swatch + pad, top), white, text)
 
 
@@ -209,7 +214,7 @@ def _edge_marker(draw_list: imgui.ImDrawList, ox: float, oy: float, width: int, 
                         y - dy * size * 0.3 + py * size * 0.6)
     right = imgui.ImVec2(x - dx * size * 0.3 - px * size * 0.6,
                          y - dy * size * 0.3 - py * size * 0.6)
-    col = imgui.get_color_u32(imgui.ImVec4(*colour, 1.0))
+    col = imgui.get_color_u32(_rgba(colour))
     dark = imgui.get_color_u32(BACKING)
     draw_list.add_triangle_filled(tip, left, right, col)
     draw_list.add_triangle(tip, left, right, dark, max(1.0, scale))
