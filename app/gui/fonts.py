@@ -2,7 +2,7 @@
 
 DroidSans has no "→", "∘", "ᵀ", "ₖ" or "⁻", which the probe's equation and
 the help texts use; without them ImGui draws "?" or a box. symbols.ttf beside
-this module is a subset of DejaVu Sans (free licence, see docs/gui.md) holding
+this module is a subset of DejaVu Sans (its licence: symbols-LICENSE.txt) holding
 whole Unicode blocks, so any symbol a later string uses is there too:
 
     pyftsubset DejaVuSans.ttf --output-file=app/gui/symbols.ttf \
