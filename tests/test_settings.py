@@ -60,3 +60,31 @@ def test_an_oversized_file_is_set_aside(tmp_path: Path) -> None:
     loaded, problem = settings.load(where)
     assert loaded == Settings() and problem is not None and "larger than" in problem
     assert len(list(tmp_path.glob("settings.toml.bad-*"))) == 1
+
+
+def test_the_lab_saves_its_scale_window_and_file_at_exit(
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    from app.gui.app import Lab
+    from app.gui.state import AppState, load_preset
+
+    where = tmp_path / "settings.toml"
+    monkeypatch.setenv(settings.ENV_FILE, str(where))
+    document = tmp_path / "lecture.toml"
+    lab = Lab(AppState.from_scene(load_preset("phong-full"), path=document))
+    lab.settings = Settings()
+    lab.state.ui_scale = 1.5
+
+    class Window:
+        def geometry(self) -> tuple[tuple[int, int], tuple[int, int]]:
+            return (1920, 1080), (10, 20)
+
+    lab.window = Window()
+    lab.before_exit()
+    saved, problem = settings.load()
+    assert problem is None
+    assert (saved.ui_scale, saved.window_size, saved.window_pos) == (1.5, (1920, 1080), (10, 20))
+    assert saved.recent_files == (str(document.resolve()),)
+    # A lab without settings (the tests' labs) writes none.
+    where.unlink()
+    Lab(AppState.from_scene(load_preset("phong-full"))).before_exit()
+    assert not where.exists()

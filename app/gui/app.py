@@ -494,6 +494,8 @@ def run(scene: Scene, *, preset_name: str | None = None, path: Path | None = Non
     lab = Lab(state, recovery=Recovery.for_user())
     lab.settings, problem = settings.load()
     state.ui_scale = lab.settings.ui_scale
+    if lab.settings.last_folder is not None and Path(lab.settings.last_folder).is_dir():
+        lab.dialogs.start_folder = Path(lab.settings.last_folder)
     if problem is not None:
         state.status = problem
     params = runner_params(lab, lab.settings.window_size or size)

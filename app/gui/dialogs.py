@@ -35,6 +35,7 @@ def native_dialogs_available() -> bool:
 @dataclass
 class Dialogs:
     native: bool = field(default_factory=native_dialogs_available)
+    start_folder: Path | None = None  # where Open... starts: the settings' last folder
     _pending_open: pfd.open_file | None = None
     _pending_save: pfd.save_file | None = None
     # The in-app fallback: which action the typed path is for.
@@ -54,7 +55,8 @@ class Dialogs:
         def on_path(p: Path) -> None:
             documents.open_path(state, p)
         if self.native:
-            self._pending_open = pfd.open_file("Open a scene", str(Path.cwd()), SCENE_FILTERS)
+            start = self.start_folder if self.start_folder is not None else Path.cwd()
+            self._pending_open = pfd.open_file("Open a scene", str(start), SCENE_FILTERS)
         else:
             self._ask_path("Open a .toml preset or a lab PNG", on_path)
 

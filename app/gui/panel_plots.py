@@ -79,11 +79,13 @@ def _plot(plot: instruments.Plot, height: float) -> None:
     peak = max(float(np.max(c.y[np.isfinite(c.y)], initial=0.0)) for c in plot.curves)
     top = min(max(1.05, peak * 1.05), 10.0)
     implot.setup_axes_limits(0.0, plot.x_max, 0.0, top, imgui.Cond_.always)
+    # Curves and the mark grow with the UI scale, like the rest of the view.
+    scale = imgui.get_font_size() / 15.0
     for curve in plot.curves:
-        implot.plot_line(curve.label, curve.x, curve.y)
+        implot.plot_line(curve.label, curve.x, curve.y, implot.Spec(line_weight=1.5 * scale))
     if plot.mark is not None:
         # Every colour the item has, so the legend's swatch is the marker's.
-        spec = implot.Spec(marker=implot.Marker_.circle, marker_size=5,
+        spec = implot.Spec(marker=implot.Marker_.circle, marker_size=5 * scale,
                            line_color=MARK_COLOUR, fill_color=MARK_COLOUR,
                            marker_line_color=MARK_COLOUR, marker_fill_color=MARK_COLOUR)
         implot.plot_scatter(f"pixel ({plot.mark[0]:.1f}, {plot.mark[1]:.3g})",
