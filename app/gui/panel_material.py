@@ -18,7 +18,7 @@ from app.scene import Material
 # preset loader accepts.
 SHININESS_SLIDER = (1.0, 1000.0)
 WARNING_COLOUR = imgui.ImVec4(1.0, 0.75, 0.2, 1.0)
-CUSTOM = "custom (choose a classic)"
+CUSTOM = "custom"  # not one of the classics (the list has them)
 
 
 def library_name(m: Material) -> str | None:

@@ -38,6 +38,15 @@ def draw(state: AppState) -> None:
     follow_probe(state)
     if not imgui.collapsing_header("Pixel probe", imgui.TreeNodeFlags_.default_open):
         return
+    # Every line wraps at the panel's edge (at 2x UI scale the sums do not fit).
+    imgui.push_text_wrap_pos(0.0)
+    try:
+        _draw(state)
+    finally:
+        imgui.pop_text_wrap_pos()
+
+
+def _draw(state: AppState) -> None:
     result = state.current_probe()
     if state.probe_pixel is None:
         imgui.text_wrapped("Ctrl+click a pixel of the 3D view (Ctrl+drag to sweep): the "

@@ -51,6 +51,8 @@ TEXT_CALLS: dict[str, tuple[int, ...]] = {
     "slider_float": (0, 4), "drag_float": (0, 5), "color_edit3": (0,), "input_float": (0,),
     "begin_table": (0,),
 }
+CUT_CALLS = ("text", "text_disabled", "text_colored", "button", "small_button", "checkbox",
+             "radio_button", "begin_combo")
 PLOT_CALLS: dict[str, tuple[int, ...]] = {
     "begin_plot": (0,), "setup_axes": (0, 1), "plot_line": (0,), "plot_scatter": (0,),
 }
@@ -63,6 +65,7 @@ class Recorder:
     def __init__(self) -> None:
         self.seen: dict[str, list[str]] = {}
         self.on = False
+        self.cut: set[str] = set()  # labels that run past the panel's edge, or out of a combo
 
     def check(self, text: str) -> None:
         shown = text.split("##")[0]
@@ -79,8 +82,30 @@ class Recorder:
             for i in positions:
                 if i < len(args) and isinstance(args[i], str):
                     self.check(args[i])
-            return original(*args, **kwargs)
+            result = original(*args, **kwargs)
+            if self.on and name in CUT_CALLS and args and isinstance(args[0], str):
+                self.check_fits(name, args)
+            return result
         setattr(module, name, wrapped)
+
+    def check_fits(self, name: str, args: tuple[Any, ...]) -> None:
+        """The item just drawn in the side panel ends inside it; a combo's
+        preview fits its box (ImGui clips it, mid-word, otherwise)."""
+        window = imgui.internal.get_current_window()
+        if window.name != PANEL_WINDOW:
+            return
+        right = window.work_rect.max.x
+        label = str(args[0]).split("##")[0]
+        if imgui.get_item_rect_max().x > right + 1.0:
+            self.cut.add(f"{imgui.get_font_size():.0f}px: {label}")
+        if name == "begin_combo" and len(args) > 1 and isinstance(args[1], str):
+            room = imgui.get_item_rect_size().x - imgui.get_frame_height() \
+                - 2 * imgui.get_style().frame_padding.x
+            if label:  # the label is drawn right of the box: the box is the item width
+                room = imgui.calc_item_width() - imgui.get_frame_height() \
+                    - 2 * imgui.get_style().frame_padding.x
+            if imgui.calc_text_size(args[1]).x > room + 1.0:
+                self.cut.add(f"{imgui.get_font_size():.0f}px: combo {label!r} shows {args[1]!r}")
 
     def install(self) -> None:
         for name, positions in TEXT_CALLS.items():
@@ -153,6 +178,7 @@ def step_every_string(ctx: Ctx, lab: Lab, out: Path) -> dict[str, Any]:
     result["missing"] = {k: v for k, v in RECORDER.seen.items() if v}
     result["characters"] = "".join(sorted({ch for k in RECORDER.seen for ch in k}))
     result["sizes"] = sorted({k.split("px")[0] for k in RECORDER.seen})
+    result["cut"] = sorted(RECORDER.cut)
     return result
 
 

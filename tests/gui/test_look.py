@@ -48,6 +48,15 @@ def test_every_string_drawn_has_its_glyphs_at_1x_and_2x(look: dict[str, Any]) ->
     assert data["1x"]["missing_extra"] == {} and data["2x"]["missing_extra"] == {}
 
 
+def test_no_label_is_cut_at_1x(look: dict[str, Any]) -> None:
+    """Issue 17: "OpenGL fixed functio..." was cut at the panel's edge. Every
+    text, button, checkbox, radio button and combo preview the panel draws at
+    1x ends inside it (a combo's preview inside its box)."""
+    data = step(look, "every_string")
+    cut_1x = [c for c in data["cut"] if c.startswith("15px")]
+    assert cut_1x == [], cut_1x
+
+
 def test_glyph_lines_are_at_least_2px_and_scale_with_the_ui(look: dict[str, Any]) -> None:
     data = step(look, "glyph_width")
     one, two = data["1x"]["median_width"], data["2x"]["median_width"]
