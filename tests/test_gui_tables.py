@@ -21,14 +21,16 @@ def test_every_tooltip_a_panel_asks_for_exists() -> None:
         text = path.read_text()
         asked |= set(re.findall(r'tooltips\.tip\("([^"{]+)"\)', text))
         # The f-string families: tip(f"light.{name}") over kc, kl, kq etc.
-        for family in re.findall(r'tooltips\.tip\(f"(\w+)\.\{', text):
+        for family in re.findall(r'tooltips\.tip\(f"([\w.]+)\.\{', text):
             assert any(k.startswith(family + ".") for k in tooltips.TIPS), family
     assert {"light.color", "light.position", "light.spot_cutoff", "material.library"} <= asked
     missing = asked - set(tooltips.TIPS)
     assert not missing, missing
     for family, names in (("material", ("ka", "kd", "ks", "emission", "transmission")),
                           ("light", ("kc", "kl", "kq")),
-                          ("shading", ("ambient", "diffuse", "specular", "emission"))):
+                          ("shading", ("ambient", "diffuse", "specular", "emission")),
+                          ("shading.choice", ("frequency", "specular", "sides",
+                                              "local_viewer"))):
         for name in names:
             assert f"{family}.{name}" in tooltips.TIPS
 

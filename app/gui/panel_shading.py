@@ -41,6 +41,7 @@ def _radio_row(state: AppState, field: str, options: tuple[tuple[str, object], .
         widgets.flow(i == 0, label)
         if imgui.radio_button(label, current == value):
             _set(state, field, **{field: value})
+        tooltips.tip(f"shading.choice.{field}")
 
 
 def draw(state: AppState) -> None:
@@ -59,10 +60,10 @@ def draw(state: AppState) -> None:
     _radio_row(state, "frequency", (("Flat", Frequency.FLAT), ("Gouraud", Frequency.GOURAUD),
                                     ("Phong##freq", Frequency.PHONG)))
     imgui.text("Specular")
-    _radio_row(state, "specular", (("Phong (R.V)^n", SpecularModel.PHONG),
-                                   ("Blinn (N.H)^n", SpecularModel.BLINN)))
+    _radio_row(state, "specular", (("Phong (R·V)ⁿ", SpecularModel.PHONG),
+                                   ("Blinn (N·H)ⁿ", SpecularModel.BLINN)))
     imgui.text("Sides")
-    _radio_row(state, "sides", (("One", Sides.ONE), ("Two", Sides.TWO), ("|N.L|", Sides.ABS)))
+    _radio_row(state, "sides", (("One", Sides.ONE), ("Two", Sides.TWO), ("|N·L|", Sides.ABS)))
     imgui.text("Viewer")
     _radio_row(state, "local_viewer", (("Local", True), ("Infinite", False)))
     imgui.separator()

@@ -54,6 +54,15 @@ TIPS: dict[str, str] = {
     "shading.diffuse": "Include the diffuse term Ld·kd·max(N·L, 0)",
     "shading.specular": "Include the specular term Ls·ks·max(R·V, 0)ⁿ",
     "shading.emission": "Include the emission ke",
+    "shading.choice.frequency": "Where the equation is evaluated: once per face (flat), at the "
+                                "vertices with the colours interpolated (Gouraud), or per pixel "
+                                "with N interpolated (Phong)",
+    "shading.choice.specular": "The specular factor: max(R·V, 0)ⁿ with R the mirror of L "
+                               "(Phong), or max(N·H, 0)ⁿ with H = normalize(L + V) (Blinn)",
+    "shading.choice.sides": "N·L on back faces: max(N·L, 0) on the front side only (one), the "
+                            "flipped normal on the back (two), or |N·L| (the course notes)",
+    "shading.choice.local_viewer": "V: towards the eye from each point (local), or one "
+                                   "direction for the whole view (infinite, OpenGL's default)",
 }
 
 
