@@ -31,27 +31,7 @@ def colour(label: str, value: Vec3, owner: str, name: str, *,
     if hdr:
         flags |= imgui.ColorEditFlags_.hdr
     changed, new = imgui.color_edit3(label, list(value), flags)
-    keep_picker_inside(label)
     return changed, _clamp3(_vec(new), owner, name)
-
-
-def keep_picker_inside(label: str) -> None:
-    """Move the colour picker of the ColorEdit just drawn inside the window.
-
-    ImGui opens it below the swatch at a position it sets itself, which is
-    not clamped to the window: at the bottom or right of the side panel it
-    was cut off. Its popup window is found by ImGui's own name for it."""
-    imgui.push_id(label)
-    popup_id = imgui.get_id("picker")
-    imgui.pop_id()
-    window = imgui.internal.find_window_by_name(f"##Popup_{popup_id:08x}")
-    if window is None or not window.active:
-        return
-    display = imgui.get_io().display_size
-    x = min(max(window.pos.x, 0.0), max(display.x - window.size.x, 0.0))
-    y = min(max(window.pos.y, 0.0), max(display.y - window.size.y, 0.0))
-    if (x, y) != (window.pos.x, window.pos.y):
-        imgui.internal.set_window_pos(window, imgui.ImVec2(x, y))
 
 
 def projector_style() -> None:

@@ -254,10 +254,31 @@ def step_popup_opaque(ctx: Ctx, lab: Lab, out: Path) -> dict[str, Any]:
     return result
 
 
-def _top_popup() -> tuple[float, float, float, float] | None:
+def step_picker_inside(ctx: Ctx, lab: Lab, out: Path) -> dict[str, Any]:
+    """The Background colour's picker, opened from the panel's lower half (at
+    1x, only Shading open): ImGui would open it below the swatch, past the
+    window's bottom edge."""
+    ctx.set_ref(f"//{PANEL_WINDOW}")
+    for header in HEADERS:
+        ctx.item_close(header)
+    ctx.item_open("Shading")
+    ctx.item_click("Background/##ColorButton")
+    settle(ctx, 4)
+    rect = in_frame(ctx, lab, lambda: _top_popup("##Popup_"))
+    display = in_frame(ctx, lab, lambda: tuple(imgui.get_io().display_size))
+    capture(ctx, out, "picker")
+    ctx.key_press(imgui.Key.escape)
+    settle(ctx, 3)
+    open_after = in_frame(ctx, lab, lambda: _top_popup("##Popup_"))
+    ctx.item_close("Shading")
+    settle(ctx, 3)
+    return {"picker": rect, "display": list(display), "open_after_esc": open_after is not None}
+
+
+def _top_popup(prefix: str = "##Combo_") -> tuple[float, float, float, float] | None:
     g = imgui.get_current_context()
     for window in g.windows:
-        if window.active and window.name.startswith("##Combo_"):
+        if window.active and window.name.startswith(prefix):
             return (window.pos.x, window.pos.y, window.pos.x + window.size.x,
                     window.pos.y + window.size.y)
     return None
@@ -290,6 +311,7 @@ STEPS: tuple[tuple[str, Callable[[Ctx, Lab, Path], dict[str, Any]]], ...] = (
     ("every_string", step_every_string),
     ("glyph_width", step_glyph_width),
     ("popup_opaque", step_popup_opaque),
+    ("picker_inside", step_picker_inside),
     ("off_view_marker", step_off_view_marker),
 )
 

@@ -73,6 +73,15 @@ def test_popups_are_opaque_and_esc_closes_them(look: dict[str, Any]) -> None:
     assert data["open_after_esc"] is False
 
 
+def test_the_colour_picker_opens_inside_the_window(look: dict[str, Any]) -> None:
+    data = step(look, "picker_inside")
+    assert data["picker"] is not None, "the picker opened"
+    x0, y0, x1, y1 = data["picker"]
+    w, h = data["display"]
+    assert x0 >= 0 and y0 >= 0 and x1 <= w and y1 <= h, (data["picker"], data["display"])
+    assert data["open_after_esc"] is False
+
+
 def test_a_light_out_of_view_gets_a_marker_at_the_edge_in_its_colour(
         look: dict[str, Any]) -> None:
     data = step(look, "off_view_marker")
