@@ -41,7 +41,8 @@ def draw(stats: FrameStats, frame_ms: float, state: AppState | None = None,
         imgui.text(f"Frame work, CPU: {work_ms:.2f} ms")
         imgui.set_item_tooltip("What the last frame cost on the CPU, from its start to the "
                                "swap: panels, scene drawing and ImGui, without the wait "
-                               "for input while idle")
+                               "for input while idle (with vsync on, the swap's wait for "
+                               "the display is in it)")
     imgui.text(f"Frame interval: {frame_ms:.0f} ms" if frame_ms > 100 else
                f"Frame interval: {frame_ms:.2f} ms")
     imgui.set_item_tooltip("Wall time since the frame before. While nothing happens the lab "
