@@ -34,3 +34,21 @@ def renderer(session_renderer: Renderer) -> Iterator[Renderer]:
     assert ctx.error == "GL_NO_ERROR", "a GL error was pending before the test"
     yield session_renderer
     assert ctx.error == "GL_NO_ERROR", "the test left a GL error"
+
+
+@pytest.fixture(autouse=True, scope="session")
+def _no_user_settings(tmp_path_factory: pytest.TempPathFactory) -> Iterator[None]:
+    """No test reads, sets aside or writes the user's own GUI settings
+    (app/gui/settings.py): they all get one file of their own (subprocesses
+    inherit it)."""
+    import os
+
+    from app.gui.settings import ENV_FILE
+
+    before = os.environ.get(ENV_FILE)
+    os.environ[ENV_FILE] = str(tmp_path_factory.mktemp("settings") / "settings.toml")
+    yield
+    if before is None:
+        os.environ.pop(ENV_FILE, None)
+    else:
+        os.environ[ENV_FILE] = before
