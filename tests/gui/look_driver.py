@@ -228,7 +228,8 @@ def step_popup_opaque(ctx: Ctx, lab: Lab, out: Path) -> dict[str, Any]:
     lab.state.selected_object = 0
     # Red behind the list: any transparency in it would show red.
     style = imgui.get_style()
-    panel_bg = style.color_(imgui.Col_.window_bg)
+    c = style.color_(imgui.Col_.window_bg)  # a reference into the style: copy it
+    panel_bg = imgui.ImVec4(c.x, c.y, c.z, c.w)
     in_frame(ctx, lab, lambda: style.set_color_(imgui.Col_.window_bg,
                                                 imgui.ImVec4(1.0, 0.0, 0.0, 1.0)))
     settle(ctx)
@@ -284,6 +285,48 @@ def _top_popup(prefix: str = "##Combo_") -> tuple[float, float, float, float] | 
     return None
 
 
+def step_plot_legend(ctx: Ctx, lab: Lab, out: Path) -> dict[str, Any]:
+    """The Plots panel with a probed pixel: the mark's yellow appears both
+    as round marks on the curves and as square legend swatches."""
+    from scipy import ndimage
+
+    from app.gui.panel_plots import MARK_COLOUR
+
+    state = lab.state
+    state.replace_document(load_preset("phong-full"), preset_name="phong-full", path=None,
+                           status="")
+    ctx.set_ref(f"//{PANEL_WINDOW}")
+    for header in HEADERS:
+        ctx.item_close(header)
+    ctx.item_open("Plots")
+    settle(ctx, 3)
+    state.show_glyphs = False  # the bulb's white glyph is no surface to probe
+    settle(ctx, 3)
+    px = view_pixels(ctx, lab).astype(int)
+    state.show_glyphs = True
+    y, x = np.unravel_index(int(np.argmax(px[..., 1])), px.shape[:2])  # the highlight
+    state.probe_pixel = (int(x), int(y))
+    settle(ctx, 8)
+    probed = state.current_probe() is not None
+    shot = capture(ctx, out, "plots").astype(int)
+    w = lab.viewport.size[0] if lab.viewport else 0
+    panel = shot[:, w:]
+    mark = np.round(np.array([MARK_COLOUR.x, MARK_COLOUR.y, MARK_COLOUR.z]) * 255)
+    mask = np.abs(panel - mark).max(axis=-1) <= 2
+    labels, count = ndimage.label(mask)
+    squares = rounds = 0
+    for i, box in enumerate(ndimage.find_objects(labels), start=1):
+        h, wd = box[0].stop - box[0].start, box[1].stop - box[1].start
+        if min(h, wd) < 5:
+            continue
+        fill = float((labels[box] == i).mean())
+        squares += fill > 0.95
+        rounds += 0.6 < fill <= 0.95
+    state.probe_pixel = None
+    return {"probed": probed, "squares": int(squares),
+            "rounds": int(rounds), "plots": len(state.plot_marks)}
+
+
 def step_off_view_marker(ctx: Ctx, lab: Lab, out: Path) -> dict[str, Any]:
     """A green point light far left of the view: a green marker at the view's
     left edge, level with the light; none with the glyphs hidden."""
@@ -312,6 +355,7 @@ STEPS: tuple[tuple[str, Callable[[Ctx, Lab, Path], dict[str, Any]]], ...] = (
     ("glyph_width", step_glyph_width),
     ("popup_opaque", step_popup_opaque),
     ("picker_inside", step_picker_inside),
+    ("plot_legend", step_plot_legend),
     ("off_view_marker", step_off_view_marker),
 )
 
