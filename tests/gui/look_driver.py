@@ -313,7 +313,7 @@ def step_plot_legend(ctx: Ctx, lab: Lab, out: Path) -> dict[str, Any]:
     panel = shot[:, w:]
     mark = np.round(np.array([MARK_COLOUR.x, MARK_COLOUR.y, MARK_COLOUR.z]) * 255)
     mask = np.abs(panel - mark).max(axis=-1) <= 2
-    labels, count = ndimage.label(mask)
+    labels, _ = ndimage.label(mask)
     squares = rounds = 0
     for i, box in enumerate(ndimage.find_objects(labels), start=1):
         h, wd = box[0].stop - box[0].start, box[1].stop - box[1].start
