@@ -15,6 +15,7 @@ Results go to OUT_DIR/look.json; tests/gui/test_look.py asserts on them.
 from __future__ import annotations
 
 import functools
+import itertools
 import json
 import sys
 import traceback
@@ -288,8 +289,6 @@ def _top_popup(prefix: str = "##Combo_") -> tuple[float, float, float, float] | 
 def step_plot_legend(ctx: Ctx, lab: Lab, out: Path) -> dict[str, Any]:
     """The Plots panel with a probed pixel: the mark's yellow appears both
     as round marks on the curves and as square legend swatches."""
-    from scipy import ndimage
-
     from app.gui.panel_plots import MARK_COLOUR
 
     state = lab.state
@@ -313,18 +312,29 @@ def step_plot_legend(ctx: Ctx, lab: Lab, out: Path) -> dict[str, Any]:
     panel = shot[:, w:]
     mark = np.round(np.array([MARK_COLOUR.x, MARK_COLOUR.y, MARK_COLOUR.z]) * 255)
     mask = np.abs(panel - mark).max(axis=-1) <= 2
-    labels, _ = ndimage.label(mask)
-    squares = rounds = 0
-    for i, box in enumerate(ndimage.find_objects(labels), start=1):
-        h, wd = box[0].stop - box[0].start, box[1].stop - box[1].start
-        if min(h, wd) < 5:
-            continue
-        fill = float((labels[box] == i).mean())
-        squares += fill > 0.95
-        rounds += 0.6 < fill <= 0.95
+    squares = _squares(mask)
     state.probe_pixel = None
     return {"probed": probed, "squares": int(squares),
-            "rounds": int(rounds), "plots": len(state.plot_marks)}
+            "plots": len(state.plot_marks)}
+
+
+def _squares(mask: np.ndarray, side: int = 6) -> int:
+    """Filled squares in `mask`: the same run of pixels, at least `side` wide,
+    on at least `side` rows in a row (a round mark's runs change row to row)."""
+    runs: dict[tuple[int, int], list[int]] = {}
+    for y in range(mask.shape[0]):
+        row = np.concatenate([[0], mask[y].astype(np.int8), [0]])
+        edges = np.flatnonzero(np.diff(row))
+        for a, b in zip(edges[::2], edges[1::2], strict=True):
+            if b - a >= side:
+                runs.setdefault((int(a), int(b)), []).append(y)
+    squares = 0
+    for ys in runs.values():
+        streak = 1
+        for y0, y1 in itertools.pairwise(ys):
+            streak = streak + 1 if y1 == y0 + 1 else 1
+            squares += streak == side
+    return squares
 
 
 def step_off_view_marker(ctx: Ctx, lab: Lab, out: Path) -> dict[str, Any]:

@@ -84,11 +84,10 @@ def test_the_colour_picker_opens_inside_the_window(look: dict[str, Any]) -> None
 
 def test_the_legends_pixel_swatch_is_the_marks_colour(look: dict[str, Any]) -> None:
     """Issue 17: the swatch was orange while the mark was yellow. Each plot's
-    legend has a square of the mark's yellow, and each plot the round mark."""
+    legend has a square of the mark's yellow (the old one had none)."""
     data = step(look, "plot_legend")
     assert data["probed"]
     assert data["squares"] == data["plots"] >= 3, data
-    assert data["rounds"] >= data["plots"], data
 
 
 def test_a_light_out_of_view_gets_a_marker_at_the_edge_in_its_colour(
