@@ -34,6 +34,15 @@ def colour(label: str, value: Vec3, owner: str, name: str, *,
     return changed, _clamp3(_vec(new), owner, name)
 
 
+def projector_style() -> None:
+    """Opaque popups, menus and tooltips: see-through ones over the 3D view
+    cannot be read on a projector."""
+    style = imgui.get_style()
+    for col in (imgui.Col_.popup_bg, imgui.Col_.window_bg):
+        c = style.color_(col)
+        style.set_color_(col, imgui.ImVec4(c.x, c.y, c.z, 1.0))
+
+
 def drag3(label: str, value: Vec3, owner: str, name: str, speed: float = 0.01) -> tuple[bool, Vec3]:
     """Three drag fields named x, y, z under `label` (so tests and the ID
     stack tool can address one: "Position/##x"), then the label."""
@@ -116,3 +125,30 @@ def edit_material(state: AppState, index: int, key: str, material: Material) -> 
 
 def edit_transform(state: AppState, index: int, obj: SceneObject, key: str, **changes: Any) -> None:
     edit_object(state, index, f"transform.{key}", transform=replace(obj.transform, **changes))
+
+
+def object_name(state: AppState, index: int) -> str:
+    """How the panels name an object: its number and mesh ("object 1: teapot")."""
+    objects = state.scene.objects
+    return f"object {index}: {objects[index].mesh}" if 0 <= index < len(objects) \
+        else f"object {index}"
+
+
+def ui_thickness() -> float:
+    """A line's width in the window's pixels: 2 px at 1x, growing with the UI
+    scale (the font's size), so lines stay visible on a projector."""
+    return max(2.0, imgui.get_font_size() / 7.5)
+
+
+def flow(first: bool, label: str) -> None:
+    """Before a checkbox or radio button in a row: stay on the line if it
+    fits, else start a new one (a row cut at the panel's edge at 2x UI scale
+    hid its last choice)."""
+    if first:
+        return
+    style = imgui.get_style()
+    width = imgui.get_frame_height() + style.item_inner_spacing.x \
+        + imgui.calc_text_size(label.split("##")[0]).x
+    right = imgui.get_cursor_screen_pos().x + imgui.get_content_region_avail().x
+    if imgui.get_item_rect_max().x + style.item_spacing.x + width <= right:
+        imgui.same_line()
