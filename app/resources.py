@@ -1,6 +1,6 @@
 """Where the lab's shaders and presets live, found from the package itself.
 
-An installed wheel carries them inside the package (app/shaders, app/presets,
+An installed wheel carries them inside the package (app/shaders, app/presets, app/exercises,
 mapped there by pyproject.toml); a source checkout or editable install keeps
 them beside it at the top level. Never the working directory.
 """
@@ -25,6 +25,10 @@ def shaders_path() -> Path:
 
 def presets_path() -> Path:
     return _find("presets")
+
+
+def exercises_path() -> Path:
+    return _find("exercises")
 
 
 def bench_path() -> Path:

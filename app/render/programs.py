@@ -23,7 +23,7 @@ from pathlib import Path
 
 import moderngl
 
-from app.render.source import ShaderSource, ShaderSourceError, assemble
+from app.render.source import ShaderSource, ShaderSourceError, Substitution, assemble
 from app.scene import Frequency
 from app.variants import Variant
 
@@ -60,6 +60,9 @@ class ProgramCache:
         self.ctx = ctx
         self.stages = (vertex, fragment)
         self.root = root  # the shaders folder; None: the lab's own
+        # Functions of the library replaced by another file's (app/exercises:
+        # a student's); set before the first draw, or release() after changing it.
+        self.substitute: Substitution | None = None
         self.max_programs = max_programs
         self._programs: OrderedDict[Variant, CompiledProgram] = OrderedDict()
         # Told before a program is released, while its GL name still means
@@ -114,8 +117,8 @@ class ProgramCache:
     def _compile(self, variant: Variant) -> CompiledProgram:
         defines = variant.defines()
         try:
-            vs = assemble(self.stages[0], defines, self.root)
-            fs = assemble(self.stages[1], defines, self.root)
+            vs = assemble(self.stages[0], defines, self.root, self.substitute)
+            fs = assemble(self.stages[1], defines, self.root, self.substitute)
         except ShaderSourceError as e:
             # A file mid-edit (a lost #version, an #include cycle) is the
             # same kind of failure as a compile error, to the CLI and the GUI.

@@ -18,6 +18,11 @@ code, and a compile log never points into a branch that is not compiled. The
 the code. A condition must be a constant integer expression over macros the
 source has defined; a name it has not defined is an error (a uniform in an
 `#if` is a mistake, not a zero).
+
+A `Substitution` (the exercises' seam, app/exercises) replaces named functions
+of the library by another file's: each named definition the assembly meets is
+left out, and the other file's text goes in where the first of them stood,
+under its own `#line` numbering, so a compile error names that file's lines.
 """
 
 from __future__ import annotations
@@ -42,6 +47,18 @@ class ShaderSourceError(RuntimeError):
     pass
 
 
+@dataclass(frozen=True)
+class Substitution:
+    """Function definitions that stand in for the library's own of the same names."""
+
+    names: frozenset[str]
+    text: str  # the replacing file: only the definitions of `names`
+    file: str  # its name, for the compile log
+
+
+_FUNCTION_START = re.compile(r"^[A-Za-z_]\w*\s+([A-Za-z_]\w*)\s*\(")
+
+
 @dataclass
 class ShaderSource:
     text: str
@@ -58,11 +75,13 @@ class ShaderSource:
         return _LOG_LOCATION.sub(name, log)
 
 
-def assemble(stage: str, defines: dict[str, int], root: Path | None = None) -> ShaderSource:
+def assemble(stage: str, defines: dict[str, int], root: Path | None = None,
+             substitute: Substitution | None = None) -> ShaderSource:
     root = root or shaders_path()
     files: list[str] = []
     unused = set(defines)
     pre = _Preprocessor()
+    pre.substitute = substitute
     lines = _expand(root, stage, files, defines, unused, pre, stack=())
     if pre.stack:
         raise ShaderSourceError(f"{stage}: {len(pre.stack)} #if without #endif")
@@ -98,8 +117,20 @@ def _expand(
     files.append(name)
     out: list[str] = []
     skipped = False  # lines were left out since the last line written: resync #line
+    replacing, opened, depth = False, False, 0  # inside a substituted definition
     for number, line in enumerate(text.splitlines(), start=1):
         where = f"{name}:{number}"
+        if replacing or pre.replaces(line):
+            if not replacing and not pre.substituted:  # the first one: the new text goes here
+                out.extend(pre.insert(files))
+            code = _strip_comment(line)
+            depth += code.count("{") - code.count("}")
+            opened = opened or "{" in code
+            replacing = not (opened and depth <= 0)
+            if not replacing:
+                opened, depth = False, 0
+            skipped = True
+            continue
         directive = _DIRECTIVE.match(line)
         if directive and directive.group(1) not in ("define", "undef"):
             pre.conditional(directive.group(1), directive.group(2), where)
@@ -143,6 +174,22 @@ class _Preprocessor:
         # One entry per open #if: (this branch is taken, some branch was taken,
         # the enclosing lines are active).
         self.stack: list[tuple[bool, bool, bool]] = []
+        self.substitute: Substitution | None = None
+        self.substituted = False
+
+    def replaces(self, line: str) -> bool:
+        """`line` starts an active definition of a function being substituted."""
+        if self.substitute is None or not self.active:
+            return False
+        m = _FUNCTION_START.match(line)
+        return m is not None and m.group(1) in self.substitute.names
+
+    def insert(self, files: list[str]) -> list[str]:
+        """The substituting file's lines, numbered as its own."""
+        assert self.substitute is not None
+        self.substituted = True
+        files.append(self.substitute.file)
+        return [f"#line 1 {len(files) - 1}", *self.substitute.text.splitlines()]
 
     @property
     def active(self) -> bool:

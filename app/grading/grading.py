@@ -1,0 +1,238 @@
+"""One submission graded: its functions in the lab's shaders, every scene of
+the exercise rendered in float32 and held against the float64 reference.
+
+Runs in the child process (app.grading.worker) with its own GL context: a
+student's endless loop can only hang that process, which the parent kills.
+The result is plain data (JSON), per check (a term or a light) and per scene:
+the largest error and the RMSE in 8-bit levels, the share of covered pixels
+over the tolerance, pass or fail, and for a failure an example pixel with
+its inputs (N, L, V, expected and actual) from app.probe.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from app import reference
+from app.grading import submission
+from app.grading.catalogue import Check, Exercise
+from app.render.programs import ShaderCompileError
+from app.render.source import Substitution
+from app.scene import Scene
+
+LEVELS = 255.0  # errors are in 8-bit levels: 1 = one step of the 8-bit frame
+
+
+@dataclass
+class Example:
+    """A pixel that fails, with what went into it."""
+
+    x: int
+    y: int
+    N: list[float]
+    L: list[float]
+    V: list[float]
+    expected: list[float]
+    actual: list[float]
+
+
+@dataclass
+class SceneResult:
+    check: str
+    scene: str
+    max_error: float  # 8-bit levels; inf for NaN or infinity
+    rmse: float
+    share_over: float  # of the covered pixels
+    passed: bool
+    example: Example | None = None
+    heatmap: str | None = None
+
+
+@dataclass
+class Grade:
+    """What `lightlab grade` reports for one file and one exercise."""
+
+    file: str
+    exercise: str
+    status: str  # "pass", "fail", "refused", "compile error", "timed out", "crashed"
+    message: str = ""  # one line: why refused / the first compile error / the wrong term
+    errors: list[str] = field(default_factory=list)  # compile errors, one line each
+    results: list[SceneResult] = field(default_factory=list)
+    seconds: float = 0.0
+
+    @property
+    def passed(self) -> bool:
+        return self.status == "pass"
+
+    def failing_checks(self) -> list[str]:
+        out: list[str] = []
+        for r in self.results:
+            if not r.passed and r.check not in out:
+                out.append(r.check)
+        return out
+
+    def to_json(self) -> dict[str, Any]:
+        return asdict(self)
+
+    @classmethod
+    def from_json(cls, data: dict[str, Any]) -> Grade:
+        results = []
+        for r in data.get("results", []):
+            example = Example(**r["example"]) if r.get("example") else None
+            results.append(SceneResult(**{**r, "example": example}))
+        return cls(**{**data, "results": results})
+
+
+@dataclass
+class Renders:
+    """One scene of one check: the student's picture and the reference (unclamped)."""
+
+    scene: Scene
+    student: np.ndarray  # (H, W, 3) float32 from the GPU
+    expected: np.ndarray  # (H, W, 3) float64
+    covered: np.ndarray  # (H, W) pixels both renderers agree are inside one object
+
+
+def grade(exercise: Exercise, text: str, file: str, *, heatmaps: Path | None = None,
+          seed: int | None = None, keep: list[Renders] | None = None) -> Grade:
+    """Grade `text` (the file's contents, named `file` in messages) in this process."""
+    expected = {f.name: f.signature for f in exercise.functions}
+    try:
+        submission.check(text, file, expected)
+    except submission.SubmissionError as e:
+        return Grade(file, exercise.name, "refused", str(e))
+    from app.render.context import headless_context
+    from app.render.renderer import Renderer
+
+    renderer = Renderer(headless_context())
+    renderer.programs.substitute = Substitution(exercise.names, text, file)
+    out = Grade(file, exercise.name, "pass")
+    try:
+        for scene_name, base in exercise.scenes(seed=seed):
+            for check in exercise.checks:
+                renders = render_pair(renderer, exercise, exercise.check_scene(base, check))
+                if keep is not None:
+                    keep.append(renders)
+                out.results.append(measure(exercise, check, scene_name, renders, heatmaps))
+    except ShaderCompileError as e:
+        out.status = "compile error"
+        out.errors = compile_errors(str(e), file)
+        out.message = out.errors[0] if out.errors else str(e).splitlines()[0]
+        out.results = []
+        return out
+    failing = out.failing_checks()
+    if failing:
+        out.status = "fail"
+        out.message = describe_failure(out)
+    return out
+
+
+def render_pair(renderer: Any, exercise: Exercise, scene: Scene) -> Renders:
+    size = exercise.size
+    student = renderer.render_image(scene, size, size, dtype="f32", clamp=False)
+    ref = reference.render(scene, size, size, clamp=False)
+    return Renders(scene, student, ref.color, ref.interior(1))
+
+
+def measure(exercise: Exercise, check: Check, scene_name: str, r: Renders,
+            heatmaps: Path | None) -> SceneResult:
+    with np.errstate(invalid="ignore", over="ignore"):
+        diff = np.abs(r.student.astype(np.float64) - r.expected) * LEVELS
+    diff = np.where(np.isfinite(diff), diff, np.inf)  # NaN: as wrong as can be
+    per_pixel = diff.max(axis=-1)[r.covered]
+    if per_pixel.size == 0:
+        return SceneResult(check.name, scene_name, 0.0, 0.0, 0.0, True)
+    over = per_pixel > exercise.tolerance
+    share = float(over.mean())
+    finite = np.where(np.isfinite(per_pixel), per_pixel, 1e6)
+    result = SceneResult(
+        check=check.name, scene=scene_name, max_error=float(per_pixel.max()),
+        rmse=float(math.sqrt(float(np.mean(finite ** 2)))), share_over=share,
+        passed=share <= exercise.max_share)
+    if not result.passed:
+        result.example = example_pixel(r, diff)
+        if heatmaps is not None:
+            result.heatmap = str(write_heatmap(heatmaps, exercise, check, scene_name, r, diff))
+    return result
+
+
+def example_pixel(r: Renders, diff: np.ndarray) -> Example | None:
+    """The worst covered pixel, with its N, L, V from the reference's probe."""
+    from app.probe import probe
+
+    worst = np.where(r.covered, diff.max(axis=-1), -1.0)
+    y, x = np.unravel_index(int(np.argmax(worst)), worst.shape)
+    h, w = worst.shape
+    p = probe(r.scene, w, h, x + 0.5, y + 0.5)
+    light_n = light_l = view = [math.nan] * 3
+    if p is not None:
+        view = list(p.at_pixel.view)
+        light_n = list(p.at_pixel.normal)
+        if p.at_pixel.lights:
+            light_l = list(p.at_pixel.lights[0].L)
+    return Example(int(x), int(y), _round(light_n), _round(light_l), _round(view),
+                   _round(r.expected[y, x]), _round(r.student[y, x]))
+
+
+def write_heatmap(folder: Path, exercise: Exercise, check: Check, scene_name: str,
+                  r: Renders, diff: np.ndarray) -> Path:
+    """The reference dimmed to grey, the pixels over tolerance from red (just over)
+    to yellow (ten times over), enlarged so a pixel can be seen."""
+    from PIL import Image
+
+    from app.files import write_stream
+
+    grey = np.clip(r.expected, 0.0, 1.0).mean(axis=-1) * 0.5
+    img = np.repeat(grey[..., None], 3, axis=-1)
+    err = diff.max(axis=-1)
+    over = r.covered & (err > exercise.tolerance)
+    level = np.clip(np.log10(np.where(over, err, 1.0) / exercise.tolerance), 0.0, 1.0)
+    img[over] = np.stack([np.ones_like(level[over]), level[over], np.zeros_like(level[over])], -1)
+    pixels = (img * 255).astype(np.uint8)
+    image = Image.fromarray(pixels, "RGB").resize(
+        (pixels.shape[1] * 4, pixels.shape[0] * 4), Image.Resampling.NEAREST)
+    path = folder / f"{exercise.name}-{check.name}-{scene_name}.png"
+    write_stream(path, lambda f: image.save(f, format="PNG"))
+    return path
+
+
+def compile_errors(log: str, file: str) -> list[str]:
+    """The compiler's errors, one line each: 'file:line: message'."""
+    out: list[str] = []
+    for line in log.splitlines():
+        line = line.strip()
+        if "error" not in line.lower():
+            continue
+        parts = line.split(":", 3)
+        # "file:LINE:COL: error: message" after the program cache located it.
+        if len(parts) == 4 and parts[1].isdigit() and parts[2].strip().isdigit():
+            line = f"{parts[0]}:{parts[1]}: {parts[3].strip()}"
+        if line not in out:
+            out.append(line)
+    mine = [line for line in out if line.startswith(f"{file}:")]
+    return mine or out[:5]
+
+
+def describe_failure(g: Grade) -> str:
+    """One line: which terms are wrong, with the worst example pixel's numbers."""
+    failing = g.failing_checks()
+    worst = max((r for r in g.results if not r.passed), key=lambda r: r.share_over)
+    text = f"wrong: {', '.join(failing)}"
+    if worst.example is not None:
+        e = worst.example
+        text += (f" (e.g. {worst.scene} pixel {e.x},{e.y}: N={_vec(e.N)} L={_vec(e.L)} "
+                 f"V={_vec(e.V)} expected {_vec(e.expected)} got {_vec(e.actual)})")
+    return text
+
+
+def _round(v: Any) -> list[float]:
+    return [round(float(c), 4) if math.isfinite(float(c)) else float(c) for c in v]
+
+
+def _vec(v: list[float]) -> str:
+    return "(" + ", ".join(f"{c:.3f}" for c in v) + ")"
