@@ -1,5 +1,5 @@
 """lightlab: the live lab (by default, or `open PRESET`); render | show | bench | soak | check |
-report headless."""
+report | exercise | grade headless."""
 
 from __future__ import annotations
 
@@ -89,6 +89,10 @@ def _parser() -> argparse.ArgumentParser:
     rep.add_argument("--clock", choices=("auto", "gpu", "wall"), default="auto",
                      help="time the plot uses; auto: timer queries, wall clock on llvmpipe")
     rep.set_defaults(func=_cmd_report)
+
+    from app.grading.commands import add_commands  # exercise, grade (docs/exercises.md)
+
+    add_commands(sub)
     return p
 
 

@@ -1,0 +1,165 @@
+"""`lightlab exercise list|new|solution` and `lightlab grade`, added to app/cli.py's parser.
+
+Exit status of `grade`: 0 when every file passes, 1 when something fails
+(a wrong term, a compile error, a time-out), 2 for bad input (an unknown
+exercise, a file that cannot be read, a construct a submission may not
+hold: in a batch those are rows of the report, and only arguments that
+stop the whole batch are bad input).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import re
+import sys
+from pathlib import Path
+
+from app.files import write_file
+from app.grading import catalogue
+from app.grading.catalogue import ExerciseError
+from app.grading.grading import Grade
+from app.grading.runner import (
+    DEFAULT_TIME_LIMIT,
+    csv_report,
+    grade_file,
+    markdown_report,
+    read_submission,
+    text_report,
+)
+
+EXIT_FAIL = 1
+EXIT_BAD_INPUT = 2
+_HEADER = re.compile(r"^//\s*lightlab exercise:\s*([\w-]+)")
+
+
+def add_commands(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
+    e = sub.add_parser("exercise", help="the exercises: list them, write a template, "
+                       "print a solution (docs/exercises.md)")
+    esub = e.add_subparsers(title="exercise commands", metavar="ACTION", required=True)
+    ls = esub.add_parser("list", help="list the exercises")
+    ls.set_defaults(func=_cmd_list)
+    new = esub.add_parser("new", help="write an exercise's template to a .glsl file")
+    new.add_argument("name", metavar="NAME")
+    new.add_argument("-o", "--output", type=Path, required=True, metavar="FILE.glsl")
+    new.set_defaults(func=_cmd_new)
+    sol = esub.add_parser("solution", help="print the teacher's solution")
+    sol.add_argument("name", metavar="NAME")
+    sol.set_defaults(func=_cmd_solution)
+
+    g = sub.add_parser("grade", help="grade GLSL submissions against the float64 reference")
+    g.add_argument("files", nargs="+", type=Path, metavar="FILE.glsl")
+    g.add_argument("--exercise", metavar="NAME",
+                   help="the exercise (default: the one named in the file's first line)")
+    g.add_argument("--json", action="store_true", help="machine-readable output")
+    g.add_argument("--report", type=Path, metavar="OUT.md|OUT.csv",
+                   help="write a Markdown report (with heat maps beside it) or a CSV, one row "
+                        "per file")
+    g.add_argument("--time-limit", type=float, default=DEFAULT_TIME_LIMIT, metavar="SECONDS",
+                   help=f"per file (default {DEFAULT_TIME_LIMIT:g})")
+    g.add_argument("--seed", type=int, default=None,
+                   help="seed of the generated scenes (default: the exercise's)")
+    g.set_defaults(func=_cmd_grade)
+
+
+def _cmd_list(args: argparse.Namespace) -> int:
+    for ex in catalogue.all_exercises():
+        print(f"{ex.name:<16} {ex.title}")
+    return 0
+
+
+def _cmd_new(args: argparse.Namespace) -> int:
+    ex = _load(args.name)
+    if ex is None:
+        return EXIT_BAD_INPUT
+    out: Path = args.output
+    text = ex.template()
+    if out.exists():
+        try:
+            same = out.read_text(encoding="utf-8") == text
+        except (OSError, UnicodeDecodeError):
+            same = False
+        if not same:
+            return _error(f"{out}: exists; not replacing it (choose another name)")
+    write_file(out, text)
+    print(out)
+    return 0
+
+
+def _cmd_solution(args: argparse.Namespace) -> int:
+    ex = _load(args.name)
+    if ex is None:
+        return EXIT_BAD_INPUT
+    sys.stdout.write(ex.solution())
+    return 0
+
+
+def _cmd_grade(args: argparse.Namespace) -> int:
+    files: list[Path] = args.files
+    report: Path | None = args.report
+    if report is not None and report.suffix.lower() not in (".md", ".csv"):
+        return _error(f"{report}: a report is .md or .csv")
+    if report is not None and report.exists() and not _written_by_lab(report):
+        return _error(f"{report}: exists and was not written by the lab; not replacing it")
+    name = args.exercise or _named_in(files[0])
+    if name is None:
+        return _error(f"{files[0]}: no --exercise given and the file's first line does not "
+                      "name one (// lightlab exercise: NAME)")
+    ex = _load(name)
+    if ex is None:
+        return EXIT_BAD_INPUT
+    heatmaps = None
+    if report is not None and report.suffix.lower() == ".md":
+        heatmaps = report.with_name(report.stem + "-heatmaps")
+    grades: list[Grade] = []
+    for path in files:
+        g = grade_file(path, ex, time_limit=args.time_limit, heatmaps=heatmaps, seed=args.seed)
+        grades.append(g)
+        if not args.json:
+            print(text_report(g), flush=True)
+    if args.json:
+        data = [g.to_json() for g in grades]
+        print(json.dumps(data[0] if len(data) == 1 else data, indent=1))
+    if report is not None:
+        body = markdown_report(grades, ex) if heatmaps else csv_report(grades)
+        write_file(report, body)
+        if not args.json:
+            print(f"report: {report}")
+    if len(files) > 1:
+        passed = sum(g.passed for g in grades)
+        if not args.json:
+            print(f"{passed}/{len(grades)} pass")
+    elif grades[0].status == "refused":
+        return EXIT_BAD_INPUT
+    return 0 if all(g.passed for g in grades) else EXIT_FAIL
+
+
+def _written_by_lab(path: Path) -> bool:
+    try:
+        first = path.read_text(encoding="utf-8").split("\n", 1)[0]
+    except (OSError, UnicodeDecodeError):
+        return False
+    return first.startswith("# Grading:") or first == ",".join(
+        ("file", "exercise", "status", "failing", "max_error", "seconds", "message"))
+
+
+def _named_in(path: Path) -> str | None:
+    try:
+        text = read_submission(path)
+    except (OSError, ValueError):
+        return None
+    m = _HEADER.match(text)
+    return m.group(1) if m else None
+
+
+def _load(name: str) -> catalogue.Exercise | None:
+    try:
+        return catalogue.load(name)
+    except ExerciseError as e:
+        _error(str(e))
+        return None
+
+
+def _error(message: str) -> int:
+    print(f"lightlab: error: {message}", file=sys.stderr)
+    return EXIT_BAD_INPUT

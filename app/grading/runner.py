@@ -1,0 +1,168 @@
+"""Grading with a time limit, one child process per submission, and the reports.
+
+`grade_file` never raises for a student's mistake and never hangs: a file
+that cannot be read, a refused construct, a compile error, a wrong term, a
+child that runs past its limit (killed with its whole process group: an
+endless loop on llvmpipe may sit in a driver thread) or dies, each ends in
+a Grade with its status and a one-line message, so one broken submission
+never stops a class's batch.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import csv
+import io
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+from app.grading.catalogue import Exercise
+from app.grading.grading import Grade, SceneResult
+from app.grading.submission import MAX_SUBMISSION_BYTES
+
+DEFAULT_TIME_LIMIT = 60.0  # seconds per submission: compile and every scene
+
+
+def read_submission(path: Path) -> str:
+    """The file's text; OSError or ValueError with a one-line reason."""
+    size = path.stat().st_size
+    if size > MAX_SUBMISSION_BYTES:
+        raise ValueError(f"larger than {MAX_SUBMISSION_BYTES // 1024} KiB")
+    return path.read_bytes().decode("utf-8")
+
+
+def grade_file(path: Path, exercise: Exercise, *, time_limit: float = DEFAULT_TIME_LIMIT,
+               heatmaps: Path | None = None, seed: int | None = None) -> Grade:
+    try:
+        text = read_submission(path)
+    except (OSError, ValueError) as e:
+        reason = e.strerror if isinstance(e, OSError) and e.strerror else str(e)
+        return Grade(str(path), exercise.name, "refused", f"{path}: cannot read it ({reason})")
+    return grade_text(text, str(path), exercise, time_limit=time_limit, heatmaps=heatmaps,
+                      seed=seed)
+
+
+def grade_text(text: str, file: str, exercise: Exercise, *,
+               time_limit: float = DEFAULT_TIME_LIMIT, heatmaps: Path | None = None,
+               seed: int | None = None) -> Grade:
+    """Grade in a child process, killed after `time_limit` seconds."""
+    job = json.dumps({"exercise": exercise.name, "file": file, "text": text, "seed": seed,
+                      "heatmaps": str(heatmaps) if heatmaps else None})
+    start = time.perf_counter()
+    child = subprocess.Popen(
+        [sys.executable, "-m", "app.grading.worker"], stdin=subprocess.PIPE,
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True)
+    try:
+        out, err = child.communicate(job, timeout=time_limit)
+    except subprocess.TimeoutExpired:
+        _kill(child)
+        return Grade(file, exercise.name, "timed out",
+                     f"{file}: timed out after {time_limit:g} s (an endless loop, or a shader "
+                     "too slow to compile or draw); the lab stopped it",
+                     seconds=time.perf_counter() - start)
+    if child.returncode != 0 or not out.strip():
+        last = (err.strip().splitlines() or ["no output"])[-1]
+        return Grade(file, exercise.name, "crashed",
+                     f"{file}: the grading process failed ({last})",
+                     seconds=time.perf_counter() - start)
+    grade = Grade.from_json(json.loads(out))
+    grade.seconds = time.perf_counter() - start
+    return grade
+
+
+def _kill(child: subprocess.Popen[str]) -> None:
+    with contextlib.suppress(ProcessLookupError):  # already gone
+        os.killpg(child.pid, signal.SIGKILL)
+    child.kill()
+    child.communicate()
+
+
+# ---------------------------------------------------------------- reports
+
+
+def text_report(g: Grade) -> str:
+    """What the terminal shows for one file."""
+    lines = [f"{g.file}: {g.exercise}: {g.status.upper()}"]
+    if g.status in ("refused", "timed out", "crashed"):
+        lines.append(f"  {g.message}")
+        return "\n".join(lines)
+    if g.status == "compile error":
+        lines += [f"  {e}" for e in g.errors]
+        return "\n".join(lines)
+    for check, rows in _by_check(g.results).items():
+        ok = all(r.passed for r in rows)
+        worst = max(r.max_error for r in rows)
+        lines.append(f"  {check:<12} {'pass' if ok else 'FAIL'}  max {_num(worst)} levels, "
+                     f"{sum(not r.passed for r in rows)}/{len(rows)} scenes fail")
+        for r in rows:
+            if not r.passed:
+                lines.append(f"    {r.scene}: max {_num(r.max_error)}, rmse {_num(r.rmse)}, "
+                             f"{100 * r.share_over:.1f}% of pixels over tolerance")
+    failing = [r for r in g.results if not r.passed and r.example is not None]
+    if failing:
+        r = max(failing, key=lambda r: r.share_over)
+        e = r.example
+        assert e is not None
+        lines += [f"  example ({r.check}, {r.scene}, pixel {e.x},{e.y}):",
+                  f"    N = {_vec(e.N)}  L = {_vec(e.L)}  V = {_vec(e.V)}",
+                  f"    expected {_vec(e.expected)}  got {_vec(e.actual)}"]
+    return "\n".join(lines)
+
+
+def markdown_report(grades: list[Grade], exercise: Exercise) -> str:
+    lines = [f"# Grading: {exercise.title}", "",
+             f"Exercise `{exercise.name}`, tolerance {exercise.tolerance:g} levels of 255, "
+             f"at most {100 * exercise.max_share:g}% of pixels over it.", ""]
+    for g in grades:
+        lines += [f"## {g.file}: {g.status}", ""]
+        if g.message:
+            lines += [g.message, ""]
+        lines += [f"- {e}" for e in g.errors]
+        if g.results:
+            lines += ["| check | scene | max | RMSE | over tolerance | result | heat map |",
+                      "|---|---|---|---|---|---|---|"]
+            for r in g.results:
+                heat = f"![heat map]({_relative(r.heatmap)})" if r.heatmap else ""
+                lines.append(f"| {r.check} | {r.scene} | {_num(r.max_error)} | {_num(r.rmse)} "
+                             f"| {100 * r.share_over:.1f}% | {'pass' if r.passed else 'FAIL'} "
+                             f"| {heat} |")
+            lines.append("")
+    return "\n".join(lines) + "\n"
+
+
+CSV_FIELDS = ("file", "exercise", "status", "failing", "max_error", "seconds", "message")
+
+
+def csv_report(grades: list[Grade]) -> str:
+    buf = io.StringIO()
+    writer = csv.writer(buf, lineterminator="\n")
+    writer.writerow(CSV_FIELDS)
+    for g in grades:
+        worst = max((r.max_error for r in g.results), default=None)
+        writer.writerow([g.file, g.exercise, g.status, ";".join(g.failing_checks()),
+                         "" if worst is None else _num(worst), f"{g.seconds:.2f}", g.message])
+    return buf.getvalue()
+
+
+def _by_check(results: list[SceneResult]) -> dict[str, list[SceneResult]]:
+    out: dict[str, list[SceneResult]] = {}
+    for r in results:
+        out.setdefault(r.check, []).append(r)
+    return out
+
+
+def _relative(path: str) -> str:
+    return Path(path).parent.name + "/" + Path(path).name
+
+
+def _num(x: float) -> str:
+    return "inf" if x == float("inf") else f"{x:.3g}"
+
+
+def _vec(v: list[float]) -> str:
+    return "(" + ", ".join(f"{c:.3f}" for c in v) + ")"
