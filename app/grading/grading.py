@@ -16,6 +16,7 @@ from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any
 
+import moderngl
 import numpy as np
 
 from app import reference
@@ -99,8 +100,11 @@ class Renders:
 
 
 def grade(exercise: Exercise, text: str, file: str, *, heatmaps: Path | None = None,
-          seed: int | None = None, keep: list[Renders] | None = None) -> Grade:
-    """Grade `text` (the file's contents, named `file` in messages) in this process."""
+          seed: int | None = None, keep: list[Renders] | None = None,
+          ctx: moderngl.Context | None = None) -> Grade:
+    """Grade `text` (the file's contents, named `file` in messages) in this
+    process, on `ctx` or a headless context of its own. In-process grading
+    trusts the text: untrusted files go through app.grading.runner."""
     expected = {f.name: f.signature for f in exercise.functions}
     try:
         submission.check(text, file, expected)
@@ -109,9 +113,17 @@ def grade(exercise: Exercise, text: str, file: str, *, heatmaps: Path | None = N
     from app.render.context import headless_context
     from app.render.renderer import Renderer
 
-    renderer = Renderer(headless_context())
+    renderer = Renderer(ctx or headless_context())
     renderer.programs.substitute = Substitution(exercise.names, text, file)
     out = Grade(file, exercise.name, "pass")
+    try:
+        return _grade_scenes(renderer, exercise, out, file, heatmaps, seed, keep)
+    finally:
+        renderer.release()
+
+
+def _grade_scenes(renderer: Any, exercise: Exercise, out: Grade, file: str,
+                  heatmaps: Path | None, seed: int | None, keep: list[Renders] | None) -> Grade:
     try:
         for scene_name, base in exercise.scenes(seed=seed):
             for check in exercise.checks:

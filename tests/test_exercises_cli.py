@@ -1,0 +1,143 @@
+"""`lightlab exercise` and `lightlab grade` as a user runs them: child
+processes, time limits, refusals, exit statuses and the class batch."""
+
+from __future__ import annotations
+
+import csv
+import os
+import subprocess
+import time
+from pathlib import Path
+
+import pytest
+
+from app.cli import main
+from app.grading import catalogue, runner, submission
+
+# Endless for a grader: llvmpipe caps a loop at 65535 rounds, so each round is made heavy.
+ENDLESS = ("// lightlab exercise: diffuse\nfloat diffuse(vec3 N, vec3 L) {\n"
+           "    float x = dot(N, L);\n"
+           "    for (int i = 0; i < 1000000000; ++i) { "
+           + "x = x + sin(x) * cos(x + N.x); " * 40 + "}\n    return x;\n}\n")
+
+
+def solution(name: str) -> str:
+    return catalogue.load(name).solution()
+
+
+def test_list_names_every_exercise(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["exercise", "list"]) == 0
+    out = capsys.readouterr().out
+    assert [line.split()[0] for line in out.splitlines()] == [
+        "ambient", "diffuse", "specular-phong", "blinn", "spotlight"]
+
+
+def test_new_writes_a_template_that_fails_and_never_replaces_a_students_file(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    target = tmp_path / "mine.glsl"
+    assert main(["exercise", "new", "diffuse", "-o", str(target)]) == 0
+    text = target.read_text()
+    assert text.startswith("// lightlab exercise: diffuse")
+    assert "float diffuse(vec3 N, vec3 L) {" in text and "TODO(lightlab)" in text
+    assert "// The course notes (Diffuse component)" in text  # the instructions as comments
+    target.write_text(text.replace("return -1.0;", "return max(dot(N, L), 0.0);"))
+    edited = target.read_text()
+    assert main(["exercise", "new", "diffuse", "-o", str(target)]) == 2
+    assert "not replacing" in capsys.readouterr().err
+    assert target.read_text() == edited
+    # The student's edit is graded from the name in its first line.
+    assert main(["grade", str(target)]) == 0
+
+
+def test_solution_prints_the_teachers_code(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["exercise", "solution", "blinn"]) == 0
+    assert "safe_normalize(L + V)" in capsys.readouterr().out
+    assert main(["exercise", "solution", "no-such"]) == 2
+
+
+def test_grade_exit_statuses_and_one_line_errors(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    wrong = tmp_path / "wrong.glsl"
+    wrong.write_text("float diffuse(vec3 N, vec3 L) { return dot(N, L); }\n")
+    assert main(["grade", str(wrong), "--exercise", "diffuse", "--report",
+                 str(tmp_path / "r.md")]) == 1
+    out = capsys.readouterr().out
+    assert "diffuse      FAIL" in out and "N = (" in out and "expected" in out
+    report = (tmp_path / "r.md").read_text()
+    assert "| diffuse | shown-2 |" in report and "FAIL" in report
+    heatmaps = sorted((tmp_path / "r-heatmaps").glob("*.png"))
+    assert heatmaps and "diffuse-diffuse-shown-2.png" in [p.name for p in heatmaps]
+    forbidden = tmp_path / "forbidden.glsl"
+    forbidden.write_text("#extension GL_ARB_foo : enable\n"
+                         "float diffuse(vec3 N, vec3 L) { return 1.0; }\n")
+    assert main(["grade", str(forbidden), "--exercise", "diffuse"]) == 2
+    out = capsys.readouterr().out
+    assert "#extension is not allowed" in out
+    assert main(["grade", str(wrong), "--exercise", "nope"]) == 2
+    assert "no exercise 'nope'" in capsys.readouterr().err
+    assert main(["grade", str(wrong)]) == 2  # no exercise named anywhere
+    capsys.readouterr()
+
+
+@pytest.mark.parametrize(("text", "reason"), [
+    ("uniform float k;\nfloat diffuse(vec3 N, vec3 L) { return k; }", "'uniform' declarations"),
+    ("out vec4 c;", "'out' declarations"),
+    ("in vec3 n;", "'in' declarations"),
+    ("void main() { }", "a main() is not allowed"),
+    ('#include "lighting.glsl"', "#include is not allowed"),
+    ("#extension GL_ARB_gpu_shader5 : enable", "#extension is not allowed"),
+    ("#define max(a, b) a", "#define is not allowed"),
+    ("float helper() { return 1.0; }", "helper() is not part of this exercise"),
+    ("float diffuse(vec3 N) { return 1.0; }", "must be float diffuse(vec3 N, vec3 L)"),
+    ("struct S { float x; };", "'struct' declarations"),
+    ("float g = 1.0;", "only function definitions"),
+    ("// nothing", "does not define diffuse()"),
+])
+def test_a_forbidden_construct_is_refused_with_its_reason(text: str, reason: str) -> None:
+    with pytest.raises(submission.SubmissionError) as e:
+        submission.check(text, "s.glsl", {"diffuse": "float diffuse(vec3 N, vec3 L)"})
+    assert reason in str(e.value) and "\n" not in str(e.value)
+
+
+def test_an_endless_loop_times_out_and_leaves_no_process(tmp_path: Path) -> None:
+    path = tmp_path / "loop.glsl"
+    path.write_text(ENDLESS)
+    limit = 4.0
+    start = time.monotonic()
+    g = runner.grade_file(path, catalogue.load("diffuse"), time_limit=limit)
+    elapsed = time.monotonic() - start
+    assert g.status == "timed out", g.message
+    assert "timed out after 4 s" in g.message and "\n" not in g.message
+    assert elapsed < limit + 3.0
+    ps = subprocess.run(["ps", "-eo", "pid,args"], capture_output=True, text=True).stdout
+    mine = [line for line in ps.splitlines() if "app.grading.worker" in line
+            and str(os.getpid()) not in line]
+    assert not mine, mine
+
+
+def test_the_class_batch_writes_one_row_per_file(tmp_path: Path) -> None:
+    files = {
+        "a-right.glsl": solution("diffuse"),
+        "b-no-max.glsl": "float diffuse(vec3 N, vec3 L) { return dot(N, L); }",
+        "c-typo.glsl": "float diffuse(vec3 N, vec3 L) { return max(dot(N, L), 0.0) }",
+        "d-main.glsl": "void main() {}",
+        "e-binary.glsl": b"\xff\xfe\x00garbage",
+    }
+    for name, text in files.items():
+        path = tmp_path / name
+        path.write_bytes(text if isinstance(text, bytes) else text.encode())
+    out = tmp_path / "class.csv"
+    paths = [str(tmp_path / n) for n in files] + [str(tmp_path / "f-missing.glsl")]
+    assert main(["grade", *paths, "--exercise", "diffuse", "--report", str(out)]) == 1
+    rows = list(csv.DictReader(out.open()))
+    assert [Path(r["file"]).name for r in rows] == [Path(p).name for p in paths]
+    assert [r["status"] for r in rows] == [
+        "pass", "fail", "compile error", "refused", "refused", "refused"]
+    assert rows[1]["failing"] == "diffuse"
+    assert "c-typo.glsl:1: " in rows[2]["message"]
+    # Run again: the lab replaces its own report, never someone else's file.
+    assert main(["grade", paths[0], "--exercise", "diffuse", "--report", str(out)]) == 0
+    foreign = tmp_path / "notes.csv"
+    foreign.write_text("my own notes\n")
+    assert main(["grade", paths[0], "--exercise", "diffuse", "--report", str(foreign)]) == 2
+    assert foreign.read_text() == "my own notes\n"
