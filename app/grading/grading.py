@@ -26,6 +26,7 @@ from app.render.programs import ShaderCompileError
 from app.render.source import Substitution
 from app.scene import Scene
 
+PICTURE_SCALE = 1.5  # the GUI's pictures, relative to the graded renders
 LEVELS = 255.0  # errors are in 8-bit levels: 1 = one step of the 8-bit frame
 
 
@@ -101,10 +102,11 @@ class Renders:
 
 def grade(exercise: Exercise, text: str, file: str, *, heatmaps: Path | None = None,
           seed: int | None = None, keep: list[Renders] | None = None,
-          ctx: moderngl.Context | None = None) -> Grade:
+          ctx: moderngl.Context | None = None, pictures: list[Renders] | None = None) -> Grade:
     """Grade `text` (the file's contents, named `file` in messages) in this
     process, on `ctx` or a headless context of its own. In-process grading
-    trusts the text: untrusted files go through app.grading.runner."""
+    trusts the text: untrusted files go through app.grading.runner.
+    `pictures` receives each shown scene whole (every term), for the GUI."""
     expected = {f.name: f.signature for f in exercise.functions}
     try:
         submission.check(text, file, expected)
@@ -117,7 +119,11 @@ def grade(exercise: Exercise, text: str, file: str, *, heatmaps: Path | None = N
     renderer.programs.substitute = Substitution(exercise.names, text, file)
     out = Grade(file, exercise.name, "pass")
     try:
-        return _grade_scenes(renderer, exercise, out, file, heatmaps, seed, keep)
+        graded = _grade_scenes(renderer, exercise, out, file, heatmaps, seed, keep)
+        if pictures is not None and graded.status in ("pass", "fail"):
+            for _, scene in exercise.scenes(generated=0):
+                pictures.append(render_pair(renderer, exercise, scene, PICTURE_SCALE))
+        return graded
     finally:
         renderer.release()
 
@@ -144,8 +150,8 @@ def _grade_scenes(renderer: Any, exercise: Exercise, out: Grade, file: str,
     return out
 
 
-def render_pair(renderer: Any, exercise: Exercise, scene: Scene) -> Renders:
-    size = exercise.size
+def render_pair(renderer: Any, exercise: Exercise, scene: Scene, scale: float = 1.0) -> Renders:
+    size = round(exercise.size * scale)
     student = renderer.render_image(scene, size, size, dtype="f32", clamp=False)
     ref = reference.render(scene, size, size, clamp=False)
     return Renders(scene, student, ref.color, ref.interior(1))

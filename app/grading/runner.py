@@ -21,10 +21,13 @@ import sys
 import time
 from pathlib import Path
 
+import numpy as np
+
 from app.grading.catalogue import Exercise
 from app.grading.grading import Grade, SceneResult
 from app.grading.submission import MAX_SUBMISSION_BYTES
 
+MAX_PICTURE_BYTES = 64 << 20
 DEFAULT_TIME_LIMIT = 60.0  # seconds per submission: compile and every scene
 
 
@@ -49,10 +52,12 @@ def grade_file(path: Path, exercise: Exercise, *, time_limit: float = DEFAULT_TI
 
 def grade_text(text: str, file: str, exercise: Exercise, *,
                time_limit: float = DEFAULT_TIME_LIMIT, heatmaps: Path | None = None,
-               seed: int | None = None) -> Grade:
-    """Grade in a child process, killed after `time_limit` seconds."""
+               seed: int | None = None, pictures: Path | None = None) -> Grade:
+    """Grade in a child process, killed after `time_limit` seconds; `pictures`:
+    an .npz the child writes the shown scenes' images to (app.grading.worker)."""
     job = json.dumps({"exercise": exercise.name, "file": file, "text": text, "seed": seed,
-                      "heatmaps": str(heatmaps) if heatmaps else None})
+                      "heatmaps": str(heatmaps) if heatmaps else None,
+                      "pictures": str(pictures) if pictures else None})
     start = time.perf_counter()
     child = subprocess.Popen(
         [sys.executable, "-m", "app.grading.worker"], stdin=subprocess.PIPE,
@@ -73,6 +78,23 @@ def grade_text(text: str, file: str, exercise: Exercise, *,
     grade = Grade.from_json(json.loads(out))
     grade.seconds = time.perf_counter() - start
     return grade
+
+
+def load_pictures(path: Path, count: int) -> list[tuple[np.ndarray, np.ndarray, np.ndarray]]:
+    """(student, expected, covered) per shown scene from the child's .npz,
+    checked: `count` of each, (H, W, 3) float images and an (H, W) mask."""
+    if path.stat().st_size > MAX_PICTURE_BYTES:
+        raise ValueError(f"{path}: larger than {MAX_PICTURE_BYTES} bytes")
+    out = []
+    with np.load(path, allow_pickle=False) as data:
+        for i in range(count):
+            student, expected, covered = (data[f"{k}{i}"] for k in ("student", "expected",
+                                                                      "covered"))
+            h, w = covered.shape
+            if student.shape != (h, w, 3) or expected.shape != (h, w, 3) or h * w > 1 << 20:
+                raise ValueError(f"{path}: picture {i} has inconsistent shapes")
+            out.append((student, expected, covered))
+    return out
 
 
 def _kill(child: subprocess.Popen[str]) -> None:

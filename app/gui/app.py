@@ -29,6 +29,7 @@ from app.gui import (
     panel_code,
     panel_compare,
     panel_energy,
+    panel_exercise,
     panel_help,
     panel_lights,
     panel_material,
@@ -80,6 +81,7 @@ class Lab:
         self.recovery_prompt = (RecoveryPrompt(recovery, leftovers(recovery.folder, recovery.pid))
                                 if recovery is not None else None)
         self.shader_log = panel_shader_log.ShaderLog()
+        self.exercise = panel_exercise.ExercisePanel()  # docs/exercises.md
         self.dialogs = Dialogs()
         self.screenshot_dir = screenshot_dir
         self.viewport: Viewport | None = None
@@ -193,6 +195,7 @@ class Lab:
             self._status_window(display.y - status_h, display.x, status_h)
         self.dialogs.draw(state)
         panel_shader_log.draw(self.shader_log)
+        self._guarded("Exercise window", lambda: self.exercise.draw_window(self.state))
         if self.recovery_prompt is not None:
             self.recovery_prompt.draw(state)
         self._measure()
@@ -253,6 +256,7 @@ class Lab:
             ("Stats", lambda: panel_stats.draw(self.viewport.stats, self.frame_ms, state,
                                                self.measurer, self.viewport.size)
              if self.viewport is not None else None),
+            ("Exercise", lambda: self.exercise.draw_section(state)),
             ("Help", panel_help.draw),
         )
         for name, draw in panels:

@@ -1,0 +1,536 @@
+"""The Exercise panel: write a term of the equation, see it graded as you type.
+
+A section in the side panel picks the exercise and the file; the Exercise
+window holds the instructions, the editor (ImGuiColorTextEdit, GLSL
+highlighting), the compile log (click a line to go there), the per-check
+numbers, and the student's picture against the reference: a split image
+with a draggable divide, the difference view, and a probe comparing both at
+a pixel. Grading runs in a child process (app.grading.runner) started from a
+worker thread, so the window never freezes and a student's endless loop
+cannot hang it; the pictures come back as arrays and are drawn with ImGui's
+draw list, so this module makes no GL calls.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import tempfile
+import threading
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+from imgui_bundle import hello_imgui, imgui
+from imgui_bundle import imgui_color_text_edit as ed
+
+from app.files import FileWriteError, write_file
+from app.grading import catalogue, runner
+from app.grading.catalogue import Exercise, ExerciseError
+from app.grading.grading import Grade
+from app.gui.state import AppState
+from app.probe import probe
+
+WINDOW = "Exercise"
+RECHECK_AFTER_S = 0.8  # quiet typing time before the text is graded again
+POLL_S = 0.5  # how often the file on disk is looked at
+TIME_LIMIT_S = 30.0
+_ERROR_LINE_COLOUR = 0xFF4040FF  # ImU32 ABGR: red
+
+
+@dataclass
+class PixelReport:
+    x: int
+    y: int
+    lines: list[str]
+
+
+@dataclass
+class _Job:
+    text: str
+    thread: threading.Thread
+    result: Grade | None = None
+    pictures: list[tuple[np.ndarray, np.ndarray, np.ndarray]] = field(default_factory=list)
+
+
+class ExercisePanel:
+    def __init__(self) -> None:
+        self.names = catalogue.names()
+        self.exercise: Exercise | None = None
+        self.path_text = ""
+        self.path: Path | None = None
+        self.window_open = False
+        self.editor: ed.TextEditor | None = None
+        self.disk_text = ""  # the file's text as last loaded or saved
+        self._disk_stamp: tuple[float, int] | None = None
+        self.outside_change = False  # the file changed on disk while the editor had edits
+        self.auto_check = True
+        self.grade: Grade | None = None
+        self.pictures: list[tuple[np.ndarray, np.ndarray, np.ndarray]] = []
+        self.checked_text: str | None = None
+        self.scene_index = 0
+        self.split = 0.5  # share of the picture showing the student's side
+        self.difference = False
+        self.pixel: PixelReport | None = None
+        self.message = ""
+        self._job: _Job | None = None
+        self._last_change = 0.0
+        self._last_text = ""
+        self._last_poll = 0.0
+        self._scratch = Path(tempfile.mkdtemp(prefix="lightlab-exercise-"))
+        # Where the picture was last drawn, screen pixels (x, y, side): what a
+        # test reads back from the screen.
+        self.picture_rect: tuple[float, float, float] | None = None
+        self.editor_pos: tuple[float, float] | None = None
+        self._sized_for = 0.0
+        self._runs = 0
+
+    # ------------------------------------------------------------ files
+
+    def choose(self, name: str) -> None:
+        try:
+            self.exercise = catalogue.load(name)
+        except ExerciseError as e:
+            self.message = str(e)
+            return
+        self.grade, self.pictures, self.pixel, self.checked_text = None, [], None, None
+        self.scene_index = 0
+        if not self.path_text:
+            self.path_text = str(Path.cwd() / f"{name}.glsl")
+
+    def new_from_template(self) -> None:
+        """Write the template to the path, never over an existing file."""
+        if self.exercise is None:
+            return
+        path = Path(self.path_text).expanduser()
+        if path.exists():
+            self.message = f"{path} exists; opened it instead of writing the template"
+            self.open(path)
+            return
+        try:
+            write_file(path, self.exercise.template())
+        except FileWriteError as e:
+            self.message = str(e)
+            return
+        self.open(path)
+        self.message = f"Template written to {path}"
+
+    def open(self, path: Path) -> None:
+        try:
+            text = runner.read_submission(path)
+        except (OSError, ValueError) as e:
+            reason = e.strerror if isinstance(e, OSError) and e.strerror else str(e)
+            self.message = f"{path}: cannot open it ({reason})"
+            return
+        self.path = path
+        self.path_text = str(path)
+        self.disk_text = text
+        self._disk_stamp = _stamp(path)
+        self.outside_change = False
+        self._editor().set_text(text)
+        self._last_text = self.text()
+        self._last_change = 0.0
+        self.window_open = True
+        self.checked_text = None
+
+    def save(self) -> bool:
+        if self.path is None or self.outside_change:
+            return False
+        text = self.text()
+        try:
+            write_file(self.path, text)
+        except FileWriteError as e:
+            self.message = str(e)
+            return False
+        self.disk_text, self._disk_stamp = text, _stamp(self.path)
+        self.message = f"Saved {self.path}"
+        return True
+
+    def text(self) -> str:
+        return self._editor().get_text() if self.editor is not None else ""
+
+    @property
+    def dirty(self) -> bool:
+        return self.editor is not None and self.text() != self.disk_text
+
+    def poll_disk(self, now: float) -> None:
+        """Reload a file changed outside; with unsaved edits, ask first."""
+        if self.path is None or now - self._last_poll < POLL_S:
+            return
+        self._last_poll = now
+        stamp = _stamp(self.path)
+        if stamp is None or stamp == self._disk_stamp:
+            return
+        self._disk_stamp = stamp
+        try:
+            text = runner.read_submission(self.path)
+        except (OSError, ValueError):
+            return
+        if text == self.disk_text:
+            return
+        if self.dirty:
+            self.outside_change = True
+            return
+        self.reload()
+
+    def reload(self) -> None:
+        if self.path is not None:
+            self.open(self.path)
+            self.message = f"Reloaded {self.path}: it changed on disk"
+
+    # ------------------------------------------------------------ checking
+
+    def check(self) -> None:
+        """Grade the editor's text in the background (a child process)."""
+        if self.exercise is None or self._job is not None:
+            return
+        text, exercise = self.text(), self.exercise
+        self._runs += 1
+        npz = self._scratch / f"pictures-{self._runs}.npz"
+        name = str(self.path) if self.path is not None else f"{exercise.name}.glsl"
+
+        def work() -> None:
+            g = runner.grade_text(text, name, exercise, time_limit=TIME_LIMIT_S, pictures=npz)
+            pictures: list[tuple[np.ndarray, np.ndarray, np.ndarray]] = []
+            if npz.exists():
+                with contextlib.suppress(OSError, ValueError, KeyError):
+                    pictures = runner.load_pictures(npz, len(exercise.shown) + 1)
+                with contextlib.suppress(OSError):
+                    npz.unlink()
+            job.pictures, job.result = pictures, g
+
+        job = _Job(text, threading.Thread(target=work, daemon=True))
+        self._job = job
+        self.checked_text = text
+        job.thread.start()
+
+    @property
+    def busy(self) -> bool:
+        return self._job is not None
+
+    def collect(self, now: float) -> None:
+        """Take a finished grade; start the next one when the text has rested."""
+        job = self._job
+        if job is not None and job.result is not None:
+            self._job = None
+            self.grade = job.result
+            if job.pictures or job.result.status not in ("pass", "fail"):
+                self.pictures = job.pictures
+            self.pixel = None
+            self._mark_errors()
+        text = self.text()
+        if text != self._last_text:
+            self._last_text, self._last_change = text, now
+        if self.auto_check and self.exercise is not None and self.editor is not None \
+                and self._job is None and text != self.checked_text \
+                and now - self._last_change >= RECHECK_AFTER_S:
+            self.check()
+
+    def _mark_errors(self) -> None:
+        editor = self._editor()
+        editor.clear_markers()
+        for line, message in self.error_lines():
+            if line is not None:
+                editor.add_marker(line - 1, _ERROR_LINE_COLOUR, _ERROR_LINE_COLOUR, message,
+                                  message)
+
+    def error_lines(self) -> list[tuple[int | None, str]]:
+        """(line in the student's file or None, the one-line message)."""
+        g = self.grade
+        if g is None:
+            return []
+        lines = g.errors if g.status == "compile error" else (
+            [g.message] if g.status in ("refused", "timed out", "crashed") else [])
+        out: list[tuple[int | None, str]] = []
+        for text in lines:
+            rest = text[len(g.file) + 1:] if text.startswith(f"{g.file}:") else ""
+            number = rest.split(":", 1)[0]
+            out.append((int(number) if number.isdigit() else None, text))
+        return out
+
+    def go_to_line(self, line: int) -> None:
+        editor = self._editor()
+        editor.set_cursor(ed.TextEditor.DocPos(max(line - 1, 0), 0))
+        editor.set_focus()
+
+    # ------------------------------------------------------------ drawing
+
+    def draw_section(self, state: AppState) -> None:
+        """The side panel's section: which exercise, which file."""
+        if not imgui.collapsing_header("Exercise"):
+            return
+        current = self.exercise.name if self.exercise else "(choose)"
+        if imgui.begin_combo("Exercise##pick", current):
+            for name in self.names:
+                if imgui.selectable(f"{name}###{name}", name == current)[0]:
+                    self.choose(name)
+            imgui.end_combo()
+        _, self.path_text = imgui.input_text("File##exercise", self.path_text)
+        if imgui.button("New from template") and self.exercise is not None:
+            self.new_from_template()
+        imgui.same_line()
+        if imgui.button("Open##exercise-file") and self.path_text:
+            self.open(Path(self.path_text).expanduser())
+        imgui.same_line()
+        if imgui.button("Window##exercise"):
+            self.window_open = True
+        if self.grade is not None:
+            imgui.text_wrapped(f"Last check: {self.grade.status}")
+        if self.message:
+            imgui.text_wrapped(self.message)
+
+    def draw_window(self, state: AppState) -> None:
+        now = time.monotonic()
+        self.poll_disk(now)
+        self.collect(now)
+        if not self.window_open or self.exercise is None:
+            return
+        if self._sized_for != state.ui_scale:
+            # Sized again when the UI scale changes (a projector's 2x needs room).
+            self._sized_for = state.ui_scale
+            display, em = imgui.get_io().display_size, imgui.get_font_size()
+            imgui.set_next_window_pos(imgui.ImVec2(em * 0.5, em * 0.5))
+            imgui.set_next_window_size(imgui.ImVec2(min(em * 62, display.x - em),
+                                                    min(em * 36, display.y - 2.5 * em)))
+        imgui.set_next_window_bg_alpha(1.0)  # opaque: the panels behind would show through
+        expanded, self.window_open = imgui.begin(f"{WINDOW}: {self.exercise.title}###{WINDOW}",
+                                                 self.window_open)
+        if expanded:
+            left = imgui.get_content_region_avail().x * 0.5
+            imgui.begin_child("##exercise-left", imgui.ImVec2(left, 0))
+            self._draw_editor_side()
+            imgui.end_child()
+            imgui.same_line()
+            imgui.begin_child("##exercise-right", imgui.ImVec2(0, 0))
+            self._draw_results_side()
+            imgui.end_child()
+        imgui.end()
+
+    def _draw_editor_side(self) -> None:
+        ex = self.exercise
+        assert ex is not None
+        if imgui.collapsing_header("Instructions", imgui.TreeNodeFlags_.default_open):
+            # A scrolling box of its own: at 2x the text alone would push the
+            # editor out of the window.
+            height = imgui.get_content_region_avail().y * 0.38
+            imgui.begin_child("##instructions", imgui.ImVec2(0, height))
+            imgui.text_wrapped(reflow(ex.instructions))
+            imgui.text_disabled("Signatures: " + "; ".join(f.signature for f in ex.functions))
+            imgui.end_child()
+        if self.outside_change:
+            imgui.text_colored(imgui.ImVec4(1, 0.7, 0.2, 1),
+                               "The file changed on disk, and the editor has unsaved edits.")
+            if imgui.button("Reload from disk"):
+                self.reload()
+            imgui.same_line()
+            if imgui.button("Keep mine"):
+                self.outside_change = False
+        if imgui.button("Save") or (imgui.is_window_focused(
+                imgui.FocusedFlags_.root_and_child_windows) and imgui.get_io().key_ctrl
+                and imgui.is_key_pressed(imgui.Key.s, False)):
+            self.save()
+        imgui.same_line()
+        if imgui.button("Check") and self._job is None:
+            self.check()
+        imgui.same_line()
+        _, self.auto_check = imgui.checkbox("Check as I type", self.auto_check)
+        imgui.same_line()
+        imgui.text_disabled(("checking..." if self.busy else "")
+                            + (" (unsaved)" if self.dirty else ""))
+        log_h = hello_imgui.em_size(5.5)
+        origin = imgui.get_cursor_screen_pos()
+        self.editor_pos = (origin.x, origin.y)
+        self._editor().render("##glsl", imgui.ImVec2(0, -log_h))
+        imgui.begin_child("##compile-log", imgui.ImVec2(0, 0), imgui.ChildFlags_.borders)
+        errors = self.error_lines()
+        if not errors:
+            imgui.text_disabled("Compile log: no errors" if self.grade else "Compile log")
+        for i, (line, text) in enumerate(errors):
+            if imgui.selectable(f"{text}###err{i}", False)[0] and line is not None:
+                self.go_to_line(line)
+        imgui.end_child()
+
+    def _draw_results_side(self) -> None:
+        g = self.grade
+        if g is None:
+            imgui.text_wrapped("Not checked yet: press Check, or type (Check as I type).")
+            return
+        colour = imgui.ImVec4(0.3, 0.9, 0.3, 1) if g.passed else imgui.ImVec4(1, 0.4, 0.3, 1)
+        imgui.text_colored(colour, g.status.upper())
+        if g.message:
+            imgui.same_line()
+            imgui.text_wrapped(g.message)
+        if g.results and imgui.begin_table("##checks", 4, imgui.TableFlags_.borders):
+            for head in ("check", "result", "max (levels)", "over tol."):
+                imgui.table_setup_column(head)
+            imgui.table_headers_row()
+            for check, rows in _by_check(g).items():
+                imgui.table_next_row()
+                imgui.table_next_column()
+                imgui.text(check)
+                imgui.table_next_column()
+                failed = sum(not r.passed for r in rows)
+                imgui.text("pass" if not failed else f"FAIL {failed}/{len(rows)}")
+                imgui.table_next_column()
+                imgui.text(f"{max(r.max_error for r in rows):.3g}")
+                imgui.table_next_column()
+                imgui.text(f"{100 * max(r.share_over for r in rows):.1f}%")
+            imgui.end_table()
+        if not self.pictures:
+            return
+        self._draw_pictures()
+
+    def _draw_pictures(self) -> None:
+        ex = self.exercise
+        assert ex is not None
+        count = len(self.pictures)
+        self.scene_index = min(self.scene_index, count - 1)
+        for i in range(count):
+            if i:
+                imgui.same_line()
+            if imgui.radio_button(f"shown {i + 1}", self.scene_index == i):
+                self.scene_index, self.pixel = i, None
+        imgui.same_line()
+        _, self.difference = imgui.checkbox("Difference", self.difference)
+        if not self.difference:
+            _, self.split = imgui.slider_float("Split##exercise", self.split, 0.0, 1.0,
+                                               "student | reference")
+        student, expected, covered = self.pictures[self.scene_index]
+        rgb = difference_rgb(student, expected, covered, ex.tolerance) if self.difference \
+            else split_rgb(student, expected, self.split)
+        side = min(imgui.get_content_region_avail().x, hello_imgui.em_size(22))
+        origin = imgui.get_cursor_screen_pos()
+        self.picture_rect = (origin.x, origin.y, side)
+        clicked = draw_picture(rgb, side, None if self.difference else self.split)
+        if clicked is not None:
+            self.pixel = self.probe_pixel(*clicked)
+        if self.pixel is not None:
+            for line in self.pixel.lines:
+                imgui.text(line)
+
+    def probe_pixel(self, x: int, y: int) -> PixelReport:
+        """The reference's probe at (x, y) of the shown scene, and the student's value."""
+        assert self.exercise is not None
+        student, expected, _ = self.pictures[self.scene_index]
+        h, w = expected.shape[:2]
+        scene = self.exercise.scenes(generated=0)[self.scene_index][1]
+        p = probe(scene, w, h, x + 0.5, y + 0.5)
+        lines = [f"pixel {x},{y}"]
+        if p is None:
+            return PixelReport(x, y, [*lines, "background"])
+        at = p.at_pixel
+        lines.append(f"N = {_vec(at.normal)}   V = {_vec(at.view)}")
+        for light in at.lights:
+            lines.append(f"L ({light.type.value}) = {_vec(light.L)}   N·L = {light.n_dot_l:.3f}")
+        lines.append(f"reference {_vec(expected[y, x])}")
+        lines.append(f"student   {_vec(student[y, x])}")
+        lines.append(f"difference {255 * float(np.abs(student[y, x] - expected[y, x]).max()):.2f}"
+                     " levels")
+        return PixelReport(x, y, lines)
+
+    def _editor(self) -> ed.TextEditor:
+        if self.editor is None:
+            editor = ed.TextEditor()
+            editor.set_language(ed.TextEditor.Language.glsl())
+            editor.set_tab_size(4)
+            editor.set_insert_spaces_on_tabs(True)
+            editor.set_show_whitespaces_enabled(False)
+            editor.set_complete_paired_glyphs(False)  # typed text stays as typed
+            self.editor = editor
+        return self.editor
+
+
+# ---------------------------------------------------------------- pictures
+
+
+def reflow(markdown: str) -> str:
+    """The instructions for a wrapping text widget: each paragraph's lines
+    joined (the TOML keeps them short), indented lines and list items kept
+    as lines, and the Markdown emphasis marks dropped."""
+    out: list[str] = []
+    for line in markdown.strip().replace("**", "").splitlines():
+        item_goes_on = out and out[-1].startswith("- ") and line.startswith("  ")
+        joins = item_goes_on or (out and out[-1] and line.strip()
+                                 and not line.startswith((" ", "-"))
+                                 and not out[-1].startswith(" "))
+        if joins:
+            out[-1] += " " + line.strip()
+        else:
+            out.append(line.rstrip())
+    return "\n".join(out)
+
+
+def split_rgb(student: np.ndarray, expected: np.ndarray, split: float) -> np.ndarray:
+    """The student's picture left of the divide, the reference right of it (8-bit)."""
+    w = student.shape[1]
+    cut = round(split * w)
+    out = np.concatenate([student[:, :cut], expected[:, cut:]], axis=1)
+    return np.rint(255.0 * np.clip(np.nan_to_num(out, nan=1.0), 0.0, 1.0)).astype(np.uint8)
+
+
+def difference_rgb(student: np.ndarray, expected: np.ndarray, covered: np.ndarray,
+                   tolerance: float) -> np.ndarray:
+    """Black where the two agree within the tolerance; red to yellow above it
+    (yellow: ten times the tolerance or more, NaN included)."""
+    with np.errstate(invalid="ignore"):
+        err = np.abs(student.astype(np.float64) - expected).max(axis=-1) * 255.0
+    err = np.where(np.isfinite(err), err, np.inf)
+    over = covered & (err > tolerance)
+    level = np.clip(np.log10(np.where(over, err, 1.0) / tolerance), 0.0, 1.0)
+    out = np.zeros((*err.shape, 3))
+    out[..., 0] = np.where(over, 1.0, np.where(covered, 0.15, 0.0))
+    out[..., 1] = np.where(over, level, np.where(covered, 0.15, 0.0))
+    out[..., 2] = np.where(covered & ~over, 0.15, 0.0)
+    return np.rint(255.0 * out).astype(np.uint8)
+
+
+def draw_picture(rgb: np.ndarray, side: float, split: float | None) -> tuple[int, int] | None:
+    """`rgb` (H, W, 3 uint8) as a side x side square of filled rectangles (no
+    texture: panels make no GL calls); the pixel clicked, if any."""
+    h, w = rgb.shape[:2]
+    origin = imgui.get_cursor_screen_pos()
+    imgui.invisible_button("##picture", imgui.ImVec2(side, side))
+    draw = imgui.get_window_draw_list()
+    sx, sy = side / w, side / h
+    for y in range(h):
+        row = rgb[y]
+        x0 = 0
+        # Runs of one colour as one rectangle: far fewer for the flat background.
+        for x in range(1, w + 1):
+            if x < w and np.array_equal(row[x], row[x0]):
+                continue
+            r, g, b = (int(c) for c in row[x0])
+            colour = 0xFF000000 | (b << 16) | (g << 8) | r
+            # Whole screen pixels: fractional edges would leave seams between rows.
+            draw.add_rect_filled(imgui.ImVec2(round(origin.x + x0 * sx), round(origin.y + y * sy)),
+                                 imgui.ImVec2(round(origin.x + x * sx),
+                                              round(origin.y + (y + 1) * sy)), colour)
+            x0 = x
+    if split is not None:
+        x = origin.x + round(split * w) * sx
+        draw.add_line(imgui.ImVec2(x, origin.y), imgui.ImVec2(x, origin.y + side), 0xFFFFFFFF, 2.0)
+    if imgui.is_item_clicked():
+        m = imgui.get_mouse_pos()
+        px, py = int((m.x - origin.x) / sx), int((m.y - origin.y) / sy)
+        if 0 <= px < w and 0 <= py < h:
+            return px, py
+    return None
+
+
+def _by_check(g: Grade) -> dict[str, list]:  # type: ignore[type-arg]
+    out: dict[str, list] = {}  # type: ignore[type-arg]
+    for r in g.results:
+        out.setdefault(r.check, []).append(r)
+    return out
+
+
+def _stamp(path: Path) -> tuple[float, int] | None:
+    try:
+        st = path.stat()
+    except OSError:
+        return None
+    return (st.st_mtime, st.st_size)
+
+
+def _vec(v: object) -> str:
+    return "(" + ", ".join(f"{float(c):.3f}" for c in v) + ")"  # type: ignore[attr-defined]
