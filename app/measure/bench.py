@@ -289,6 +289,9 @@ def run_bench(rounds: int = 15, as_json: bool = False, quick: bool = False) -> i
         "render_command_target_s": 1.0,
     }
     results["soak"] = _soak_figures(ctx, quick)
+    from app.grading.timing import grading_figures  # `lightlab grade`: one file's time
+
+    results["grading"] = grading_figures(repeats=1 if quick else 2)
     results.update(_gui_figures())
     if as_json:
         print(json.dumps(results, indent=2))
