@@ -3,8 +3,6 @@ mistake fails and names the right term, and the seam and the scenes behave."""
 
 from __future__ import annotations
 
-from dataclasses import replace
-
 import moderngl
 import numpy as np
 import pytest
@@ -21,6 +19,13 @@ def spotlight_with(**bodies: str) -> str:
     ex = catalogue.load("spotlight")
     return "\n".join(f"{f.signature} {{\n{bodies.get(f.name, f.solution)}\n}}"
                      for f in ex.functions)
+
+
+def shade_with(old: str, new: str) -> str:
+    """The whole-light exercise's solution with one piece of it changed."""
+    f = catalogue.load("whole-light").functions[0]
+    assert old in f.solution
+    return f"{f.signature} {{\n{f.solution.replace(old, new)}\n}}"
 
 
 PHONG = "float specular_phong(vec3 N, vec3 L, vec3 V, float n) {{ {} }}"
@@ -61,6 +66,13 @@ MISTAKES = [
     ("spotlight", "attenuation forgotten",
      spotlight_with(attenuation="return 1.0;"),
      {"point light", "spot light"}, set()),
+    ("whole-light", "attenuation applied to the global ambient",
+     shade_with("I += att * (u_point_ka_La[0]", "I += att * (u_ambient_term + u_point_ka_La[0]")
+     .replace("vec3 I = u_ambient_term;", "vec3 I = vec3(0.0);"),
+     {"ambient"}, {"point light", "spot light"}),
+    ("whole-light", "the point light's attenuation forgotten",
+     shade_with("float att = attenuation(u_point_attenuation[0], d);", "float att = 1.0;"),
+     {"point light"}, {"spot light"}),
 ]
 
 
@@ -148,12 +160,12 @@ def test_the_seam_replaces_only_the_named_functions() -> None:
     assert f"#line 1 {index}" in swapped.text
 
 
-def test_a_light_behind_the_plane_leaves_the_spot_checks_honest() -> None:
-    """Guard on the exercise data: every shown and generated scene of a check
-    lights some pixels, so a check can fail at all."""
+def test_every_check_of_every_scene_has_light_to_grade() -> None:
+    """Guard on the exercise data: in every shown and generated scene each
+    check lights some pixels, so a wrong term has somewhere to show."""
     for name in catalogue.names():
         ex = catalogue.load(name)
         for scene_name, scene in ex.scenes():
             for c in ex.checks:
-                img = reference.render(replace(ex.check_scene(scene, c)), 24, 24, clamp=False)
+                img = reference.render(ex.check_scene(scene, c), 24, 24, clamp=False)
                 assert img.color[img.object_id >= 0].max() > 0.02, (name, scene_name, c.name)

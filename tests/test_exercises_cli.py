@@ -29,7 +29,7 @@ def test_list_names_every_exercise(capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["exercise", "list"]) == 0
     out = capsys.readouterr().out
     assert [line.split()[0] for line in out.splitlines()] == [
-        "ambient", "diffuse", "specular-phong", "blinn", "spotlight"]
+        "ambient", "diffuse", "specular-phong", "blinn", "spotlight", "whole-light"]
 
 
 def test_new_writes_a_template_that_fails_and_never_replaces_a_students_file(

@@ -86,7 +86,8 @@ class Exercise:
         out by a zero coefficient, not by its switch, so the student's code
         runs as it is (a light_terms that ignores the switches is checked
         too); specular by the lights' colour, so the compiled variant (which
-        drops specular code where no material has ks) stays the same."""
+        drops specular code where no material has ks) stays the same; a light
+        is taken out by a zero intensity, for the same reason."""
         zero = (0.0, 0.0, 0.0)
         objects = []
         for obj in scene.objects:
@@ -98,7 +99,9 @@ class Exercise:
         for light in scene.lights:
             if light.type is not LightType.AMBIENT:
                 if check.lights not in ("all", light.type.value):
-                    light = replace(light, enabled=False)
+                    # Dark rather than off: the light counts stay, and with
+                    # them the uniforms a submission may name (u_spot_...).
+                    light = replace(light, intensity=0.0)
                 if "specular" not in check.terms:
                     light = replace(light, specular=zero)
             lights.append(light)
