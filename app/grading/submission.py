@@ -62,8 +62,8 @@ def check(text: str, file: str, expected: dict[str, str]) -> list[Definition]:
     if len(text.encode("utf-8")) > MAX_SUBMISSION_BYTES:
         raise SubmissionError(f"{file}: larger than {MAX_SUBMISSION_BYTES // 1024} KiB")
     code = strip_comments(text)
-    for number, line in enumerate(code.splitlines(), start=1):
-        stripped = line.strip()
+    for number, text_line in enumerate(code.splitlines(), start=1):
+        stripped = text_line.strip()
         if stripped.startswith("#"):
             word = re.match(r"#\s*(\w*)", stripped)
             what = f"#{word.group(1)}" if word and word.group(1) else "#"

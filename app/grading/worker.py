@@ -10,6 +10,7 @@ import json
 import sys
 import time
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -39,7 +40,8 @@ def save_pictures(path: Path, pictures: list[grading.Renders]) -> None:
         arrays[f"student{i}"] = r.student.astype(np.float32)
         arrays[f"expected{i}"] = r.expected.astype(np.float32)
         arrays[f"covered{i}"] = r.covered
-    write_stream(path, lambda f: np.savez(f, **arrays))
+    save: Any = np.savez  # its stub types **kwds as its own options
+    write_stream(path, lambda f: save(f, **arrays))
 
 
 if __name__ == "__main__":

@@ -293,8 +293,9 @@ class ExercisePanel:
             imgui.set_next_window_size(imgui.ImVec2(min(em * 62, display.x - em),
                                                     min(em * 36, display.y - 2.5 * em)))
         imgui.set_next_window_bg_alpha(1.0)  # opaque: the panels behind would show through
-        expanded, self.window_open = imgui.begin(f"{WINDOW}: {self.exercise.title}###{WINDOW}",
-                                                 self.window_open)
+        expanded, still_open = imgui.begin(f"{WINDOW}: {self.exercise.title}###{WINDOW}",
+                                           self.window_open)
+        self.window_open = bool(still_open)
         if expanded:
             left = imgui.get_content_region_avail().x * 0.5
             imgui.begin_child("##exercise-left", imgui.ImVec2(left, 0))
