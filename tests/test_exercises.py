@@ -119,7 +119,8 @@ def test_checks_split_the_reference_into_its_terms() -> None:
     parts = [reference.render(ex.check_scene(scene, c), 32, 32, clamp=False).color
              for c in ex.checks]
     covered = whole.object_id >= 0
-    np.testing.assert_allclose(sum(parts)[covered], whole.color[covered], atol=1e-12)
+    total = np.sum(parts, axis=0)
+    np.testing.assert_allclose(total[covered], whole.color[covered], atol=1e-12)
     for c, part in zip(ex.checks, parts, strict=True):
         assert part[covered].max() > 0.05, f"{c.name} carries no light"
         # Removing a term never changes what the renderer compiles for the scene.

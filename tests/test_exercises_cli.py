@@ -116,7 +116,7 @@ def test_an_endless_loop_times_out_and_leaves_no_process(tmp_path: Path) -> None
 
 
 def test_the_class_batch_writes_one_row_per_file(tmp_path: Path) -> None:
-    files = {
+    files: dict[str, str | bytes] = {
         "a-right.glsl": solution("diffuse"),
         "b-no-max.glsl": "float diffuse(vec3 N, vec3 L) { return dot(N, L); }",
         "c-typo.glsl": "float diffuse(vec3 N, vec3 L) { return max(dot(N, L), 0.0) }",

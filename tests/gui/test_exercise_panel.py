@@ -98,6 +98,7 @@ def _drive(out: Path) -> int:
             results["split"] = panel.split
             results["shot_1x"] = shot("exercise-1x")
             # The probe: a click in the picture's middle.
+            assert panel.picture_rect is not None and panel.editor is not None
             x, y, side = panel.picture_rect
             ctx.mouse_move_to_pos(imgui.ImVec2(x + side * 0.62, y + side * 0.4))
             ctx.mouse_click(0)
