@@ -77,7 +77,9 @@ class ExercisePanel:
         self._last_change = 0.0
         self._last_text = ""
         self._last_poll = 0.0
-        self._scratch = Path(tempfile.mkdtemp(prefix="lightlab-exercise-"))
+        # The child processes' pictures pass through here; removed at exit.
+        self._scratch_dir = tempfile.TemporaryDirectory(prefix="lightlab-exercise-")
+        self._scratch = Path(self._scratch_dir.name)
         # Where the picture was last drawn, screen pixels (x, y, side): what a
         # test reads back from the screen.
         self.picture_rect: tuple[float, float, float] | None = None

@@ -50,11 +50,16 @@ def _drive(out: Path) -> int:
     results: dict[str, Any] = {}
     target = out / "diffuse.glsl"
 
+    busy_frames: list[int] = []  # frames the window drew while a check ran
+
     def wait_for_grade(ctx: Any, limit_s: float = 60.0) -> str | None:
         start = time.monotonic()
         before = panel.grade
         while time.monotonic() - start < limit_s:
+            frame = lab.frames
             ctx.yield_()
+            if panel.busy and lab.frames > frame:
+                busy_frames.append(int(lab.frame_ms))
             if panel.grade is not before and not panel.busy:
                 ctx.yield_(3)
                 return panel.grade.status if panel.grade else None
@@ -89,7 +94,12 @@ def _drive(out: Path) -> int:
             ctx.yield_(2)
             results["typed"] = panel.text().strip() == SOLUTION
             results["dirty_after_typing"] = panel.dirty
+            busy_frames.clear()
+            started = time.monotonic()
             results["solution_status"] = wait_for_grade(ctx)
+            results["check_seconds"] = time.monotonic() - started
+            results["frames_while_checking"] = len(busy_frames)
+            results["longest_frame_ms_while_checking"] = max(busy_frames, default=None)
             ctx.yield_(5)
             results["picture_rect"] = panel.picture_rect
             student, expected, _ = panel.pictures[0]
@@ -187,6 +197,10 @@ def test_template_then_typed_solution_is_graded_as_the_student_types(
     assert run["template_status"] == "fail" and run["template_failing"] == ["diffuse"]
     assert run["typed"] and run["dirty_after_typing"]
     assert run["solution_status"] == "pass"
+    # Checked in the background: the window kept drawing meanwhile, no frame
+    # longer than the idle pace (3 fps) allows, however long the check took.
+    assert run["frames_while_checking"] >= 1, run["check_seconds"]
+    assert run["longest_frame_ms_while_checking"] < 1000, run["check_seconds"]
     assert run["saved"]
 
 
