@@ -60,7 +60,7 @@ class ProgramCache:
         self.ctx = ctx
         self.stages = (vertex, fragment)
         self.root = root  # the shaders folder; None: the lab's own
-        # Functions of the library replaced by another file's (app/exercises:
+        # Functions of the library replaced by another file's (app/grading:
         # a student's); set before the first draw, or release() after changing it.
         self.substitute: Substitution | None = None
         self.max_programs = max_programs

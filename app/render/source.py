@@ -19,7 +19,7 @@ the code. A condition must be a constant integer expression over macros the
 source has defined; a name it has not defined is an error (a uniform in an
 `#if` is a mistake, not a zero).
 
-A `Substitution` (the exercises' seam, app/exercises) replaces named functions
+A `Substitution` (the exercises' seam, app/grading) replaces named functions
 of the library by another file's: each named definition the assembly meets is
 left out, and the other file's text goes in where the first of them stood,
 under its own `#line` numbering, so a compile error names that file's lines.

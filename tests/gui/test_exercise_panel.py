@@ -114,6 +114,7 @@ def _drive(out: Path) -> int:
             ctx.mouse_click(0)
             ctx.yield_(3)
             results["probe"] = panel.pixel.lines if panel.pixel else None
+            results["shot_probe"] = shot("exercise-probe")
             ctx.set_ref("//###Exercise")
             ctx.item_click("**/Save")
             ctx.yield_(2)
@@ -247,7 +248,7 @@ def test_an_outside_change_reloads_and_a_compile_error_is_clickable(
 
 
 def test_screenshots_at_1x_and_2x_exist(run: dict[str, Any]) -> None:
-    for key in ("shot_1x", "shot_2x", "shot_difference", "shot_log"):
+    for key in ("shot_1x", "shot_2x", "shot_difference", "shot_log", "shot_probe"):
         assert Path(run[key]).stat().st_size > 10_000
 
 
