@@ -349,9 +349,13 @@ def format_results(r: dict[str, Any]) -> str:
     gui = r.get("gui")
     if gui and "fps" in gui:
         lines.extend(format_gui(gui))
+    if "grading" in r:  # lightlab grade: one file, its child process included
+        times = ", ".join(f"{k} {v:.2f} s" for k, v in r["grading"]["one_file_s"].items())
+        lines.append(f"lightlab grade, one file (child process, every scene): {times}")
     for key, value in r.items():
         if key not in ("renderer", "core", "variants", "render_command_s",
-                       "render_command_target_s") and not (key == "gui" and "fps" in value):
+                       "render_command_target_s", "grading") \
+                and not (key == "gui" and "fps" in value):
             lines.append(f"{key}: {json.dumps(value)}")
     return "\n".join(lines)
 
