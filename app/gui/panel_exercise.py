@@ -401,12 +401,22 @@ class ExercisePanel:
         student, expected, covered = self.pictures[self.scene_index]
         rgb = difference_rgb(student, expected, covered, ex.tolerance) if self.difference \
             else split_rgb(student, expected, self.split)
-        side = min(imgui.get_content_region_avail().x, hello_imgui.em_size(22))
+        # Room below for the probe's lines: the comparison must stay in view.
+        avail = imgui.get_content_region_avail()
+        side = max(min(avail.x, avail.y - 7.5 * imgui.get_text_line_height_with_spacing()),
+                   hello_imgui.em_size(8))
         origin = imgui.get_cursor_screen_pos()
         self.picture_rect = (origin.x, origin.y, side)
         clicked = draw_picture(rgb, side, None if self.difference else self.split)
         if clicked is not None:
             self.pixel = self.probe_pixel(*clicked)
+        if self.pixel is not None:  # a cross on the probed pixel
+            h, w = rgb.shape[:2]
+            cx = origin.x + (self.pixel.x + 0.5) * side / w
+            cy = origin.y + (self.pixel.y + 0.5) * side / h
+            draw, r = imgui.get_window_draw_list(), hello_imgui.em_size(0.6)
+            draw.add_line(imgui.ImVec2(cx - r, cy), imgui.ImVec2(cx + r, cy), 0xFF00FFFF, 2.0)
+            draw.add_line(imgui.ImVec2(cx, cy - r), imgui.ImVec2(cx, cy + r), 0xFF00FFFF, 2.0)
         if self.pixel is not None:
             for line in self.pixel.lines:
                 imgui.text(line)
