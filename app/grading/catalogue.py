@@ -11,6 +11,7 @@ tolerance in 8-bit levels.
 from __future__ import annotations
 
 import random
+import re
 import tomllib
 from dataclasses import dataclass, replace
 from pathlib import Path
@@ -24,6 +25,16 @@ from app.scene import LightType, Scene
 MAX_EXERCISE_BYTES = 1 << 18
 TERMS = ("ambient", "diffuse", "specular")
 LIGHT_SETS = ("all", "directional", "point", "spot")
+
+
+# A template's first line names its exercise: `lightlab grade` and the panel read it.
+_HEADER = re.compile(r"^//\s*lightlab exercise:\s*([\w-]+)")
+
+
+def named_in(text: str) -> str | None:
+    """The exercise a file's first line names, if any."""
+    m = _HEADER.match(text)
+    return m.group(1) if m else None
 
 
 class ExerciseError(ValueError):

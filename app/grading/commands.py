@@ -11,7 +11,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import re
 import sys
 from pathlib import Path
 
@@ -30,7 +29,6 @@ from app.grading.runner import (
 
 EXIT_FAIL = 1
 EXIT_BAD_INPUT = 2
-_HEADER = re.compile(r"^//\s*lightlab exercise:\s*([\w-]+)")
 
 
 def add_commands(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
@@ -148,8 +146,7 @@ def _named_in(path: Path) -> str | None:
         text = read_submission(path)
     except (OSError, ValueError):
         return None
-    m = _HEADER.match(text)
-    return m.group(1) if m else None
+    return catalogue.named_in(text)
 
 
 def _load(name: str) -> catalogue.Exercise | None:

@@ -48,6 +48,7 @@ class PixelReport:
 @dataclass
 class _Job:
     text: str
+    exercise: str
     thread: threading.Thread
     result: Grade | None = None
     pictures: list[tuple[np.ndarray, np.ndarray, np.ndarray]] = field(default_factory=list)
@@ -124,6 +125,9 @@ class ExercisePanel:
             reason = e.strerror if isinstance(e, OSError) and e.strerror else str(e)
             self.message = f"{path}: cannot open it ({reason})"
             return
+        named = catalogue.named_in(text)
+        if named in self.names and (self.exercise is None or self.exercise.name != named):
+            self.choose(named)  # the file says which exercise it is
         self.path = path
         self.path_text = str(path)
         self.disk_text = text
@@ -201,7 +205,7 @@ class ExercisePanel:
                     npz.unlink()
             job.pictures, job.result = pictures, g
 
-        job = _Job(text, threading.Thread(target=work, daemon=True))
+        job = _Job(text, exercise.name, threading.Thread(target=work, daemon=True))
         self._job = job
         self.checked_text = text
         job.thread.start()
@@ -215,6 +219,8 @@ class ExercisePanel:
         job = self._job
         if job is not None and job.result is not None:
             self._job = None
+        if job is not None and job.result is not None and self.exercise is not None \
+                and job.exercise == self.exercise.name:  # not one for an exercise left
             self.grade = job.result
             if job.pictures or job.result.status not in ("pass", "fail"):
                 self.pictures = job.pictures
