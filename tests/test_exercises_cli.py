@@ -66,7 +66,7 @@ def test_grade_exit_statuses_and_one_line_errors(
     report = (tmp_path / "r.md").read_text()
     assert "| diffuse | shown-2 |" in report and "FAIL" in report
     heatmaps = sorted((tmp_path / "r-heatmaps").glob("*.png"))
-    assert heatmaps and "diffuse-diffuse-shown-2.png" in [p.name for p in heatmaps]
+    assert heatmaps and "wrong-diffuse-shown-2.png" in [p.name for p in heatmaps]
     forbidden = tmp_path / "forbidden.glsl"
     forbidden.write_text("#extension GL_ARB_foo : enable\n"
                          "float diffuse(vec3 N, vec3 L) { return 1.0; }\n")

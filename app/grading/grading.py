@@ -136,7 +136,8 @@ def _grade_scenes(renderer: Any, exercise: Exercise, out: Grade, file: str,
                 renders = render_pair(renderer, exercise, exercise.check_scene(base, check))
                 if keep is not None:
                     keep.append(renders)
-                out.results.append(measure(exercise, check, scene_name, renders, heatmaps))
+                out.results.append(measure(exercise, check, scene_name, renders, heatmaps,
+                                           Path(file).stem))
     except ShaderCompileError as e:
         out.status = "compile error"
         out.errors = compile_errors(str(e), file)
@@ -158,7 +159,7 @@ def render_pair(renderer: Any, exercise: Exercise, scene: Scene, scale: float = 
 
 
 def measure(exercise: Exercise, check: Check, scene_name: str, r: Renders,
-            heatmaps: Path | None) -> SceneResult:
+            heatmaps: Path | None, stem: str = "submission") -> SceneResult:
     with np.errstate(invalid="ignore", over="ignore"):
         diff = np.abs(r.student.astype(np.float64) - r.expected) * LEVELS
     diff = np.where(np.isfinite(diff), diff, np.inf)  # NaN: as wrong as can be
@@ -175,7 +176,8 @@ def measure(exercise: Exercise, check: Check, scene_name: str, r: Renders,
     if not result.passed:
         result.example = example_pixel(r, diff)
         if heatmaps is not None:
-            result.heatmap = str(write_heatmap(heatmaps, exercise, check, scene_name, r, diff))
+            name = f"{stem}-{check.name.replace(' ', '-')}-{scene_name}.png"
+            result.heatmap = str(write_heatmap(heatmaps / name, exercise, r, diff))
     return result
 
 
@@ -197,8 +199,7 @@ def example_pixel(r: Renders, diff: np.ndarray) -> Example | None:
                    _round(r.expected[y, x]), _round(r.student[y, x]))
 
 
-def write_heatmap(folder: Path, exercise: Exercise, check: Check, scene_name: str,
-                  r: Renders, diff: np.ndarray) -> Path:
+def write_heatmap(path: Path, exercise: Exercise, r: Renders, diff: np.ndarray) -> Path:
     """The reference dimmed to grey, the pixels over tolerance from red (just over)
     to yellow (ten times over), enlarged so a pixel can be seen."""
     from PIL import Image
@@ -214,7 +215,6 @@ def write_heatmap(folder: Path, exercise: Exercise, check: Check, scene_name: st
     pixels = (img * 255).astype(np.uint8)
     image = Image.fromarray(pixels, "RGB").resize(
         (pixels.shape[1] * 4, pixels.shape[0] * 4), Image.Resampling.NEAREST)
-    path = folder / f"{exercise.name}-{check.name}-{scene_name}.png"
     write_stream(path, lambda f: image.save(f, format="PNG"))
     return path
 
