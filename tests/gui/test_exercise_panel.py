@@ -115,10 +115,14 @@ def _drive(out: Path) -> int:
             ctx.yield_(3)
             results["probe"] = panel.pixel.lines if panel.pixel else None
             results["shot_probe"] = shot("exercise-probe")
-            ctx.set_ref("//###Exercise")
-            ctx.item_click("**/Save")
-            ctx.yield_(2)
+            # Ctrl+S in the editor saves the file, not the scene.
+            ctx.mouse_move_to_pos(imgui.ImVec2(ex + 80, ey + 40))
+            ctx.mouse_click(0)
+            ctx.key_press(imgui.Key.mod_ctrl | imgui.Key.s)
+            ctx.yield_(3)
             results["saved"] = target.read_text().strip() == SOLUTION
+            results["scene_dialog"] = bool(ctx.item_exists("//Enter a path/##path"))
+            ctx.set_ref("//###Exercise")
             # Changed outside while the editor has no edits: reloaded.
             target.write_text(NO_MAX)
             for _ in range(40):
@@ -202,7 +206,7 @@ def test_template_then_typed_solution_is_graded_as_the_student_types(
     # longer than the idle pace (3 fps) allows, however long the check took.
     assert run["frames_while_checking"] >= 1, run["check_seconds"]
     assert run["longest_frame_ms_while_checking"] < 1000, run["check_seconds"]
-    assert run["saved"]
+    assert run["saved"] and not run["scene_dialog"]
 
 
 def test_the_split_picture_on_screen_is_the_student_and_the_reference(
