@@ -19,6 +19,7 @@ import signal
 import subprocess
 import sys
 import time
+from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
@@ -52,9 +53,11 @@ def grade_file(path: Path, exercise: Exercise, *, time_limit: float = DEFAULT_TI
 
 def grade_text(text: str, file: str, exercise: Exercise, *,
                time_limit: float = DEFAULT_TIME_LIMIT, heatmaps: Path | None = None,
-               seed: int | None = None, pictures: Path | None = None) -> Grade:
+               seed: int | None = None, pictures: Path | None = None,
+               started: Callable[[subprocess.Popen[str]], None] | None = None) -> Grade:
     """Grade in a child process, killed after `time_limit` seconds; `pictures`:
-    an .npz the child writes the shown scenes' images to (app.grading.worker)."""
+    an .npz the child writes the shown scenes' images to (app.grading.worker);
+    `started` is handed the child (the GUI stops it when the window closes)."""
     job = json.dumps({"exercise": exercise.name, "file": file, "text": text, "seed": seed,
                       "heatmaps": str(heatmaps) if heatmaps else None,
                       "pictures": str(pictures) if pictures else None})
@@ -62,6 +65,8 @@ def grade_text(text: str, file: str, exercise: Exercise, *,
     child = subprocess.Popen(
         [sys.executable, "-m", "app.grading.worker"], stdin=subprocess.PIPE,
         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True)
+    if started is not None:
+        started(child)
     try:
         out, err = child.communicate(job, timeout=time_limit)
     except subprocess.TimeoutExpired:
@@ -95,6 +100,13 @@ def load_pictures(path: Path, count: int) -> list[tuple[np.ndarray, np.ndarray, 
                 raise ValueError(f"{path}: picture {i} has inconsistent shapes")
             out.append((student, expected, covered))
     return out
+
+
+def stop(child: subprocess.Popen[str]) -> None:
+    """End a grading child and its process group, if it still runs."""
+    if child.poll() is None:
+        with contextlib.suppress(ProcessLookupError):
+            os.killpg(child.pid, signal.SIGKILL)
 
 
 def _kill(child: subprocess.Popen[str]) -> None:

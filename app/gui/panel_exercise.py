@@ -13,7 +13,9 @@ draw list, so this module makes no GL calls.
 
 from __future__ import annotations
 
+import atexit
 import contextlib
+import subprocess
 import tempfile
 import threading
 import time
@@ -87,6 +89,12 @@ class ExercisePanel:
         self.editor_pos: tuple[float, float] | None = None
         self._sized_for = 0.0
         self._runs = 0
+        self._child: subprocess.Popen[str] | None = None  # the grading process now running
+        atexit.register(self.stop)  # a check still running when the lab closes ends with it
+
+    def stop(self) -> None:
+        if self._child is not None:
+            runner.stop(self._child)
 
     # ------------------------------------------------------------ files
 
@@ -196,7 +204,8 @@ class ExercisePanel:
         name = str(self.path) if self.path is not None else f"{exercise.name}.glsl"
 
         def work() -> None:
-            g = runner.grade_text(text, name, exercise, time_limit=TIME_LIMIT_S, pictures=npz)
+            g = runner.grade_text(text, name, exercise, time_limit=TIME_LIMIT_S, pictures=npz,
+                                  started=lambda child: setattr(self, "_child", child))
             pictures: list[tuple[np.ndarray, np.ndarray, np.ndarray]] = []
             if npz.exists():
                 with contextlib.suppress(OSError, ValueError, KeyError):
