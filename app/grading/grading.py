@@ -193,8 +193,10 @@ def example_pixel(r: Renders, diff: np.ndarray) -> Example | None:
     if p is not None:
         view = list(p.at_pixel.view)
         light_n = list(p.at_pixel.normal)
-        if p.at_pixel.lights:
-            light_l = list(p.at_pixel.lights[0].L)
+        # The check's own light: the others are dark in it (intensity 0).
+        lit = [lp for lp in p.at_pixel.lights if r.scene.lights[lp.index].intensity > 0.0]
+        if lit:
+            light_l = list(lit[0].L)
     return Example(int(x), int(y), _round(light_n), _round(light_l), _round(view),
                    _round(r.expected[y, x]), _round(r.student[y, x]))
 
