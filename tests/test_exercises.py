@@ -51,6 +51,9 @@ MISTAKES = [
     ("blinn", "specular left on for N.L <= 0",
      BLINN.format("vec3 H = normalize(L + V); return pow(max(dot(N, H), 0.0), n);"),
      {"specular"}, set()),
+    ("blinn", "H not normalised",
+     BLINN.format(GUARD + "vec3 H = L + V; return pow(max(dot(N, H), 0.0), n);"),
+     {"specular"}, set()),
     ("ambient", "ambient scaled by N.L",
      "vec3 light_terms(vec3 N, vec3 L, vec3 V, vec3 ka_La, vec3 kd_Ld, vec3 ks_Ls) {"
      " return ka_La * max(dot(N, L), 0.0) + kd_Ld * diffuse(N, L)"
