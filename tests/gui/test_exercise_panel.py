@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import json
 import os
+import shutil
 import subprocess
 import sys
 import time
@@ -183,6 +184,8 @@ def _drive(out: Path) -> int:
 
 @pytest.fixture(scope="module")
 def run(display: str, tmp_path_factory: pytest.TempPathFactory) -> dict[str, Any]:
+    if shutil.which("import") is None:
+        pytest.skip("the screenshots need ImageMagick's import (apt-get install imagemagick)")
     out = tmp_path_factory.mktemp("exercise-gui")
     env = {**os.environ, "DISPLAY": display, "PYTHONPATH": str(ROOT)}
     proc = subprocess.run([sys.executable, __file__, str(out)], env=env, cwd=ROOT,
