@@ -92,9 +92,10 @@ def test_a_class_of_ten_gets_the_right_rows(tmp_path: Path) -> None:
     expected = make_class(tmp_path / "submissions", 10)
     out = tmp_path / "class.csv"
     files = sorted(str(p) for p in (tmp_path / "submissions").iterdir())
-    assert main(["grade", *files, "--exercise", "specular-phong", "--report", str(out)]) == 1
+    assert main(["grade", *files, "--exercise", "specular-phong", "--report", str(out),
+                 "--jobs", "2"]) == 1
     rows = list(csv.DictReader(out.open()))
-    assert len(rows) == len(expected)
+    assert [Path(r["file"]).name for r in rows] == sorted(expected)  # in order, all of them
     for row in rows:
         status, label = expected[Path(row["file"]).name]
         assert row["status"] == status, (label, row)

@@ -12,6 +12,7 @@ from __future__ import annotations
 import argparse
 import json
 import sys
+from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 from app.files import write_file
@@ -55,6 +56,8 @@ def add_commands(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-
                         "per file")
     g.add_argument("--time-limit", type=float, default=DEFAULT_TIME_LIMIT, metavar="SECONDS",
                    help=f"per file (default {DEFAULT_TIME_LIMIT:g})")
+    g.add_argument("--jobs", type=int, default=1, metavar="N",
+                   help="files graded at once, each in its own process (default 1)")
     g.add_argument("--seed", type=int, default=None,
                    help="seed of the generated scenes (default: the exercise's)")
     g.set_defaults(func=_cmd_grade)
@@ -109,12 +112,18 @@ def _cmd_grade(args: argparse.Namespace) -> int:
     heatmaps = None
     if report is not None and report.suffix.lower() == ".md":
         heatmaps = report.with_name(report.stem + "-heatmaps")
+    if args.jobs < 1:
+        return _error(f"--jobs must be at least 1, got {args.jobs}")
+
+    def one(path: Path) -> Grade:
+        return grade_file(path, ex, time_limit=args.time_limit, heatmaps=heatmaps, seed=args.seed)
+
     grades: list[Grade] = []
-    for path in files:
-        g = grade_file(path, ex, time_limit=args.time_limit, heatmaps=heatmaps, seed=args.seed)
-        grades.append(g)
-        if not args.json:
-            print(text_report(g), flush=True)
+    with ThreadPoolExecutor(max_workers=args.jobs) as pool:  # each thread waits on a child
+        for g in pool.map(one, files):  # in the order given, as each is done
+            grades.append(g)
+            if not args.json:
+                print(text_report(g), flush=True)
     if args.json:
         data = [g.to_json() for g in grades]
         print(json.dumps(data[0] if len(data) == 1 else data, indent=1))
