@@ -25,6 +25,7 @@ from app.scene import LightType, Scene
 MAX_EXERCISE_BYTES = 1 << 18
 TERMS = ("ambient", "diffuse", "specular")
 LIGHT_SETS = ("all", "directional", "point", "spot")
+DEFAULT_TIME_LIMIT = 60.0  # seconds per submission graded: compile and every scene
 
 
 # A template's first line names its exercise: `lightlab grade` and the panel read it.

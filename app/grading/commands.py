@@ -14,19 +14,16 @@ import json
 import sys
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from app.files import write_file
 from app.grading import catalogue
-from app.grading.catalogue import ExerciseError
-from app.grading.grading import Grade
-from app.grading.runner import (
-    DEFAULT_TIME_LIMIT,
-    csv_report,
-    grade_file,
-    markdown_report,
-    read_submission,
-    text_report,
-)
+from app.grading.catalogue import DEFAULT_TIME_LIMIT, ExerciseError
+
+if TYPE_CHECKING:
+    from app.grading.grading import Grade
+# The grading modules (numpy, the reference, GL) are imported by the commands
+# that use them: every other `lightlab` command starts without them.
 
 EXIT_FAIL = 1
 EXIT_BAD_INPUT = 2
@@ -96,6 +93,8 @@ def _cmd_solution(args: argparse.Namespace) -> int:
 
 
 def _cmd_grade(args: argparse.Namespace) -> int:
+    from app.grading.runner import csv_report, grade_file, markdown_report, text_report
+
     files: list[Path] = args.files
     report: Path | None = args.report
     if report is not None and report.suffix.lower() not in (".md", ".csv"):
@@ -151,6 +150,8 @@ def _written_by_lab(path: Path) -> bool:
 
 
 def _named_in(path: Path) -> str | None:
+    from app.grading.runner import read_submission
+
     try:
         text = read_submission(path)
     except (OSError, ValueError):

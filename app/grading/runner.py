@@ -24,12 +24,11 @@ from pathlib import Path
 
 import numpy as np
 
-from app.grading.catalogue import Exercise
+from app.grading.catalogue import DEFAULT_TIME_LIMIT, Exercise
 from app.grading.grading import Grade, SceneResult
 from app.grading.submission import MAX_SUBMISSION_BYTES
 
 MAX_PICTURE_BYTES = 64 << 20
-DEFAULT_TIME_LIMIT = 60.0  # seconds per submission: compile and every scene
 
 
 def read_submission(path: Path) -> str:
