@@ -23,6 +23,9 @@ EXIT_ENVIRONMENT = 1
 def main(argv: Sequence[str] | None = None) -> int:
     parser = _parser()
     args = parser.parse_args(argv)
+    from app.mesh_files import one_line_warnings
+
+    one_line_warnings()
     try:
         return int(args.func(args))
     except (PresetError, ImageWriteError) as e:
@@ -115,6 +118,9 @@ def load_scene(name: str | Path, overrides: Sequence[str] = ()) -> Scene:
     scene = load_scene_from_png(path) if path.suffix.lower() == ".png" else presets.load(path)
     for assignment in overrides:
         scene = presets.apply_override(scene, assignment)
+    from app.mesh_files import check_files
+
+    check_files(scene)  # a broken mesh file fails here, before anything is written
     return scene
 
 

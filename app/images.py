@@ -33,7 +33,9 @@ def save_png(
             "(choose another name, or pass --force)"
         )
     info = PngImagePlugin.PngInfo()
-    info.add_itxt(SCENE_CHUNK, presets.dumps(scene))
+    from app.mesh_files import stamped
+
+    info.add_itxt(SCENE_CHUNK, presets.dumps(stamped(scene)))  # a mesh file's path and hash
     image = Image.fromarray(np.ascontiguousarray(pixels), mode="RGB")
     write_stream(path, lambda f: image.save(f, format="PNG", pnginfo=info))
 
@@ -56,4 +58,6 @@ def load_scene_from_png(path: Path) -> Scene:
     text = scene_text(path)
     if text is None:
         raise presets.PresetError(str(path), "", "is not a PNG written by Lighting Lab")
-    return presets.loads(text, str(path))
+    from app.mesh_files import relocated
+
+    return relocated(presets.loads(text, str(path)), path)  # mesh files: here, or beside it

@@ -52,6 +52,7 @@ RANGES: dict[tuple[str, str], Range] = {
     ("Transform", "scale"): Range(0.0, 1e6, low_open=True),
     ("Transform", "rotation"): Range(-3600.0, 3600.0),
     ("SceneObject", "resolution"): Range(0, 1024),
+    ("SceneObject", "crease_angle"): Range(0.0, 180.0),
     ("Camera", "fov_y"): Range(1.0, 179.0),
     ("Camera", "ortho_height"): Range(0.0, 1e6, low_open=True),
     ("Camera", "near"): Range(MIN_NEAR, 1e6),

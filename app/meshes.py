@@ -18,10 +18,14 @@ import operator
 import warnings
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from app import teapot_data
+
+if TYPE_CHECKING:
+    from app.scene import SceneObject
 
 MESH_KINDS: tuple[str, ...] = ("sphere", "cube", "torus", "plane", "teapot")
 DEFAULT_RESOLUTION: dict[str, int] = {
@@ -178,6 +182,24 @@ def build_mesh(kind: str, resolution: int) -> MeshData:
         raise ValueError(f"unknown mesh kind {kind!r}; expected one of {', '.join(MESH_KINDS)}")
     # Checked before the cache, which would take True for 1 and 2.0 for 2.
     return _cached_mesh(kind, _check_resolution(kind, resolution))
+
+
+def object_mesh(obj: SceneObject) -> MeshData:
+    """The mesh a scene object draws: a built-in kind, or a file (app.mesh_files)."""
+    if obj.mesh == "file":
+        from app import mesh_files
+
+        return mesh_files.mesh_of(obj)
+    return build_mesh(obj.mesh, obj.resolution or DEFAULT_RESOLUTION[obj.mesh])
+
+
+def mesh_key(obj: SceneObject) -> tuple[str, int]:
+    """What a cached copy of the object's mesh depends on."""
+    if obj.mesh == "file":
+        from app import mesh_files
+
+        return mesh_files.identity(obj), 0
+    return obj.mesh, obj.resolution or DEFAULT_RESOLUTION[obj.mesh]
 
 
 @functools.lru_cache(maxsize=32)

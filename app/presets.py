@@ -54,7 +54,9 @@ def load(path: str | Path) -> Scene:
         raise PresetError(source, "", f"cannot be read ({e.strerror})") from None
     if len(raw) > MAX_PRESET_BYTES:
         raise PresetError(source, "", f"is {len(raw)} bytes; a preset is at most 1 MiB")
-    return loads(raw, source)
+    from app.mesh_files import resolved
+
+    return resolved(loads(raw, source), p.parent)  # mesh paths: relative to the preset
 
 
 def loads(raw: bytes | str, source: str = "<preset>") -> Scene:
@@ -95,10 +97,15 @@ def check(scene: Scene, source: str) -> None:
                     f"expected at least {MIN_SCALE:g} (the normal matrix divides by it), "
                     f"got {s:g}",
                 )
+        if obj.mesh == "file":
+            if not obj.path:
+                raise PresetError(source, f"{key}.path",
+                                  'expected the mesh file\'s path (mesh = "file")')
+            continue
         if obj.mesh not in meshes.MESH_KINDS:
             raise PresetError(
                 source, f"{key}.mesh",
-                f"expected one of {', '.join(meshes.MESH_KINDS)}, got {obj.mesh!r}",
+                f"expected one of {', '.join(meshes.MESH_KINDS)}, file, got {obj.mesh!r}",
             )
         low, high = meshes.MIN_RESOLUTION[obj.mesh], meshes.MAX_RESOLUTION_OF[obj.mesh]
         if obj.resolution != 0 and not low <= obj.resolution <= high:
@@ -251,7 +258,10 @@ def apply_override(scene: Scene, assignment: str, source: str = "--set") -> Scen
     except tomllib.TOMLDecodeError:
         value = text  # a bare word: an enum value or a title
     data = to_dict(scene)
-    _assign(data, list(_split_path(path, source)), value, source, path)
+    parts = list(_split_path(path, source))
+    _assign(data, parts, value, source, path)
+    if parts[-1] == "path" and len(parts) > 1:  # a mesh file's path: draw that file
+        _assign(data, [*parts[:-1], "mesh"], "file", source, path)
     return from_dict(data, source)
 
 

@@ -44,7 +44,7 @@ import numpy.typing as npt
 
 from app import reference
 from app.arrays import FloatArray, IntArray
-from app.meshes import DEFAULT_RESOLUTION, build_mesh
+from app.meshes import object_mesh
 from app.raycast import view_depth
 from app.scene import (
     Camera,
@@ -121,7 +121,7 @@ def world_geometry(objects: tuple[SceneObject, ...]) -> WorldGeometry:
 
 
 def _object_in_world(obj: SceneObject) -> tuple[FloatArray, FloatArray, IntArray, FloatArray]:
-    mesh = build_mesh(obj.mesh, obj.resolution or DEFAULT_RESOLUTION[obj.mesh])
+    mesh = object_mesh(obj)
     model = model_matrix(obj.transform)
     # Row vectors: p_world = M p_obj is p @ M.T; normals go through M⁻ᵀ.
     to_world = normal_matrix(model).T

@@ -18,7 +18,7 @@ import numpy as np
 import numpy.typing as npt
 
 from app.arrays import BoolArray, FloatArray, IntArray
-from app.meshes import DEFAULT_RESOLUTION, MeshData, build_mesh
+from app.meshes import MeshData, object_mesh
 from app.raycast import cast_exact, cast_triangles, view_depth
 from app.scene import (
     Frequency,
@@ -360,11 +360,8 @@ def _world_meshes(scene: Scene, mesh: MeshData | None = None) -> _WorldMeshes:
 
 
 def _object_in_world(index: int, obj: SceneObject, given: MeshData | None) -> _WorldMeshes:
-    # build_mesh caches: a fine sphere or the teapot costs more than casting it.
-    if given is not None:
-        mesh = given
-    else:
-        mesh = build_mesh(obj.mesh, obj.resolution or DEFAULT_RESOLUTION[obj.mesh])
+    # object_mesh caches: a fine sphere or the teapot costs more than casting it.
+    mesh = given if given is not None else object_mesh(obj)
     model = model_matrix(obj.transform)
     # Row vectors: p_world = M p_obj becomes p @ M.T; normals go through M⁻ᵀ.
     to_world = normal_matrix(model).T

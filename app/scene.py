@@ -107,10 +107,20 @@ class Transform:
 
 @dataclass(frozen=True)
 class SceneObject:
-    mesh: str = "sphere"  # one of app.meshes.MESH_KINDS
+    mesh: str = "sphere"  # one of app.meshes.MESH_KINDS, or "file" (app.mesh_files)
     resolution: int = 0  # 0: the mesh's default resolution
     transform: Transform = field(default_factory=Transform)
     material: Material = field(default_factory=Material)
+    # A mesh from a file (mesh = "file"): its path (a preset's own relative
+    # paths are resolved against the preset's folder when it is read), the
+    # sha256 of the content it was made with ("" until a picture is saved),
+    # the crease angle in degrees past which computed smooth normals split
+    # (a file's own normals are used as they are), and whether to keep the
+    # file's own size rather than fitting it into the unit sphere.
+    path: str = ""
+    hash: str = ""
+    crease_angle: float = 30.0
+    keep_size: bool = False
 
 
 @dataclass(frozen=True)

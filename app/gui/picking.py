@@ -42,7 +42,7 @@ def pick_object(scene: Scene, width: int, height: int, x: float, y: float) -> in
     origin, direction = pixel_ray(scene, width, height, x, y)
     best, best_t = None, np.inf
     for index, obj in enumerate(scene.objects):
-        mesh = meshes.build_mesh(obj.mesh, obj.resolution or meshes.DEFAULT_RESOLUTION[obj.mesh])
+        mesh = meshes.object_mesh(obj)
         model = model_matrix(obj.transform)
         world = mesh.positions @ model[:3, :3].T + model[:3, 3]
         tri = world[mesh.triangles]

@@ -95,7 +95,10 @@ def _reference(scene: Scene, width: int, height: int) -> tuple[reference.Referen
     # The same triangles lit per pixel: the continuum limit of the shading
     # frequency on this mesh, which is as close to the truth as a mesh gets.
     per_pixel = replace(scene, shading=replace(scene.shading, frequency=Frequency.PHONG))
-    return reference.render(per_pixel, width, height), "same mesh, lit per pixel, float64"
+    label = "same mesh, lit per pixel, float64"
+    if any(obj.mesh == "file" for obj in scene.objects):
+        label += "; exact geometry: not applicable (a mesh from a file)"
+    return reference.render(per_pixel, width, height), label
 
 
 # ---------------------------------------------------------------- pieces the report shares

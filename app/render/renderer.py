@@ -174,11 +174,10 @@ class Renderer:
 
     def _vao(self, compiled: CompiledProgram, obj: SceneObject,
              flat: bool) -> tuple[moderngl.VertexArray, int]:
-        resolution = obj.resolution or meshes.DEFAULT_RESOLUTION[obj.mesh]
-        key = (obj.mesh, resolution, flat)
+        key = (*meshes.mesh_key(obj), flat)
         mesh = self._meshes.pop(key, None)
         if mesh is None:
-            mesh = self._upload_mesh(obj.mesh, resolution, flat)
+            mesh = self._upload_mesh(obj, flat)
         self._meshes[key] = mesh  # (re)inserted last: the dict's order is the LRU order
         if len(self._meshes) > MAX_MESHES:
             self._evict_mesh(next(iter(self._meshes)))
@@ -192,8 +191,8 @@ class Renderer:
             )
         return vao, mesh.triangles
 
-    def _upload_mesh(self, kind: str, resolution: int, flat: bool) -> _GpuMesh:
-        data = meshes.build_mesh(kind, resolution)
+    def _upload_mesh(self, obj: SceneObject, flat: bool) -> _GpuMesh:
+        data = meshes.object_mesh(obj)
         if flat:
             # Each triangle its own three vertices carrying the face normal.
             data = data.unwelded()

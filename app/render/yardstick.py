@@ -30,7 +30,7 @@ class Yardstick:
             vertex_shader=(root / "yardstick.vert").read_text(),
             fragment_shader=(root / fragment).read_text(),
         )
-        mesh = meshes.build_mesh(obj.mesh, obj.resolution or meshes.DEFAULT_RESOLUTION[obj.mesh])
+        mesh = meshes.object_mesh(obj)
         self.vbo = ctx.buffer(np.hstack([mesh.positions, mesh.normals]).astype("f4").tobytes())
         self.ibo = ctx.buffer(mesh.triangles.astype("u4").tobytes())
         self.vao = ctx.vertex_array(self.prog, [(self.vbo, "3f 3f", "in_position", "in_normal")],

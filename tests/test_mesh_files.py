@@ -1,0 +1,238 @@
+"""Meshes from files: every format trimesh writes, read back and lit like the built-ins.
+
+The meshes are made here with trimesh (nothing is downloaded): a lumpy torus
+of exactly 70,000 triangles, the Stanford bunny's size, whose normals trimesh
+computes independently of the lab, and small shapes whose right answer is
+known in closed form (a cube's face normals, an inside-out sphere's volume).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import shutil
+import subprocess
+import sys
+import warnings
+from pathlib import Path
+
+import numpy as np
+import pytest
+import trimesh
+from scipy.spatial import cKDTree
+
+from app import mesh_files, presets, reference
+from app.images import load_scene_from_png
+from app.measure.frame_error import frame_error
+from app.meshes import MeshData, MeshInputWarning
+from app.render.renderer import Renderer
+from app.scene import Frequency, Material, Scene, Transform
+from tests.conftest import ROOT
+
+FORMATS = ("obj", "ply", "stl", "glb")
+W, H = 120, 90
+FLOAT_TOLERANCE = 2e-4  # the core's: tests/test_gpu_vs_reference.py
+
+
+def lumpy_torus() -> trimesh.Trimesh:
+    """70,000 triangles: a torus whose tube swells and thins three times round."""
+    torus = trimesh.creation.torus(major_radius=1.0, minor_radius=0.4,
+                                   major_sections=250, minor_sections=140)
+    v = np.array(torus.vertices)
+    v[:, 2] *= 1.0 + 0.5 * np.sin(3.0 * np.arctan2(v[:, 1], v[:, 0]))
+    return trimesh.Trimesh(v, torus.faces, process=False)
+
+
+@pytest.fixture(scope="module")
+def bunny(tmp_path_factory: pytest.TempPathFactory) -> dict[str, Path]:
+    folder = tmp_path_factory.mktemp("bunny")
+    mesh = lumpy_torus()
+    mesh.vertex_normals  # noqa: B018 - computed by trimesh, so the exports carry them
+    paths = {}
+    for ext in FORMATS:
+        paths[ext] = folder / f"bunny.{ext}"
+        mesh.export(paths[ext])
+    return paths
+
+
+def _load(path: Path, **options: object) -> mesh_files.LoadedMesh:
+    return mesh_files.load(mesh_files.file_object(path, **options))
+
+
+def _signed_volume(mesh: MeshData) -> float:
+    a, b, c = (mesh.positions[mesh.triangles[:, k]] for k in range(3))
+    return float(np.einsum("ij,ij->i", a, np.cross(b, c)).sum() / 6.0)
+
+
+def _scene(path: Path, frequency: Frequency = Frequency.PHONG) -> Scene:
+    base = presets.load(presets.find("course-init"))
+    obj = mesh_files.file_object(
+        path, transform=Transform(rotation=(-60.0, 20.0, 0.0)),
+        material=Material(ks=(0.5, 0.5, 0.5), shininess=40.0))
+    return dataclasses.replace(base, objects=(obj,),
+                               shading=dataclasses.replace(base.shading, frequency=frequency))
+
+
+@pytest.mark.parametrize("ext", FORMATS)
+def test_every_format_reads_back_fitted_and_outward(bunny: dict[str, Path], ext: str) -> None:
+    loaded = _load(bunny[ext])
+    mesh = loaded.mesh
+    assert len(mesh.triangles) == 70_000
+    radius = np.linalg.norm(mesh.positions, axis=1)
+    assert radius.max() == pytest.approx(1.0), "fitted into the unit sphere"
+    assert _signed_volume(mesh) > 0.0, "wound counter-clockwise seen from outside"
+    # Normals against trimesh's own (area-weighted) vertex normals of the same
+    # surface, matched by position: the file's own where it has them (STL has
+    # none, so the lab's crease-split smooth normals stand in).
+    source = lumpy_torus()
+    centred = source.vertices - source.bounds.mean(axis=0)
+    distance, nearest = cKDTree(centred / np.linalg.norm(centred, axis=1).max()).query(
+        mesh.positions)
+    assert distance.max() < 1e-5, "the file's vertices, fitted"
+    expected = np.asarray(source.vertex_normals)[nearest]
+    cosine = np.einsum("ij,ij->i", mesh.normals, expected)
+    assert loaded.own_normals is (ext != "stl")
+    assert cosine.min() > (0.9999 if loaded.own_normals else 0.999)
+
+
+def test_crease_angle_splits_a_cubes_edges_and_not_a_smooth_one(tmp_path: Path) -> None:
+    path = tmp_path / "box.stl"
+    trimesh.creation.box(extents=(2.0, 2.0, 2.0)).export(path)  # STL: no vertex normals
+    sharp = _load(path).mesh  # default 30 degrees: every cube edge (90) is a crease
+    assert len(sharp.positions) == 24
+    assert np.allclose(np.abs(sharp.normals).max(axis=1), 1.0), "face normals on each face"
+    smooth = _load(path, crease_angle=120.0).mesh  # nothing is a crease
+    assert len(smooth.positions) == 8
+    assert np.allclose(np.abs(smooth.normals), 1.0 / np.sqrt(3.0)), "corner diagonals"
+
+
+def test_inconsistent_winding_is_repaired_in_one_line(tmp_path: Path) -> None:
+    sphere = trimesh.creation.icosphere(subdivisions=2)
+    faces = np.array(sphere.faces)
+    faces[:7] = faces[:7, ::-1]
+    path = tmp_path / "mixed.off"
+    trimesh.Trimesh(sphere.vertices, faces, process=False).export(path)
+    with pytest.warns(MeshInputWarning, match=r"mixed.off: reversed the winding of 7 of 320"):
+        mesh = _load(path).mesh
+    assert _signed_volume(mesh) == pytest.approx(_signed_volume_of(sphere), rel=1e-9)
+
+
+def test_an_inside_out_file_is_turned_outward(tmp_path: Path) -> None:
+    sphere = trimesh.creation.icosphere(subdivisions=2)
+    path = tmp_path / "inside-out.stl"
+    trimesh.Trimesh(sphere.vertices, np.array(sphere.faces)[:, ::-1], process=False).export(path)
+    with pytest.warns(MeshInputWarning, match="reversed the winding of 320 of 320"):
+        mesh = _load(path).mesh
+    assert _signed_volume(mesh) > 0.0
+
+
+def _signed_volume_of(mesh: trimesh.Trimesh) -> float:
+    scale = 1.0 / np.linalg.norm(mesh.vertices, axis=1).max()
+    return float(mesh.volume * scale**3)
+
+
+def test_keep_size_keeps_the_files_units(tmp_path: Path) -> None:
+    path = tmp_path / "big.ply"
+    trimesh.creation.box(extents=(10.0, 4.0, 2.0)).export(path)
+    kept = _load(path, keep_size=True).mesh
+    assert np.allclose(kept.positions.max(axis=0), (5.0, 2.0, 1.0))
+
+
+def test_bad_files_are_one_line_errors(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    garbage = tmp_path / "garbage.stl"
+    garbage.write_bytes(b"\x00\x01 not a mesh at all " * 10)
+    text = tmp_path / "notes.obj"
+    text.write_text("hello\nworld\n")
+    cases = {
+        tmp_path / "absent.obj": "no such file",
+        garbage: "garbage.stl: ",
+        text: "contains no triangles",
+        tmp_path / "mesh.xyz": "expected a mesh file",
+    }
+    (tmp_path / "mesh.xyz").write_text("1 2 3\n")
+    for path, words in cases.items():
+        with pytest.raises(presets.PresetError) as caught:
+            _load(path)
+        message = str(caught.value)
+        assert words in message and "\n" not in message, message
+    box = tmp_path / "box.obj"
+    trimesh.creation.box().export(box)
+    monkeypatch.setattr(mesh_files, "MAX_TRIANGLES", 10)
+    with pytest.raises(presets.PresetError, match="has 12 triangles; the lab draws at most 10"):
+        _load(box)
+
+
+@pytest.mark.parametrize("frequency", [Frequency.GOURAUD, Frequency.PHONG], ids=str)
+def test_the_70k_mesh_matches_the_same_geometry_reference(
+    renderer: Renderer, bunny: dict[str, Path], frequency: Frequency
+) -> None:
+    scene = _scene(bunny["obj"], frequency)
+    gpu = renderer.render_image(scene, W, H, dtype="f32")
+    ref = reference.render(scene, W, H)
+    mask = ref.interior(margin=1)
+    assert mask.mean() > 0.1
+    err = np.abs(gpu.astype(np.float64) - ref.color)[mask]
+    assert err.max() <= FLOAT_TOLERANCE, f"max error {err.max():.2e}"
+    assert ref.color[mask].mean() > 0.05
+
+
+def test_measure_says_exact_geometry_is_not_applicable(
+    renderer: Renderer, bunny: dict[str, Path]
+) -> None:
+    scene = _scene(bunny["ply"])
+    frame = renderer.render_image(scene, 64, 48)
+    error = frame_error(scene, frame, 64, 48)
+    assert "exact geometry: not applicable" in error.reference
+    assert error.max_abs <= 2.0 / 255.0
+
+
+def _lightlab(*args: str) -> subprocess.CompletedProcess[str]:
+    return subprocess.run([sys.executable, "-m", "app", *args], capture_output=True,
+                          text=True, cwd=ROOT, timeout=120)
+
+
+def test_render_a_file_mesh_and_reopen_it_from_its_png(
+    tmp_path: Path, bunny: dict[str, Path]
+) -> None:
+    own = tmp_path / "own"
+    own.mkdir()
+    mesh = own / "bunny.glb"
+    shutil.copy(bunny["glb"], mesh)
+    out = own / "shot.png"
+    run = _lightlab("render", "course-init", "--set", f"objects[0].path={mesh}",
+                    "-o", str(out), "--size", "64x48")
+    assert run.returncode == 0, run.stderr
+    obj = load_scene_from_png(out).objects[0]
+    assert (obj.mesh, Path(obj.path)) == ("file", mesh.resolve())
+    assert obj.hash == mesh_files.content_hash(mesh)
+
+    # Moved together to another folder: found beside the picture.
+    moved = tmp_path / "moved"
+    own.rename(moved)
+    assert Path(load_scene_from_png(moved / "shot.png").objects[0].path) == \
+        (moved / "bunny.glb").resolve()
+
+    # Changed: one warning line, drawn as it is now.
+    (moved / "bunny.glb").write_bytes(trimesh.creation.icosphere().export(file_type="glb"))
+    with warnings.catch_warnings(record=True) as seen:
+        warnings.simplefilter("always")
+        load_scene_from_png(moved / "shot.png")
+    assert any("changed since shot.png was made" in str(w.message) for w in seen)
+
+    # Missing: a one-line error on the command line.
+    (moved / "bunny.glb").unlink()
+    run = _lightlab("render", str(moved / "shot.png"), "-o", str(tmp_path / "again.png"))
+    assert run.returncode == 2
+    assert run.stderr.count("\n") == 1 and "bunny.glb is missing" in run.stderr, run.stderr
+
+
+def test_a_presets_mesh_path_is_relative_to_its_folder(tmp_path: Path) -> None:
+    trimesh.creation.box().export(tmp_path / "part.stl")
+    preset = tmp_path / "part.toml"
+    preset.write_text('[[objects]]\nmesh = "file"\npath = "part.stl"\n')
+    run = _lightlab("render", str(preset), "-o", str(tmp_path / "part.png"), "--size", "32x32")
+    assert run.returncode == 0, run.stderr
+    assert Path(load_scene_from_png(tmp_path / "part.png").objects[0].path) == \
+        (tmp_path / "part.stl").resolve()
+    preset.write_text('[[objects]]\nmesh = "file"\n')
+    run = _lightlab("show", str(preset))
+    assert run.returncode == 2 and "objects[0].path: expected the mesh file" in run.stderr
