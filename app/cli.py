@@ -1,5 +1,5 @@
 """lightlab: the live lab (by default, or `open PRESET`); render | show | bench | soak | check |
-report headless."""
+report | sweep | animate headless."""
 
 from __future__ import annotations
 
@@ -92,6 +92,10 @@ def _parser() -> argparse.ArgumentParser:
     rep.add_argument("--clock", choices=("auto", "gpu", "wall"), default="auto",
                      help="time the plot uses; auto: timer queries, wall clock on llvmpipe")
     rep.set_defaults(func=_cmd_report)
+
+    from app.content_cli import add_commands  # sweep, animate
+
+    add_commands(sub)
     return p
 
 

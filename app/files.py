@@ -60,3 +60,32 @@ def _umask() -> int:
     mask = os.umask(0)
     os.umask(mask)
     return mask
+
+
+def write_via_temp_path(path: Path, write: Callable[[Path], object]) -> None:
+    """For a library that must write to a path itself (ffmpeg): `write(tmp)`
+    fills a temporary file beside `path` (with the same suffix, which such
+    tools read the format from); it is then flushed to disk and renamed over
+    `path`. A failed or interrupted write leaves `path` as it was."""
+    directory = path.parent if str(path.parent) else Path(".")
+    try:
+        directory.mkdir(parents=True, exist_ok=True)
+        fd, name = tempfile.mkstemp(prefix=".ll-", suffix=path.suffix, dir=directory)
+        os.close(fd)
+    except OSError as e:
+        raise FileWriteError(f"{path}: cannot write here ({e.strerror})") from None
+    tmp = Path(name)
+    try:
+        os.chmod(tmp, 0o666 & ~_umask())
+        write(tmp)
+        with tmp.open("rb") as f:
+            os.fsync(f.fileno())
+        os.replace(tmp, path)
+    except OSError as e:
+        with contextlib.suppress(OSError):
+            os.unlink(tmp)
+        raise FileWriteError(f"{path}: could not be written ({e.strerror})") from None
+    except BaseException:
+        with contextlib.suppress(OSError):
+            os.unlink(tmp)
+        raise
