@@ -1,0 +1,89 @@
+"""`lightlab sweep`: contact sheets of one scene across a range of values."""
+
+from __future__ import annotations
+
+import itertools
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+from PIL import Image
+
+from app import presets, sweep
+from app.images import load_scene_from_png
+from app.render.renderer import Renderer
+from tests.conftest import ROOT
+
+
+def lightlab(*args: str) -> subprocess.CompletedProcess[str]:
+    return subprocess.run([sys.executable, "-m", "app", *args], capture_output=True,
+                          text=True, cwd=ROOT, timeout=120)
+
+
+def test_a_log_sweep_writes_seven_labelled_tiles(tmp_path: Path, renderer: Renderer) -> None:
+    sheet, tiles = tmp_path / "s.png", tmp_path / "tiles"
+    run = lightlab("sweep", "course-init", "--vary", "material.shininess=1:1000:7:log",
+                   "-o", str(sheet), "--tiles", str(tiles), "--size", "96x96")
+    assert run.returncode == 0, run.stderr
+    assert "sweep [" in run.stderr, "a progress bar"
+    written = sorted(tiles.glob("*.png"))
+    assert len(written) == 7
+    shininess = [load_scene_from_png(p).objects[0].material.shininess for p in written]
+    assert shininess == pytest.approx([1, 10**0.5, 10, 10**1.5, 100, 10**2.5, 1000])
+    # Each tile is exactly what `--set` of its value renders.
+    base = presets.load(presets.find("course-init"))
+    for path, n in zip(written, shininess, strict=True):
+        expected = renderer.render_image(
+            presets.apply_override(base, f"material.shininess={n!r}"), 96, 96)
+        assert np.array_equal(np.asarray(Image.open(path).convert("RGB")), expected)
+    # A higher exponent, a smaller highlight: the share of near-peak pixels falls.
+    tops = [np.mean(np.asarray(Image.open(p).convert("L")) > 200) for p in written]
+    assert all(b <= a for a, b in itertools.pairwise(tops)) and tops[0] > tops[-1]
+    # The sheet: seven tiles in one row, a label band under each with text in it.
+    pixels = np.asarray(Image.open(sheet).convert("L")).astype(int)
+    assert pixels.shape[1] > 7 * 96 and pixels.shape[0] > 96
+    band = pixels[96 + 8:]  # below the tiles
+    columns = np.array_split(band, 7, axis=1)
+    assert all((c > 150).sum() > 20 for c in columns), "every tile has a caption"
+    assert len({(c > 150).tobytes() for c in columns}) == 7, "each caption differs"
+    assert load_scene_from_png(sheet) == base, "the sheet reopens as the base scene"
+
+
+def test_two_varies_make_a_grid(tmp_path: Path) -> None:
+    sheet = tmp_path / "grid.png"
+    run = lightlab("sweep", "course-init", "--vary", "material.shininess=4:64:3:log",
+                   "--vary", "material.kd=0.2:1:2", "-o", str(sheet), "--size", "64x48")
+    assert run.returncode == 0, run.stderr
+    width, height = Image.open(sheet).size
+    assert 3 * 64 < width < 4 * 64 and 2 * 48 < height < 3 * 48 + 120
+
+
+def test_the_layout_walks_across_then_down() -> None:
+    base = presets.load(presets.find("course-init"))
+    layout = sweep.tiles(base, [sweep.parse_vary("material.shininess=1:9:2"),
+                                sweep.parse_vary("objects[0].resolution=8:32:3:log")])
+    assert [(t.column, t.row) for t in layout] == [(c, r) for r in range(3) for c in range(2)]
+    assert [t.scene.objects[0].resolution for t in layout] == [8, 8, 16, 16, 32, 32]
+    assert layout[3].caption == ("shininess = 9", "resolution = 16")
+
+
+@pytest.mark.parametrize("vary, words", [
+    ("material.shininess=1", "expected START:STOP"),
+    ("material.shininess=a:b", "START and STOP must be numbers"),
+    ("material.shininess=0:10:5:log", "a log sweep needs START and STOP above 0"),
+    ("material.shininess=1:10:999", "N must be 1 ... 64"),
+])
+def test_bad_varies_are_one_line_errors(vary: str, words: str) -> None:
+    with pytest.raises(presets.PresetError, match=words) as caught:
+        sweep.parse_vary(vary)
+    assert "\n" not in str(caught.value)
+
+
+def test_an_unknown_key_fails_before_anything_is_written(tmp_path: Path) -> None:
+    run = lightlab("sweep", "course-init", "--vary", "material.glossiness=1:2",
+                   "-o", str(tmp_path / "s.png"))
+    assert run.returncode == 2 and run.stderr.count("\n") == 1, run.stderr
+    assert "material.glossiness" in run.stderr
+    assert not list(tmp_path.iterdir())
