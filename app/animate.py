@@ -179,3 +179,36 @@ def encode(path: Path, frames: Iterator[np.ndarray], size: tuple[int, int],
         return len(images)
     write_via_temp_path(path, video)
     return count
+
+
+def bench_figures(ctx: object, frames: int = 50, size: tuple[int, int] = (1280, 720),
+                  samples: int = 4) -> dict[str, object]:
+    """Frames per second of `lightlab animate teapot-brass --orbit-light 0` at
+    `size`: drawing and reading back alone, and with the H.264 encode."""
+    import tempfile
+    import time
+
+    from app import presets
+    from app.render.renderer import Renderer
+
+    renderer = Renderer(ctx)  # type: ignore[arg-type]
+    scene = presets.load(presets.find("teapot-brass"))
+    motions = [OrbitLight(0)]
+    width, height = size
+
+    def draw(s: Scene, _: int) -> np.ndarray:
+        return renderer.render_image(s, width, height, samples=samples)
+
+    draw(scene, 0)  # compile and allocate outside the timing
+    start = time.perf_counter()
+    for _ in render_frames(scene, motions, frames, draw):
+        pass
+    render_s = time.perf_counter() - start
+    with tempfile.TemporaryDirectory() as folder:
+        start = time.perf_counter()
+        encode(Path(folder) / "bench.mp4", render_frames(scene, motions, frames, draw),
+               size, 25.0)
+        total_s = time.perf_counter() - start
+    return {"size": f"{width}x{height}", "samples": samples, "frames": frames,
+            "render_fps": round(frames / render_s, 1),
+            "render_and_encode_fps": round(frames / total_s, 1)}

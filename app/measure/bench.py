@@ -289,6 +289,9 @@ def run_bench(rounds: int = 15, as_json: bool = False, quick: bool = False) -> i
         "render_command_target_s": 1.0,
     }
     results["soak"] = _soak_figures(ctx, quick)
+    from app.animate import bench_figures  # `lightlab animate` at 1280x720
+
+    results["animate"] = bench_figures(ctx, frames=20 if quick else 50)
     results.update(_gui_figures())
     if as_json:
         print(json.dumps(results, indent=2))
@@ -343,12 +346,18 @@ def format_results(r: dict[str, Any]) -> str:
         f"lightlab render phong-full at 512x512: {t:.2f} s wall, Python start included "
         f"(target <= {r['render_command_target_s']:.1f} s: {'met' if t <= 1.0 else 'MISSED'})"
     )
+    if "animate" in r:
+        a = r["animate"]
+        lines.append(f"lightlab animate teapot-brass --orbit-light 0 at {a['size']}, "
+                     f"{a['samples']}x MSAA: {a['render_fps']:.1f} frames/s drawn, "
+                     f"{a['render_and_encode_fps']:.1f} frames/s with the H.264 encode")
     gui = r.get("gui")
     if gui and "fps" in gui:
         lines.extend(format_gui(gui))
     for key, value in r.items():
         if key not in ("renderer", "core", "variants", "render_command_s",
-                       "render_command_target_s") and not (key == "gui" and "fps" in value):
+                       "render_command_target_s", "animate") and \
+                not (key == "gui" and "fps" in value):
             lines.append(f"{key}: {json.dumps(value)}")
     return "\n".join(lines)
 
