@@ -1,0 +1,244 @@
+"""Lighting Lab from Python: for notebooks and scripts (docs/api.md).
+
+    from app import api
+    teapot = api.load("teapot-brass").set("material.shininess", 200)
+    pixels = teapot.render(640, 480)          # (480, 640, 3) uint8
+    teapot.image().save(...)                  # a PIL image; or teapot.save("t.png")
+    sheet = teapot.sweep("material.shininess=1:1000:7:log").sheet
+    teapot.animate("t.mp4", orbit_light=0, seconds=4)
+
+A Scene here wraps the lab's own frozen app.scene.Scene (`.model`): every
+change returns a new Scene, and `set` takes the same key paths as `--set`
+(app.presets.apply_override), checked by the same rules, so a mistake is the
+same one-line PresetError the command line prints. In Jupyter a Scene shows
+itself as its picture (`_repr_png_`).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import functools
+import io
+from collections.abc import Iterator, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import tomli_w
+from PIL import Image
+
+from app import presets
+from app import scene as model
+from app.presets import PresetError
+from app.scene import (
+    Camera,
+    Frequency,
+    Light,
+    LightType,
+    Material,
+    Projection,
+    SceneObject,
+    Shading,
+    Sides,
+    SpecularModel,
+    Transform,
+)
+
+__all__ = [
+    "Camera", "Frequency", "Light", "LightType", "Material", "PresetError", "Projection",
+    "Scene", "SceneObject", "Shading", "Sides", "SpecularModel", "Sweep", "Transform",
+    "build", "load", "mesh_object",
+]
+
+PREVIEW_SIZE = (384, 288)  # what a notebook shows
+
+
+@functools.cache
+def _renderer() -> Any:
+    """One offscreen renderer per process (EGL, no window)."""
+    from app.render.context import headless_context
+    from app.render.renderer import Renderer
+
+    return Renderer(headless_context())
+
+
+def load(name: str | Path) -> Scene:
+    """A preset by name, a .toml file or a lab PNG."""
+    from app.cli import load_scene
+
+    return Scene(load_scene(name))
+
+
+def build(*objects: SceneObject, lights: Sequence[Light] | None = None,
+          **fields: Any) -> Scene:
+    """A scene made in code: its objects, its lights (default: OpenGL's
+    GL_LIGHT0) and any other Scene field (camera=, shading=, background=, title=)."""
+    kwargs = dict(fields)
+    if objects:
+        kwargs["objects"] = tuple(objects)
+    if lights is not None:
+        kwargs["lights"] = tuple(lights)
+    scene = model.Scene(**kwargs)
+    # Through the same validation as a preset: a bad value is a PresetError.
+    return Scene(presets.from_dict(presets.to_dict(scene), "api.build"))
+
+
+def mesh_object(path: str | Path, **fields: Any) -> SceneObject:
+    """An object drawing a mesh file (OBJ, PLY, STL, OFF, glTF/GLB)."""
+    from app.mesh_files import file_object
+
+    return file_object(path, **fields)
+
+
+@dataclass(frozen=True, eq=False)
+class Sweep:
+    base: Scene
+    sheet: np.ndarray  # the labelled contact sheet, uint8 RGB
+    scenes: tuple[Scene, ...]  # each tile's scene, row by row
+    images: tuple[np.ndarray, ...]  # each tile's pixels
+
+    def save(self, path: str | Path, *, force: bool = False) -> Path:
+        """The sheet as a lab PNG (it reopens as the base scene)."""
+        from app.images import save_png
+
+        save_png(Path(path), self.sheet, self.base.model, replace_foreign=force)
+        return Path(path)
+
+    def _repr_png_(self) -> bytes:
+        buffer = io.BytesIO()
+        Image.fromarray(self.sheet, mode="RGB").save(buffer, format="PNG")
+        return buffer.getvalue()
+
+
+class Scene:
+    """A lab scene: change it, render it, sweep it, animate it."""
+
+    def __init__(self, scene: model.Scene | None = None) -> None:
+        self.model = scene if scene is not None else model.Scene()
+
+    def __repr__(self) -> str:
+        return f"<lightlab Scene {self.model.title!r}: {len(self.model.objects)} objects, " \
+               f"{len(self.model.lights)} lights>"
+
+    def __eq__(self, other: object) -> bool:
+        return isinstance(other, Scene) and other.model == self.model
+
+    __hash__ = None  # type: ignore[assignment]
+
+    # ------------------------------------------------------------ changing
+
+    def set(self, path: str, value: Any) -> Scene:
+        """The scene with one value changed: `path` as --set spells it
+        (material.shininess, lights[1].color, camera.eye, shading.frequency)."""
+        plain = list(value) if isinstance(value, tuple) else value
+        if isinstance(plain, Path):
+            plain = str(plain)
+        text = tomli_w.dumps({"v": plain}).split("=", 1)[1].strip()
+        return Scene(presets.apply_override(self.model, f"{path}={text}", "api.set"))
+
+    def replace(self, **fields: Any) -> Scene:
+        """The scene with whole fields replaced (objects=, lights=, camera=, ...)."""
+        return Scene(presets.from_dict(
+            presets.to_dict(dataclasses.replace(self.model, **fields)), "api.replace"))
+
+    def add(self, obj: SceneObject) -> Scene:
+        return self.replace(objects=(*self.model.objects, obj))
+
+    def toml(self) -> str:
+        """The scene as a preset file would say it, defaults filled in."""
+        return presets.dumps(self.model)
+
+    # ------------------------------------------------------------ pictures
+
+    def render(self, width: int = 512, height: int = 512, *, samples: int = 0,
+               dtype: str = "u8") -> np.ndarray:
+        """(height, width, 3): uint8, or float32 with dtype="f32". The same
+        image `lightlab render` writes."""
+        from app.mesh_files import check_files
+
+        check_files(self.model)
+        pixels: np.ndarray = _renderer().render_image(self.model, width, height,
+                                                      dtype=dtype, samples=samples)
+        return pixels
+
+    def reference(self, width: int = 256, height: int = 256) -> Any:
+        """The float64 reference renderer's image of the same triangles: its
+        `.color` is (h, w, 3) in [0, 1], `.interior()` the pixels away from
+        silhouettes (app.reference.ReferenceImage)."""
+        from app import reference
+
+        return reference.render(self.model, width, height)
+
+    def image(self, width: int = 512, height: int = 512, *, samples: int = 0) -> Image.Image:
+        return Image.fromarray(self.render(width, height, samples=samples), mode="RGB")
+
+    def save(self, path: str | Path, width: int = 512, height: int = 512, *,
+             samples: int = 0, force: bool = False) -> Path:
+        """A lab PNG: it carries the scene, so `lightlab open` restores it."""
+        from app.images import save_png
+
+        out = Path(path)
+        save_png(out, self.render(width, height, samples=samples), self.model,
+                 replace_foreign=force)
+        return out
+
+    def _repr_png_(self) -> bytes:
+        buffer = io.BytesIO()
+        self.image(*PREVIEW_SIZE).save(buffer, format="PNG")
+        return buffer.getvalue()
+
+    # ------------------------------------------------------------ sweeps and clips
+
+    def sweep(self, *varies: str, size: tuple[int, int] = (256, 256),
+              samples: int = 0) -> Sweep:
+        """One or two `key.path=START:STOP[:N][:log]` ranges: a row or a grid."""
+        from app import sweep
+
+        sheet, layout, images = sweep.run_sweep(
+            self.model, [sweep.parse_vary(v) for v in varies], size,
+            lambda s, w, h: _renderer().render_image(s, w, h, samples=samples),
+            progress_label=None)
+        return Sweep(self, sheet, tuple(Scene(t.scene) for t in layout), tuple(images))
+
+    def frames(self, seconds: float = 4.0, fps: float = 25.0, *,
+               orbit_light: int | Sequence[int] = (), orbit_camera: bool = False,
+               vary: str | Sequence[str] = (), size: tuple[int, int] = (640, 360),
+               samples: int = 4) -> Iterator[np.ndarray]:
+        """The clip's frames, one (h, w, 3) uint8 array at a time."""
+        from app import animate
+
+        motions = self._motions(orbit_light, orbit_camera, vary)
+        count = animate.frame_count(seconds, fps)
+        width, height = size
+        return animate.render_frames(
+            self.model, motions, count,
+            lambda s, _: _renderer().render_image(s, width, height, samples=samples))
+
+    def animate(self, path: str | Path, seconds: float = 4.0, fps: float = 25.0, *,
+                orbit_light: int | Sequence[int] = (), orbit_camera: bool = False,
+                vary: str | Sequence[str] = (), size: tuple[int, int] = (640, 360),
+                samples: int = 4) -> Path:
+        """Write a .mp4, .webm or .gif clip (atomically); returns its path."""
+        from app import animate
+
+        out = Path(path)
+        count = animate.frame_count(seconds, fps)
+        animate.check_output(out, size, count)
+        frames = self.frames(seconds, fps, orbit_light=orbit_light, orbit_camera=orbit_camera,
+                             vary=vary, size=size, samples=samples)
+        animate.encode(out, frames, size, fps)
+        return out
+
+    def _motions(self, orbit_light: int | Sequence[int], orbit_camera: bool,
+                 vary: str | Sequence[str]) -> list[Any]:
+        from app import animate, sweep
+
+        lights = [orbit_light] if isinstance(orbit_light, int) else list(orbit_light)
+        varies = [vary] if isinstance(vary, str) else list(vary)
+        motions: list[Any] = [animate.OrbitLight(n) for n in lights]
+        if orbit_camera:
+            motions.append(animate.OrbitCamera())
+        motions += [sweep.parse_vary(v, default_steps=2) for v in varies]
+        animate.check_motions(self.model, motions)
+        return motions
