@@ -146,7 +146,12 @@ def contact_sheet(images: Sequence[np.ndarray], layout: Sequence[Tile],
     rows = max(t.row for t in layout) + 1
     lines = max(len(t.caption) for t in layout)
     size = max(12, round(min(width, 256) / 12 * ui_scale))
+    longest = max((line for t in layout for line in t.caption), key=len)
     face = font(size)
+    # Smaller type for narrow tiles, so neighbouring captions never run together.
+    while size > 8 and face.getlength(longest) > 0.94 * width:
+        size -= 1
+        face = font(size)
     band = lines * round(size * 1.3) + round(size * 0.6)
     gap = max(2, width // 64)
     sheet = Image.new("RGB", (columns * width + (columns + 1) * gap,

@@ -39,12 +39,14 @@ from app.gui import (
     panel_shader_log,
     panel_shading,
     panel_stats,
+    panel_sweep,
     panel_view,
     screenshots,
 )
 from app.gui.camera_control import orbit_light
 from app.gui.dialogs import Dialogs
 from app.gui.measure import Measurement, Measurer
+from app.gui.recorder import Recorder
 from app.gui.recovery import Recovery, RecoveryPrompt, leftovers
 from app.gui.state import SHOT_SIZES, AppState
 from app.gui.viewport import Viewport
@@ -101,6 +103,7 @@ class Lab:
         self._in_frame: list[Callable[[], None]] = []
         self.measurer = Measurer()
         self._heatmap_of: Measurement | None = None
+        self.recorder = Recorder()  # Record (app/gui/recorder.py)
 
     def _measure(self) -> None:
         """Start a requested measurement; show its heat map once it is in."""
@@ -142,6 +145,8 @@ class Lab:
             self.state.status = f"(file drops and full screen unavailable: {e})"
 
     def before_exit(self) -> None:
+        if self.recorder.active:  # a clip being recorded is finished, not lost
+            self.recorder.stop()
         # A clean exit: the recovery file has nothing left to recover.
         if self.recovery is not None:
             self.recovery.finish()
@@ -196,6 +201,7 @@ class Lab:
         if self.recovery_prompt is not None:
             self.recovery_prompt.draw(state)
         self._measure()
+        panel_sweep.tick(self)  # the Sweep... dialog and Record
         if state.want_screenshot:
             state.want_screenshot = False
             self.take_screenshot()
@@ -248,6 +254,7 @@ class Lab:
             ("Plots", lambda: panel_plots.draw(state)),
             ("Split and term views", lambda: panel_compare.draw(state)),
             ("Energy budget", lambda: panel_energy.draw(state)),
+            ("Sweep and record", lambda: panel_sweep.draw(self)),
             ("Code view", lambda: panel_code.draw(
                 state, self.viewport.sources if self.viewport is not None else None)),
             ("Stats", lambda: panel_stats.draw(self.viewport.stats, self.frame_ms, state,
@@ -357,7 +364,8 @@ class Lab:
         params = self.runner_params
         if params is not None:
             # Idle at a few frames per second when nothing moves; never while animating.
-            params.fps_idling.enable_idling = self.idling_allowed and not state.animate_light
+            params.fps_idling.enable_idling = self.idling_allowed and not state.animate_light \
+                and not self.recorder.active
         if not state.animate_light or not state.scene.lights:
             return
         index = min(state.selected_light, len(state.scene.lights) - 1)

@@ -20,7 +20,9 @@ from app.gui import documents
 from app.gui.state import AppState
 
 _BACKENDS = ("zenity", "kdialog", "qarma", "matedialog")
-SCENE_FILTERS = ["Lab scenes (.toml .png)", "*.toml *.png", "All files", "*"]
+SCENE_FILTERS = ["Lab scenes (.toml .png)", "*.toml *.png",
+                 "Meshes (.obj .ply .stl .off .gltf .glb)", "*.obj *.ply *.stl *.off *.gltf *.glb",
+                 "All files", "*"]
 SAVE_FILTERS = ["Presets (.toml)", "*.toml"]
 
 REPLACE_POPUP = "Replace file?"
@@ -56,7 +58,7 @@ class Dialogs:
         if self.native:
             self._pending_open = pfd.open_file("Open a scene", str(Path.cwd()), SCENE_FILTERS)
         else:
-            self._ask_path("Open a .toml preset or a lab PNG", on_path)
+            self._ask_path("Open a .toml preset, a lab PNG or a mesh file", on_path)
 
     def ask_save_as(self, state: AppState) -> None:
         def on_path(p: Path) -> None:

@@ -25,6 +25,12 @@ def read_scene(path: Path) -> Scene:
 
 
 def open_path(state: AppState, path: Path) -> bool:
+    from app.mesh_files import is_mesh_file
+
+    if is_mesh_file(path):  # a mesh joins the scene rather than replacing it
+        from app.gui.mesh_open import add_mesh_file
+
+        return add_mesh_file(state, path)
     try:
         scene = read_scene(path)
     except PresetError as e:

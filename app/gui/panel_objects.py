@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import replace
+from pathlib import Path
 
 from imgui_bundle import imgui
 
@@ -27,7 +28,8 @@ def draw(state: AppState) -> None:
         return
     scene = state.scene
     for index, obj in enumerate(scene.objects):
-        chosen, _ = imgui.selectable(f"Object {index}: {obj.mesh}##object-row{index}",
+        shown = Path(obj.path).name if obj.mesh == "file" else obj.mesh
+        chosen, _ = imgui.selectable(f"Object {index}: {shown}##object-row{index}",
                                      index == state.selected_object)
         if chosen:
             state.selected_object = index
@@ -57,14 +59,20 @@ def draw(state: AppState) -> None:
                 widgets.edit_object(state, index, "mesh", mesh=kind, resolution=0)
         imgui.end_combo()
     obj = state.scene.objects[index]
-    resolution = obj.resolution or meshes.DEFAULT_RESOLUTION[obj.mesh]
-    high = _max_resolution(obj.mesh)
-    changed, value = imgui.slider_int("Resolution", resolution, meshes.MIN_RESOLUTION[obj.mesh],
-                                      min(SLIDER_MAX_RESOLUTION, high), "%d",
-                                      imgui.SliderFlags_.logarithmic)
-    if changed:
-        value = max(meshes.MIN_RESOLUTION[obj.mesh], min(high, value))
-        widgets.edit_object(state, index, "resolution", resolution=value)
+    if obj.mesh == "file":
+        from app.gui.mesh_open import draw_file_controls
+
+        draw_file_controls(state, index, obj)
+    else:
+        resolution = obj.resolution or meshes.DEFAULT_RESOLUTION[obj.mesh]
+        high = _max_resolution(obj.mesh)
+        changed, value = imgui.slider_int("Resolution", resolution,
+                                          meshes.MIN_RESOLUTION[obj.mesh],
+                                          min(SLIDER_MAX_RESOLUTION, high), "%d",
+                                          imgui.SliderFlags_.logarithmic)
+        if changed:
+            value = max(meshes.MIN_RESOLUTION[obj.mesh], min(high, value))
+            widgets.edit_object(state, index, "resolution", resolution=value)
     t = obj.transform
     changed, v = widgets.drag3("Position", t.position, "Transform", "position", 0.02)
     if changed:

@@ -1,0 +1,121 @@
+"""Record: what the 3D view shows, for a chosen time, into a clip in the screenshots folder.
+
+Each GUI frame draws the current scene offscreen (the screenshot's path, no
+glyphs) and hands it to an encoder thread (ffmpeg through app.animate.encode,
+so the clip is written atomically). The clip runs at a fixed rate in wall-clock
+time: when the window draws slower than that, a frame is repeated, so ten
+seconds recorded play as ten seconds.
+"""
+
+from __future__ import annotations
+
+import datetime as dt
+import itertools
+import queue
+import threading
+from collections.abc import Callable, Iterator
+from pathlib import Path
+
+import numpy as np
+
+RECORD_FPS = 25.0
+MAX_SECONDS = 120.0
+_QUEUE_FRAMES = 8  # frames waiting for the encoder; the GUI waits past this
+
+
+def next_clip_path(folder: Path, suffix: str = ".mp4") -> Path:
+    stamp = dt.datetime.now().strftime("%Y%m%d-%H%M%S")
+    for n in range(1, 1000):
+        candidate = folder / f"lightlab-{stamp}-{n:03d}{suffix}"
+        if not candidate.exists():
+            return candidate
+    raise FileExistsError(f"{folder}: 1000 clips within one second")
+
+
+class Recorder:
+    def __init__(self) -> None:
+        self.path: Path | None = None
+        self.seconds = 0.0
+        self.size = (0, 0)
+        self.started_at: float | None = None
+        self.sent = 0
+        self.total = 0
+        self.error: str | None = None
+        self._queue: queue.Queue[np.ndarray | None] = queue.Queue(maxsize=_QUEUE_FRAMES)
+        self._thread: threading.Thread | None = None
+        self.finished: Path | None = None  # the last clip written
+
+    @property
+    def active(self) -> bool:
+        return self._thread is not None
+
+    def start(self, folder: Path, seconds: float, size: tuple[int, int]) -> Path:
+        """Begin a clip of `seconds` at `size` (made even, which H.264 needs)."""
+        from app.animate import encode
+
+        width, height = max(2, size[0] // 2 * 2), max(2, size[1] // 2 * 2)
+        self.size = (width, height)
+        self.seconds = min(max(seconds, 1.0 / RECORD_FPS), MAX_SECONDS)
+        self.total = max(1, round(self.seconds * RECORD_FPS))
+        self.sent, self.started_at, self.error, self.finished = 0, None, None, None
+        self.path = next_clip_path(folder)
+        self._queue = queue.Queue(maxsize=_QUEUE_FRAMES)
+        path = self.path
+        waiting = self._queue
+
+        def frames() -> Iterator[np.ndarray]:
+            # `iter(get, None)` would compare each array with None elementwise.
+            while (item := waiting.get()) is not None:
+                yield item
+
+        def work() -> None:
+            first = self._queue.get()
+            if first is None:  # stopped before a frame: no file at all
+                return
+            try:
+                encode(path, itertools.chain([first], frames()), self.size, RECORD_FPS)
+            except Exception as e:  # the status line says it; the lab keeps running
+                self.error = f"{type(e).__name__}: {e}"
+                while self._queue.get() is not None:  # let tick() finish
+                    pass
+
+        self._thread = threading.Thread(target=work, name="lightlab-record", daemon=True)
+        self._thread.start()
+        return path
+
+    def tick(self, now: float, grab: Callable[[int, int], np.ndarray]) -> str | None:
+        """Called once per GUI frame; a status line when the clip is done."""
+        if self._thread is None:
+            return None
+        if self.started_at is None:
+            self.started_at = now
+        due = min(self.total, int((now - self.started_at) * RECORD_FPS) + 1)
+        if due > self.sent:
+            pixels = grab(*self.size)
+            while self.sent < due:
+                self._queue.put(pixels)
+                self.sent += 1
+        if self.sent < self.total:
+            return None
+        return self.stop()
+
+    def stop(self) -> str:
+        """End the clip now (with what it has so far) and wait for the encoder."""
+        thread, self._thread = self._thread, None
+        if thread is None:
+            return ""
+        self._queue.put(None)
+        thread.join()
+        if self.sent == 0:
+            return "Recording stopped before its first frame: nothing saved"
+        if self.error is not None:
+            return f"Recording not saved: {self.error}"
+        self.finished = self.path
+        w, h = self.size
+        return (f"Recorded {self.sent / RECORD_FPS:.1f} s ({self.sent} frames, {w}x{h}) "
+                f"to {self.path.resolve() if self.path else ''}")
+
+    def left(self, now: float) -> float:
+        if self.started_at is None:
+            return self.seconds
+        return max(0.0, self.seconds - (now - self.started_at))

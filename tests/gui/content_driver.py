@@ -1,0 +1,161 @@
+"""Drives the real lab through a user's own content (tests/gui/test_content_gui.py):
+a mesh file dropped on the window, the Sweep... dialog, Record.
+
+    python tests/gui/content_driver.py OUT_DIR [--shots]
+
+--shots also takes Xvfb screenshots of the whole window at 1x and 2x UI scale
+(`import -window root`), for a person to look at.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import subprocess
+import sys
+import traceback
+from dataclasses import replace
+from pathlib import Path
+from typing import Any
+
+ROOT = Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(ROOT))
+
+import numpy as np  # noqa: E402
+import trimesh  # noqa: E402
+
+from app import presets  # noqa: E402
+from app.gui import panel_sweep  # noqa: E402
+from app.gui.app import Lab, run_with_test  # noqa: E402
+from app.gui.state import AppState, load_preset  # noqa: E402
+from tests.gui.frames import view_pixels  # noqa: E402
+
+WINDOW = (1280, 720)
+Ctx = Any
+
+
+def lumpy_torus(path: Path) -> None:
+    """The 70,000-triangle test mesh of tests/test_mesh_files.py, as an OBJ with normals."""
+    torus = trimesh.creation.torus(major_radius=1.0, minor_radius=0.4,
+                                   major_sections=250, minor_sections=140)
+    v = np.array(torus.vertices)
+    v[:, 2] *= 1.0 + 0.5 * np.sin(3.0 * np.arctan2(v[:, 1], v[:, 0]))
+    mesh = trimesh.Trimesh(v, torus.faces, process=False)
+    mesh.vertex_normals  # noqa: B018 - so the export carries them
+    mesh.export(path)
+
+
+def wait(ctx: Ctx, done: Any, frames: int = 600) -> bool:
+    for _ in range(frames):
+        if done():
+            return True
+        ctx.yield_()
+    return bool(done())
+
+
+def step_drop_mesh(ctx: Ctx, lab: Lab, out: Path) -> dict[str, Any]:
+    lab.state.show_glyphs = False
+    path = out / "bunny.obj"
+    lumpy_torus(path)
+    before = len(lab.state.scene.objects)
+    lab._dropped([path])  # what the window's drop callback calls
+    ctx.yield_(3)
+    added = len(lab.state.scene.objects) - before
+    status = lab.state.status
+    # Only the dropped mesh, tilted to show its lobes: Remove the sphere.
+    lab.state.selected_object = 0
+    ctx.set_ref("//Controls")
+    ctx.item_open("Objects")
+    ctx.item_click("**/Remove object")
+    ctx.yield_(3)
+    obj = lab.state.scene.objects[0]
+    lab.state.edit(replace(lab.state.scene, objects=(replace(
+        obj, transform=replace(obj.transform, rotation=(-60.0, 20.0, 0.0))),)))
+    lab.state.selected_object = 0
+    ctx.yield_(5)
+    pixels = view_pixels(ctx, lab)
+    np.save(out / "mesh-view.npy", pixels)
+    (out / "mesh-scene.toml").write_text(presets.dumps(lab.state.scene))
+    return {"added": added, "status": status, "mesh": lab.state.scene.objects[0].mesh,
+            "path": lab.state.scene.objects[0].path, "objects": len(lab.state.scene.objects)}
+
+
+def step_sweep_dialog(ctx: Ctx, lab: Lab, out: Path) -> dict[str, Any]:
+    ctx.set_ref("//Controls")
+    ctx.item_open("Sweep and record")
+    panel_sweep.FORM.tile = 64
+    ctx.item_click("**/Sweep...")
+    ctx.yield_(3)
+    ctx.item_click("//$FOCUSED/Make the sheet")
+    ctx.yield_(3)
+    sheets = sorted((out / "screenshots").glob("*.png"))
+    return {"status": lab.state.status, "sheets": [str(p) for p in sheets]}
+
+
+def step_record(ctx: Ctx, lab: Lab, out: Path) -> dict[str, Any]:
+    lab.state.animate_light = True  # an orbiting light: something to record
+    panel_sweep.FORM.record_seconds = 1.0
+    ctx.set_ref("//Controls")
+    ctx.item_click("**/Record")
+    finished = wait(ctx, lambda: not lab.recorder.active, 2000)
+    lab.state.animate_light = False
+    clips = sorted((out / "screenshots").glob("*.mp4"))
+    return {"finished": finished, "status": lab.state.status, "clips": [str(p) for p in clips],
+            "size": list(lab.recorder.size)}
+
+
+def step_shots(ctx: Ctx, lab: Lab, out: Path) -> dict[str, Any]:
+    taken = []
+    if shutil.which("import") is None:
+        return {"taken": taken}
+    ctx.set_ref("//Controls")
+    ctx.item_open("Objects")
+    for scale in (1.0, 2.0):
+        lab.state.ui_scale = scale
+        ctx.yield_(10)
+        target = out / f"gui-mesh-{scale:g}x.png"
+        subprocess.run(["import", "-window", "root", str(target)], check=False, timeout=30)
+        taken.append(str(target))
+    lab.state.ui_scale = 1.0
+    return {"taken": taken}
+
+
+STEPS = [("drop_mesh", step_drop_mesh), ("sweep_dialog", step_sweep_dialog),
+         ("record", step_record)]
+
+
+def main(out: Path, shots: bool) -> int:
+    out.mkdir(parents=True, exist_ok=True)
+    os.chdir(out)
+    state = AppState.from_scene(load_preset("course-init"), preset_name="course-init")
+    lab = Lab(state, screenshot_dir=out / "screenshots")
+    lab.dialogs.native = False
+    lab.strict = True
+    results: dict[str, Any] = {}
+    steps = STEPS + ([("shots", step_shots)] if shots else [])
+
+    def test(ctx: Ctx) -> None:
+        ctx.yield_(5)
+        for name, step in steps:
+            try:
+                data = step(ctx, lab, out)
+                data["engine_error"] = bool(ctx.is_error())
+                results[name] = data
+            except Exception:
+                results[name] = {"exception": traceback.format_exc()}
+            if ctx.is_error():
+                break
+
+    error = None
+    try:
+        run_with_test(lab, test, WINDOW)
+    except Exception as e:
+        error = str(e)
+    results["_engine"] = {"error": error, "frames": lab.frames}
+    (out / "results.json").write_text(json.dumps(results, indent=2, default=str))
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main(Path(sys.argv[1]).resolve(), "--shots" in sys.argv[2:]))

@@ -1,0 +1,77 @@
+"""A user's own content in the real window (tests/gui/content_driver.py): a
+70,000-triangle mesh file dropped on the lab, the Sweep... dialog, Record."""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+from typing import Any
+
+import imageio.v2 as imageio
+import numpy as np
+import pytest
+from PIL import Image
+
+from app import presets
+from app.images import load_scene_from_png
+from app.render.renderer import Renderer
+
+ROOT = Path(__file__).resolve().parents[2]
+DRIVER = Path(__file__).with_name("content_driver.py")
+
+
+@pytest.fixture(scope="module")
+def run(display: str, tmp_path_factory: pytest.TempPathFactory) -> dict[str, Any]:
+    out = tmp_path_factory.mktemp("content-gui")
+    env = {**os.environ, "DISPLAY": display, "PYTHONPATH": str(ROOT)}
+    proc = subprocess.run([sys.executable, str(DRIVER), str(out)], env=env, cwd=ROOT,
+                          capture_output=True, text=True, timeout=240)
+    results_file = out / "results.json"
+    assert results_file.exists(), f"the lab did not finish:\n{proc.stderr[-3000:]}"
+    results = json.loads(results_file.read_text())
+    results["_out"] = out
+    return results
+
+
+def step(run: dict[str, Any], name: str) -> dict[str, Any]:
+    assert name in run, f"step {name} did not run"
+    assert "exception" not in run[name], run[name]["exception"]
+    assert not run[name]["engine_error"]
+    return dict(run[name])
+
+
+def test_a_dropped_mesh_file_is_added_and_drawn_as_render_draws_it(
+    run: dict[str, Any], renderer: Renderer
+) -> None:
+    data = step(run, "drop_mesh")
+    assert data["added"] == 1 and data["mesh"] == "file"
+    assert "Added bunny.obj: 70,000 triangles" in data["status"]
+    out: Path = run["_out"]
+    view = np.load(out / "mesh-view.npy")
+    scene = presets.loads((out / "mesh-scene.toml").read_text())
+    expected = renderer.render_image(scene, view.shape[1], view.shape[0])
+    off = np.abs(view.astype(int) - expected.astype(int)).max(axis=-1)
+    assert (expected.max(axis=-1) > 40).mean() > 0.1, "the mesh fills a good part of the view"
+    assert (off > 2).mean() < 0.002, "the window shows what lightlab render draws"
+
+
+def test_the_sweep_dialog_writes_a_sheet_of_the_current_scene(run: dict[str, Any]) -> None:
+    data = step(run, "sweep_dialog")
+    assert len(data["sheets"]) == 1 and "Sweep sheet of 7 tiles" in data["status"]
+    sheet = Path(data["sheets"][0])
+    width, _ = Image.open(sheet).size
+    assert width > 7 * 64
+    assert load_scene_from_png(sheet).objects[0].mesh == "file"
+
+
+def test_record_saves_what_the_view_shows(run: dict[str, Any]) -> None:
+    data = step(run, "record")
+    assert data["finished"] and len(data["clips"]) == 1, data["status"]
+    frames = imageio.mimread(data["clips"][0], memtest=False)
+    w, h = data["size"]
+    assert len(frames) == 25 and frames[0].shape == (h, w, 3)
+    assert np.abs(frames[0].astype(int) - frames[-1].astype(int)).mean() > 1.0, \
+        "the orbiting light moves in the clip"
