@@ -51,6 +51,12 @@ def fixed_function_c(scene: Scene) -> str:
     out += _reshape(scene)
     for i, obj in enumerate(scene.objects):
         out += _material(i, obj, scene)
+    if any(obj.mesh == "file" for obj in scene.objects):
+        from app.mesh_code import draw_arrays_c, vertex_array_c  # meshes from files
+
+        out += draw_arrays_c()
+        out += [line for i, obj in enumerate(scene.objects) if obj.mesh == "file"
+                for line in vertex_array_c(i, obj)]
     out += _init(scene)
     return "\n".join(out) + "\n"
 

@@ -236,3 +236,30 @@ def test_a_presets_mesh_path_is_relative_to_its_folder(tmp_path: Path) -> None:
     preset.write_text('[[objects]]\nmesh = "file"\n')
     run = _lightlab("show", str(preset))
     assert run.returncode == 2 and "objects[0].path: expected the mesh file" in run.stderr
+
+
+def test_the_code_view_draws_a_file_mesh_from_vertex_arrays(tmp_path: Path) -> None:
+    from app.codegen import fixed_function_c
+    from tests.test_codegen import CC, _compile
+
+    path = tmp_path / "box.stl"
+    trimesh.creation.box().export(path)
+    scene = presets.apply_override(presets.load(presets.find("course-init")),
+                                   f'objects[0].path="{path}"')
+    code = fixed_function_c(scene)
+    assert "glDrawElements(GL_TRIANGLES" in code
+    assert "box.stl, 12 triangles over 24 vertices" in code
+    if CC is not None:
+        _compile(code, tmp_path, "box", shared=False)
+
+
+def test_the_probe_explains_a_pixel_of_a_file_mesh(bunny: dict[str, Path]) -> None:
+    from app.probe import probe
+
+    scene = _scene(bunny["stl"])
+    ref = reference.render(scene, 64, 48)
+    ys, xs = np.nonzero(ref.interior(margin=2))
+    y, x = int(ys[len(ys) // 2]), int(xs[len(xs) // 2])
+    found = probe(scene, 64, 48, x + 0.5, y + 0.5)
+    assert found is not None and found.object_index == 0
+    assert found.reference == pytest.approx(tuple(ref.color[y, x]), abs=1e-9)
