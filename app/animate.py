@@ -151,7 +151,7 @@ def encode(path: Path, frames: Iterator[np.ndarray], size: tuple[int, int],
 
     def video(tmp: Path) -> None:
         nonlocal count
-        import imageio_ffmpeg
+        import imageio_ffmpeg  # type: ignore[import-untyped]
 
         codec, params = (("libx264", ["-crf", "18", "-preset", "medium"])
                          if tmp.suffix.lower() == ".mp4"

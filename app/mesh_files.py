@@ -284,8 +284,8 @@ def _smooth(positions: np.ndarray, triangles: np.ndarray,
     face is cut into triangles, so a cube's corner normal is its diagonal).
     """
     import trimesh
-    from scipy.sparse import coo_matrix
-    from scipy.sparse.csgraph import connected_components
+    from scipy.sparse import coo_matrix  # type: ignore[import-untyped]
+    from scipy.sparse.csgraph import connected_components  # type: ignore[import-untyped]
 
     tm = trimesh.Trimesh(positions, triangles, process=False)
     tm.merge_vertices(merge_tex=True, merge_norm=True)

@@ -18,6 +18,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 import trimesh
+from PIL import Image
 from scipy.spatial import cKDTree
 
 from app import mesh_files, presets, reference
@@ -161,11 +162,13 @@ def test_bad_files_are_one_line_errors(tmp_path: Path, monkeypatch: pytest.Monke
         _load(box)
 
 
-@pytest.mark.parametrize("frequency", [Frequency.GOURAUD, Frequency.PHONG], ids=str)
+@pytest.mark.parametrize("ext, frequency", [
+    ("obj", Frequency.GOURAUD), ("obj", Frequency.PHONG), ("ply", Frequency.PHONG),
+    ("stl", Frequency.GOURAUD), ("glb", Frequency.PHONG)], ids=str)
 def test_the_70k_mesh_matches_the_same_geometry_reference(
-    renderer: Renderer, bunny: dict[str, Path], frequency: Frequency
+    renderer: Renderer, bunny: dict[str, Path], ext: str, frequency: Frequency
 ) -> None:
-    scene = _scene(bunny["obj"], frequency)
+    scene = _scene(bunny[ext], frequency)
     gpu = renderer.render_image(scene, W, H, dtype="f32")
     ref = reference.render(scene, W, H)
     mask = ref.interior(margin=1)
@@ -223,6 +226,26 @@ def test_render_a_file_mesh_and_reopen_it_from_its_png(
     run = _lightlab("render", str(moved / "shot.png"), "-o", str(tmp_path / "again.png"))
     assert run.returncode == 2
     assert run.stderr.count("\n") == 1 and "bunny.glb is missing" in run.stderr, run.stderr
+
+
+def test_lightlab_render_draws_every_format_and_each_png_reopens(
+    tmp_path: Path, bunny: dict[str, Path], renderer: Renderer
+) -> None:
+    folder = tmp_path / "presets"
+    folder.mkdir()
+    for ext, path in bunny.items():
+        (folder / f"{ext}.toml").write_text(
+            f'[[objects]]\nmesh = "file"\npath = "{path}"\n'
+            '[objects.transform]\nrotation = [-60.0, 20.0, 0.0]\n')
+    run = _lightlab("render", str(folder), "-o", str(tmp_path / "out"), "--size", "64x48")
+    assert run.returncode == 0, run.stderr
+    for ext, path in bunny.items():
+        png = tmp_path / "out" / f"{ext}.png"
+        scene = load_scene_from_png(png)
+        assert scene.objects[0].hash == mesh_files.content_hash(path)
+        pixels = np.asarray(Image.open(png).convert("RGB"))
+        assert np.array_equal(pixels, renderer.render_image(scene, 64, 48)), ext
+        assert (pixels.max(axis=-1) > 40).mean() > 0.1, f"{ext}: the mesh is in the picture"
 
 
 def test_a_presets_mesh_path_is_relative_to_its_folder(tmp_path: Path) -> None:
