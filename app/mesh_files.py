@@ -287,14 +287,11 @@ def _smooth(positions: np.ndarray, triangles: np.ndarray,
     from scipy.sparse import coo_matrix  # type: ignore[import-untyped]
     from scipy.sparse.csgraph import connected_components  # type: ignore[import-untyped]
 
-    tm = trimesh.Trimesh(positions, triangles, process=False)
-    tm.merge_vertices(merge_tex=True, merge_norm=True)
-    welded = np.array(tm.faces, dtype=np.int64)
-    # Consistent winding across edges, then outward where the mesh is closed.
-    trimesh.repair.fix_normals(tm, multibody=True)
-    fixed = np.array(tm.faces, dtype=np.int64)
-    flipped = int((~_same_cycle(welded, fixed)).sum())
-    points = np.asarray(tm.vertices, dtype=np.float64)
+    welding = trimesh.Trimesh(positions, triangles, process=False)
+    welding.merge_vertices(merge_tex=True, merge_norm=True)
+    points = np.asarray(welding.vertices, dtype=np.float64)
+    fixed, flipped = consistent_winding(points, np.asarray(welding.faces, dtype=np.int64))
+    tm = trimesh.Trimesh(points, fixed, process=False)
 
     count = len(fixed)
     weighted = _corner_weighted_normals(points, fixed)
@@ -344,12 +341,77 @@ def _corner_weighted_normals(points: np.ndarray, triangles: np.ndarray) -> np.nd
     return weighted
 
 
-def _same_cycle(before: np.ndarray, after: np.ndarray) -> np.ndarray:
-    """Per row: the same triangle wound the same way (any rotation of the corners)."""
-    same = np.zeros(len(before), dtype=bool)
-    for shift in range(3):
-        same |= np.all(np.roll(before, shift, axis=1) == after, axis=1)
-    return same
+def consistent_winding(points: np.ndarray, faces: np.ndarray) -> tuple[np.ndarray, int]:
+    """Faces wound alike across every shared edge, each closed piece outward,
+    and how many were reversed.
+
+    Two faces sharing an edge agree when they run along it in opposite
+    directions. Each face gets an orientation s = +1 or -1 such that s_f s_g
+    is +1 across an agreeing edge and -1 across a disagreeing one, propagated
+    from a root through a breadth-first spanning tree of the face graph
+    (scipy's, level by level in numpy: trimesh's own repair walks the graph in
+    networkx, minutes for a million faces). A closed piece whose signed volume
+    is then negative is inside out, and turned round as a whole.
+    """
+    from scipy.sparse import coo_matrix  # type: ignore[import-untyped]
+    from scipy.sparse.csgraph import (  # type: ignore[import-untyped]
+        breadth_first_order,
+        connected_components,
+    )
+
+    count = len(faces)
+    start = faces.reshape(-1)
+    end = np.roll(faces, -1, axis=1).reshape(-1)
+    owner = np.repeat(np.arange(count), 3)
+    low, high = np.minimum(start, end), np.maximum(start, end)
+    order = np.lexsort((high, low))
+    low, high, owner, forward = low[order], high[order], owner[order], (start < end)[order]
+    # Consecutive half-edges of the same undirected edge: the faces that share it.
+    same = (low[1:] == low[:-1]) & (high[1:] == high[:-1])
+    left, right = owner[:-1][same], owner[1:][same]
+    agree = forward[:-1][same] != forward[1:][same]
+    # Two faces sharing more than one edge (a doubled face) are joined once.
+    _, once = np.unique(np.minimum(left, right) * count + np.maximum(left, right),
+                        return_index=True)
+    left, right, agree = left[once], right[once], agree[once]
+    # How many faces meet at each edge: exactly two everywhere means closed.
+    starts = np.flatnonzero(np.r_[True, ~((low[1:] == low[:-1]) & (high[1:] == high[:-1]))])
+    uses = np.diff(np.r_[starts, len(low)])
+    open_faces = np.zeros(count, dtype=bool)
+    open_faces[owner[starts[uses != 2]]] = True
+
+    pieces, piece = connected_components(
+        coo_matrix((np.ones(len(left)), (left, right)), shape=(count, count)), directed=False)
+    # One extra root node joined to the first face of each piece: one search covers all.
+    root = count
+    firsts = np.unique(piece, return_index=True)[1]
+    rows = np.r_[left, right, np.full(len(firsts), root)]
+    cols = np.r_[right, left, firsts]
+    sign = np.r_[np.where(agree, 1, 2), np.where(agree, 1, 2), np.ones(len(firsts), int)]
+    graph = coo_matrix((sign, (rows, cols)), shape=(count + 1, count + 1)).tocsr()
+    visit, parent = breadth_first_order(graph, root, directed=True, return_predecessors=True)
+    visit = visit[1:]  # every face; the root came first
+    # Each face's orientation relative to its parent in the tree, then to the
+    # root: the product along the path, by pointer jumping (log-depth passes).
+    orientation = np.ones(count + 1, dtype=np.int64)
+    relation = np.asarray(graph[parent[visit], visit]).reshape(-1)  # 1 agree, 2 disagree
+    orientation[visit] = np.where(relation == 1, 1, -1)
+    up = np.full(count + 1, root, dtype=np.int64)
+    up[visit] = parent[visit]
+    while (up != root).any():
+        orientation, up = orientation * orientation[up], up[up]
+    flip = orientation[:count] < 0
+    out = faces.copy()
+    out[flip] = out[flip][:, ::-1]
+    # Inside-out closed pieces: negative signed volume (the divergence theorem).
+    a, b, c = (points[out[:, k]] for k in range(3))
+    volume = np.bincount(piece, weights=np.einsum("ij,ij->i", a, np.cross(b, c)),
+                         minlength=pieces)
+    closed = np.bincount(piece, weights=open_faces, minlength=pieces) == 0
+    inside_out = (volume < 0.0) & closed
+    turn = inside_out[piece]
+    out[turn] = out[turn][:, ::-1]
+    return out, int((flip ^ turn).sum())
 
 
 def _fitted(mesh: MeshData) -> MeshData:
