@@ -57,7 +57,9 @@ def draw_file_controls(state: AppState, index: int, obj: SceneObject) -> None:
                         + ("the file's own normals" if own else "smooth normals"))
     imgui.begin_disabled(own)
     value = _dragging.get(index, obj.crease_angle)
-    _, value = imgui.slider_float("Crease angle", value, 0.0, 180.0, "%.0f deg")
+    # With the file's own normals the angle does nothing: say so on the slider.
+    shown = "unused: the file's normals" if own else "%.0f deg"
+    _, value = imgui.slider_float("Crease angle", value, 0.0, 180.0, shown)
     _dragging[index] = value
     if imgui.is_item_deactivated_after_edit():
         widgets.edit_object(state, index, "crease_angle", crease_angle=float(value))

@@ -24,6 +24,7 @@ sys.path.insert(0, str(ROOT))
 
 import numpy as np  # noqa: E402
 import trimesh  # noqa: E402
+from imgui_bundle import imgui  # noqa: E402
 
 from app import presets  # noqa: E402
 from app.gui import panel_sweep  # noqa: E402
@@ -110,9 +111,14 @@ def step_shots(ctx: Ctx, lab: Lab, out: Path) -> dict[str, Any]:
     if shutil.which("import") is None:
         return {"taken": taken}
     ctx.set_ref("//Controls")
+    ctx.item_close("Sweep and record")
+    ctx.item_close("View and classroom")
+    ctx.item_close("Shading")
     ctx.item_open("Objects")
     for scale in (1.0, 2.0):
         lab.state.ui_scale = scale
+        ctx.yield_(5)
+        ctx.scroll_to_item("**/Crease angle", imgui.internal.Axis.y)
         ctx.yield_(10)
         target = out / f"gui-mesh-{scale:g}x.png"
         subprocess.run(["import", "-window", "root", str(target)], check=False, timeout=30)
