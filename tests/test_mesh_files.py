@@ -286,3 +286,30 @@ def test_the_probe_explains_a_pixel_of_a_file_mesh(bunny: dict[str, Path]) -> No
     found = probe(scene, 64, 48, x + 0.5, y + 0.5)
     assert found is not None and found.object_index == 0
     assert found.reference == pytest.approx(tuple(ref.color[y, x]), abs=1e-9)
+
+
+def test_the_lab_adds_an_opened_mesh_and_says_when_a_pictures_mesh_changed(
+    tmp_path: Path, renderer: Renderer
+) -> None:
+    from app.gui import documents
+    from app.gui.state import AppState
+    from app.images import save_png
+
+    state = AppState.from_scene(presets.load(presets.find("course-init")))
+    mesh = tmp_path / "part.stl"
+    trimesh.creation.box().export(mesh)
+    assert documents.open_path(state, mesh)
+    assert len(state.scene.objects) == 2 and state.selected_object == 1
+    assert state.scene.objects[1].material == Material(), "the default material"
+    assert state.status.startswith("Added part.stl: 12 triangles, smooth normals")
+    assert not documents.open_path(state, tmp_path / "absent.ply")
+    assert "Not added" in state.status and len(state.scene.objects) == 2
+
+    picture = tmp_path / "shot.png"
+    save_png(picture, renderer.render_image(state.scene, 32, 32), state.scene)
+    trimesh.creation.icosphere(subdivisions=1).export(mesh)
+    assert documents.open_path(state, picture)
+    assert "part.stl: changed since shot.png was made" in state.status
+    mesh.unlink()
+    assert not documents.open_path(state, picture)
+    assert "Not opened" in state.status and "part.stl is missing" in state.status

@@ -31,15 +31,23 @@ def open_path(state: AppState, path: Path) -> bool:
         from app.gui.mesh_open import add_mesh_file
 
         return add_mesh_file(state, path)
+    import warnings
+
+    from app.meshes import MeshInputWarning
+
     try:
-        scene = read_scene(path)
+        # A mesh file changed since the picture, or repaired: said in the status line.
+        with warnings.catch_warnings(record=True) as notes:
+            warnings.simplefilter("always", MeshInputWarning)
+            scene = read_scene(path)
     except PresetError as e:
         state.status = f"Not opened: {e}"
         return False
     # A PNG is a picture of a scene, not a document to save back into.
     document = None if path.suffix.lower() == ".png" else path
+    said = "".join(f"; {n.message}" for n in notes if issubclass(n.category, MeshInputWarning))
     state.replace_document(scene, preset_name=None, path=document,
-                           status=f"Opened {path}")
+                           status=f"Opened {path}{said}")
     return True
 
 
