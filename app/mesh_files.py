@@ -70,7 +70,23 @@ def file_object(path: str | Path, **changes: Any) -> SceneObject:
 
 
 def mesh_of(obj: SceneObject) -> MeshData:
-    return load(obj).mesh
+    """The mesh to draw. The command line and the API check every file first
+    (check_files); in the live lab a file that breaks later (removed before
+    its first read, a crease angle asked of a deleted file) draws as nothing,
+    with one warning, rather than take the window and the scene down with it."""
+    try:
+        return load(obj).mesh
+    except MeshFileError as e:
+        if str(e) not in _WARNED:
+            _WARNED.add(str(e))
+            warnings.warn(f"{e}; drawn as nothing", MeshInputWarning, stacklevel=2)
+        return _NOTHING
+
+
+# One degenerate triangle: covers no pixel, and GL buffers may not be empty.
+_NOTHING = MeshData(np.zeros((3, 3)), np.tile([0.0, 1.0, 0.0], (3, 1)),
+                    np.array([[0, 1, 2]]))
+_WARNED: set[str] = set()
 
 
 def load(obj: SceneObject) -> LoadedMesh:
@@ -78,25 +94,38 @@ def load(obj: SceneObject) -> LoadedMesh:
     path = Path(obj.path).expanduser()
     if not obj.path:
         raise MeshFileError("<scene>", 'expected a path for mesh = "file"', "path")
+    options = (str(path.resolve()), float(obj.crease_angle), bool(obj.keep_size))
     try:
         info = path.stat()
-    except FileNotFoundError:
-        raise MeshFileError(path, "no such file") from None
     except OSError as e:
-        raise MeshFileError(path, f"cannot be read ({e.strerror})") from None
-    return _load(str(path.resolve()), info.st_mtime_ns, info.st_size,
-                 float(obj.crease_angle), bool(obj.keep_size))
+        # Deleted or moved while the lab runs: keep drawing the copy already read.
+        if options in _LAST:
+            return _LAST[options][1]
+        why = "no such file" if isinstance(e, FileNotFoundError) else \
+            f"cannot be read ({e.strerror})"
+        raise MeshFileError(path, why) from None
+    loaded = _load(options[0], info.st_mtime_ns, info.st_size, options[1], options[2])
+    _LAST[options] = (_identity(options, info.st_mtime_ns, info.st_size), loaded)
+    return loaded
+
+
+# The last mesh read for each (path, crease angle, keep size), and its identity.
+_LAST: dict[tuple[str, float, bool], tuple[str, LoadedMesh]] = {}
 
 
 def identity(obj: SceneObject) -> str:
     """What a cached GPU copy of the object's mesh depends on."""
     path = Path(obj.path).expanduser()
+    options = (str(path.resolve()), float(obj.crease_angle), bool(obj.keep_size))
     try:
         info = path.stat()
-        stamp = f"{info.st_mtime_ns}:{info.st_size}"
     except OSError:
-        stamp = "missing"
-    return f"file:{path.resolve()}:{stamp}:{obj.crease_angle:g}:{obj.keep_size}"
+        return _LAST[options][0] if options in _LAST else f"file:{options}:missing"
+    return _identity(options, info.st_mtime_ns, info.st_size)
+
+
+def _identity(options: tuple[str, float, bool], mtime_ns: int, size: int) -> str:
+    return f"file:{options}:{mtime_ns}:{size}"
 
 
 def content_hash(path: Path) -> str:
@@ -118,8 +147,15 @@ def resolved(scene: Scene, folder: Path) -> Scene:
 
 def stamped(scene: Scene) -> Scene:
     """The scene with each file mesh's absolute path and content hash filled in."""
-    return _map_files(scene, lambda i, o: dataclasses.replace(
-        o, path=str(Path(o.path).expanduser().resolve()), hash=load(o).sha256))
+    def stamp(index: int, obj: SceneObject) -> SceneObject:
+        try:
+            digest = load(obj).sha256
+        except PresetError:
+            digest = obj.hash  # unreadable now: keep what the scene knew
+        return dataclasses.replace(obj, path=str(Path(obj.path).expanduser().resolve()),
+                                   hash=digest)
+
+    return _map_files(scene, stamp)
 
 
 def relocated(scene: Scene, picture: Path) -> Scene:

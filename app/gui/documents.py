@@ -19,9 +19,11 @@ from app.scene import Scene
 
 def read_scene(path: Path) -> Scene:
     """A scene from a .toml preset or a PNG the lab wrote; PresetError otherwise."""
-    if path.suffix.lower() == ".png":
-        return load_scene_from_png(path)
-    return presets.load(path)
+    from app.mesh_files import check_files
+
+    scene = load_scene_from_png(path) if path.suffix.lower() == ".png" else presets.load(path)
+    check_files(scene)  # a mesh file that cannot be read: not opened, said why
+    return scene
 
 
 def open_path(state: AppState, path: Path) -> bool:
