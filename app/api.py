@@ -17,7 +17,6 @@ itself as its picture (`_repr_png_`).
 from __future__ import annotations
 
 import dataclasses
-import functools
 import io
 from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
@@ -48,19 +47,33 @@ from app.scene import (
 __all__ = [
     "Camera", "Frequency", "Light", "LightType", "Material", "PresetError", "Projection",
     "Scene", "SceneObject", "Shading", "Sides", "SpecularModel", "Sweep", "Transform",
-    "build", "load", "mesh_object",
+    "build", "load", "mesh_object", "use_renderer",
 ]
 
 PREVIEW_SIZE = (384, 288)  # what a notebook shows
 
 
-@functools.cache
-def _renderer() -> Any:
-    """One offscreen renderer per process (EGL, no window)."""
-    from app.render.context import headless_context
-    from app.render.renderer import Renderer
+_RENDERER: list[Any] = []  # the one renderer the API draws with
 
-    return Renderer(headless_context())
+
+def use_renderer(renderer: Any) -> None:
+    """Draw with `renderer` (an app.render.renderer.Renderer on a context of
+    your own, current when the API draws) instead of a headless one the API
+    makes. Needed where the process already has a GL context: moderngl does
+    not switch contexts, so a second one made behind the first one's back
+    would leave it not current."""
+    _RENDERER[:] = [renderer]
+
+
+def _renderer() -> Any:
+    """The renderer given to use_renderer, or one offscreen renderer of the
+    API's own (EGL, no window), made on first use."""
+    if not _RENDERER:
+        from app.render.context import headless_context
+        from app.render.renderer import Renderer
+
+        _RENDERER.append(Renderer(headless_context()))
+    return _RENDERER[0]
 
 
 def load(name: str | Path) -> Scene:

@@ -18,6 +18,13 @@ from app.render.renderer import Renderer
 from tests.conftest import ROOT
 
 
+@pytest.fixture(autouse=True)
+def _one_context(session_renderer: Renderer) -> None:
+    # The suite's one EGL context: the API draws with it rather than make a
+    # second one, which would leave the session's not current.
+    api.use_renderer(session_renderer)
+
+
 def test_the_example_script_runs(tmp_path: Path) -> None:
     run = subprocess.run([sys.executable, str(ROOT / "docs/examples/api_tour.py"),
                           str(tmp_path)], capture_output=True, text=True, cwd=ROOT, timeout=180)
