@@ -313,3 +313,20 @@ def test_the_lab_adds_an_opened_mesh_and_says_when_a_pictures_mesh_changed(
     mesh.unlink()
     assert not documents.open_path(state, picture)
     assert "Not opened" in state.status and "part.stl is missing" in state.status
+
+
+def test_the_term_views_of_a_file_mesh_match_the_cpus(
+    renderer: Renderer, bunny: dict[str, Path]
+) -> None:
+    from app import termviews
+    from app.render.renderer import TermView
+    from app.variants import Output
+
+    scene = _scene(bunny["glb"])
+    dots = termviews.dot_images(scene, 64, 48, 0)
+    inside = reference.render(scene, 64, 48).interior(margin=1)
+    assert inside.mean() > 0.1
+    gpu = renderer.render_image(scene, 64, 48, dtype="f32",
+                                term=TermView(Output.N_DOT_L, scene.lights[0]))
+    err = np.abs(gpu - termviews.signed_false_colour(dots.n_dot_l)).max(axis=-1)[inside]
+    assert err.max() < 1e-3
