@@ -123,6 +123,14 @@ def step_shots(ctx: Ctx, lab: Lab, out: Path) -> dict[str, Any]:
         target = out / f"gui-mesh-{scale:g}x.png"
         subprocess.run(["import", "-window", "root", str(target)], check=False, timeout=30)
         taken.append(str(target))
+        panel_sweep.FORM.grid = True
+        panel_sweep.FORM.want_open = True
+        ctx.yield_(10)
+        target = out / f"gui-sweep-dialog-{scale:g}x.png"
+        subprocess.run(["import", "-window", "root", str(target)], check=False, timeout=30)
+        taken.append(str(target))
+        ctx.item_click("//$FOCUSED/Cancel")
+        ctx.yield_(3)
     lab.state.ui_scale = 1.0
     return {"taken": taken}
 
