@@ -231,34 +231,29 @@ def test_render_a_file_mesh_and_reopen_it_from_its_png(
 def test_lightlab_render_draws_every_format_and_each_png_reopens(
     tmp_path: Path, bunny: dict[str, Path], renderer: Renderer
 ) -> None:
+    # Presets beside their meshes, which they name relative to their own folder.
     folder = tmp_path / "presets"
-    folder.mkdir()
+    (folder / "meshes").mkdir(parents=True)
     for ext, path in bunny.items():
+        shutil.copy(path, folder / "meshes" / path.name)
         (folder / f"{ext}.toml").write_text(
-            f'[[objects]]\nmesh = "file"\npath = "{path}"\n'
+            f'[[objects]]\nmesh = "file"\npath = "meshes/{path.name}"\n'
             '[objects.transform]\nrotation = [-60.0, 20.0, 0.0]\n')
     run = _lightlab("render", str(folder), "-o", str(tmp_path / "out"), "--size", "64x48")
     assert run.returncode == 0, run.stderr
     for ext, path in bunny.items():
         png = tmp_path / "out" / f"{ext}.png"
         scene = load_scene_from_png(png)
+        assert Path(scene.objects[0].path) == (folder / "meshes" / path.name).resolve()
         assert scene.objects[0].hash == mesh_files.content_hash(path)
         pixels = np.asarray(Image.open(png).convert("RGB"))
         assert np.array_equal(pixels, renderer.render_image(scene, 64, 48)), ext
         assert (pixels.max(axis=-1) > 40).mean() > 0.1, f"{ext}: the mesh is in the picture"
 
 
-def test_a_presets_mesh_path_is_relative_to_its_folder(tmp_path: Path) -> None:
-    trimesh.creation.box().export(tmp_path / "part.stl")
-    preset = tmp_path / "part.toml"
-    preset.write_text('[[objects]]\nmesh = "file"\npath = "part.stl"\n')
-    run = _lightlab("render", str(preset), "-o", str(tmp_path / "part.png"), "--size", "32x32")
-    assert run.returncode == 0, run.stderr
-    assert Path(load_scene_from_png(tmp_path / "part.png").objects[0].path) == \
-        (tmp_path / "part.stl").resolve()
-    preset.write_text('[[objects]]\nmesh = "file"\n')
-    run = _lightlab("show", str(preset))
-    assert run.returncode == 2 and "objects[0].path: expected the mesh file" in run.stderr
+def test_a_file_object_needs_a_path() -> None:
+    with pytest.raises(presets.PresetError, match=r"objects\[0\].path: expected the mesh file"):
+        presets.loads('[[objects]]\nmesh = "file"\n', "part.toml")
 
 
 def test_the_code_view_draws_a_file_mesh_from_vertex_arrays(tmp_path: Path) -> None:
