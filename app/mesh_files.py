@@ -385,9 +385,10 @@ def consistent_winding(points: np.ndarray, faces: np.ndarray) -> tuple[np.ndarra
     directions. Each face gets an orientation s = +1 or -1 such that s_f s_g
     is +1 across an agreeing edge and -1 across a disagreeing one, propagated
     from a root through a breadth-first spanning tree of the face graph
-    (scipy's, level by level in numpy: trimesh's own repair walks the graph in
-    networkx, minutes for a million faces). A closed piece whose signed volume
-    is then negative is inside out, and turned round as a whole.
+    (scipy's), the product along each tree path taken by pointer jumping in
+    numpy: trimesh's own repair walks the graph in networkx, minutes for a
+    million faces. A closed piece whose signed volume is then negative is
+    inside out, and turned round as a whole.
     """
     from scipy.sparse import coo_matrix  # type: ignore[import-untyped]
     from scipy.sparse.csgraph import (  # type: ignore[import-untyped]

@@ -117,6 +117,20 @@ def test_inconsistent_winding_is_repaired_in_one_line(tmp_path: Path) -> None:
     assert _signed_volume(mesh) == pytest.approx(_signed_volume_of(sphere), rel=1e-9)
 
 
+def test_each_piece_is_wound_outward_on_its_own() -> None:
+    sphere = trimesh.creation.icosphere(subdivisions=2)
+    v, f = np.asarray(sphere.vertices), np.asarray(sphere.faces)
+    mixed = f.copy()
+    mixed[:7] = mixed[:7, ::-1]
+    points = np.concatenate([v, v + np.array([3.0, 0.0, 0.0])])
+    faces = np.concatenate([mixed, f[:, ::-1] + len(v)])  # the second inside out
+    fixed, flipped = mesh_files.consistent_winding(points, faces)
+    assert flipped == 7 + 320
+    for piece in (fixed[:320], fixed[320:]):
+        a, b, c = (points[piece[:, k]] - points[piece].mean(axis=(0, 1)) for k in range(3))
+        assert np.einsum("ij,ij->i", a, np.cross(b, c)).sum() > 0.0
+
+
 def test_an_inside_out_file_is_turned_outward(tmp_path: Path) -> None:
     sphere = trimesh.creation.icosphere(subdivisions=2)
     path = tmp_path / "inside-out.stl"
