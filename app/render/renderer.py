@@ -176,8 +176,10 @@ class Renderer:
              flat: bool) -> tuple[moderngl.VertexArray, int]:
         key = (*meshes.mesh_key(obj), flat)
         mesh = self._meshes.pop(key, None)
-        if mesh is None:
-            mesh = self._upload_mesh(obj, flat)
+        if mesh is None and obj.mesh == "file":  # a mesh from a file (app.mesh_files)
+            mesh = self._upload_data(meshes.object_mesh(obj), flat)
+        elif mesh is None:
+            mesh = self._upload_mesh(obj.mesh, key[1], flat)
         self._meshes[key] = mesh  # (re)inserted last: the dict's order is the LRU order
         if len(self._meshes) > MAX_MESHES:
             self._evict_mesh(next(iter(self._meshes)))
@@ -191,8 +193,10 @@ class Renderer:
             )
         return vao, mesh.triangles
 
-    def _upload_mesh(self, obj: SceneObject, flat: bool) -> _GpuMesh:
-        data = meshes.object_mesh(obj)
+    def _upload_mesh(self, kind: str, resolution: int, flat: bool) -> _GpuMesh:
+        return self._upload_data(meshes.build_mesh(kind, resolution), flat)
+
+    def _upload_data(self, data: meshes.MeshData, flat: bool) -> _GpuMesh:
         if flat:
             # Each triangle its own three vertices carrying the face normal.
             data = data.unwelded()
