@@ -1,5 +1,5 @@
 """lightlab: the live lab (by default, or `open PRESET`); render | show | bench | soak | check |
-report | exercise | grade headless."""
+report | sweep | animate | exercise | grade headless."""
 
 from __future__ import annotations
 
@@ -31,6 +31,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     # what is left to print goes nowhere, as with cat or grep.
     out, err = sys.stdout, sys.stderr
     sys.stdout, sys.stderr = _ClosedPipeSafe(out), _ClosedPipeSafe(err)  # type: ignore[assignment]
+    from app.mesh_files import one_line_warnings
+
+    one_line_warnings()
     try:
         return int(args.func(args))
     except (PresetError, FileWriteError, OptionError) as e:
@@ -147,8 +150,10 @@ def _parser() -> argparse.ArgumentParser:
                      help="replace existing files that the lab did not write")
     rep.set_defaults(func=_cmd_report)
 
+    from app.content_cli import add_commands as add_content  # sweep, animate
     from app.grading.commands import add_commands  # exercise, grade (docs/exercises.md)
 
+    add_content(sub)
     add_commands(sub)
     return p
 
@@ -176,6 +181,9 @@ def load_scene(name: str | Path, overrides: Sequence[str] = ()) -> Scene:
     scene = load_scene_from_png(path) if path.suffix.lower() == ".png" else presets.load(path)
     for assignment in overrides:
         scene = presets.apply_override(scene, assignment)
+    from app.mesh_files import check_files
+
+    check_files(scene)  # a broken mesh file fails here, before anything is written
     return scene
 
 

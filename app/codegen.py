@@ -71,6 +71,12 @@ def fixed_function_c(scene: Scene) -> str:
     for i, obj in enumerate(scene.objects):
         if not single:
             out += _object_function(i, obj, scene)
+    if any(obj.mesh == "file" for obj in scene.objects):
+        from app.mesh_code import draw_arrays_c, vertex_array_c  # meshes from files
+
+        out += draw_arrays_c()
+        out += [line for i, obj in enumerate(scene.objects) if obj.mesh == "file"
+                for line in vertex_array_c(i, obj)]
     out += _init(scene, lights, single)
     out += _display(scene)
     out += _reshape(scene.camera, _folded_depth(scene))
@@ -238,6 +244,8 @@ def _drawn_by_program(obj: SceneObject, scene: Scene) -> bool:
 
 
 def _draw(i: int, obj: SceneObject, scene: Scene) -> str:
+    if obj.mesh == "file":
+        return f"lab_draw_object_{i}();  /* from vertex arrays (app.mesh_code) */"
     if _drawn_by_program(obj, scene):
         return f"lab_draw_mesh({i});  /* a {obj.mesh} */"
     return f"glutSolidSphere (1.0, {obj.slices}, {obj.stacks});"

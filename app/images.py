@@ -26,8 +26,11 @@ ImageWriteError = FileWriteError
 
 
 def png_data(pixels: np.ndarray, scene: Scene) -> bytes:
-    """The PNG bytes of a render: its pixels and its scene."""
-    return files.png_bytes(pixels, {SCENE_CHUNK: presets.dumps(scene)})
+    """The PNG bytes of a render: its pixels and its scene (a mesh file's path
+    and hash stamped in, so reopening can find it and tell if it changed)."""
+    from app.mesh_files import stamped
+
+    return files.png_bytes(pixels, {SCENE_CHUNK: presets.dumps(stamped(scene))})
 
 
 def save_png(
@@ -55,7 +58,9 @@ def load_scene_from_png(path: Path) -> Scene:
         raise presets.PresetError(str(path), "", _after_name(str(e), path)) from None
     if text is None:
         raise presets.PresetError(str(path), "", "is not a PNG written by Lighting Lab")
-    return presets.loads(text, str(path))
+    from app.mesh_files import relocated
+
+    return relocated(presets.loads(text, str(path)), path)  # mesh files: here, or beside it
 
 
 def _after_name(message: str, path: Path) -> str:

@@ -27,6 +27,9 @@ from app import glu_sphere, teapot_data
 if TYPE_CHECKING:
     from app.scene import SceneObject
 
+if TYPE_CHECKING:
+    from app.scene import SceneObject
+
 MESH_KINDS: tuple[str, ...] = ("sphere", "cube", "torus", "plane", "teapot")
 DEFAULT_RESOLUTION: dict[str, int] = {
     "sphere": 64,
@@ -230,7 +233,12 @@ def is_glu_sphere(obj: SceneObject) -> bool:
 
 def object_mesh(obj: SceneObject) -> MeshData:
     """The mesh an object draws: GLU's sphere when it gives slices and stacks,
-    else its kind at its resolution (the one place every consumer asks)."""
+    a file's (app.mesh_files), else its kind at its resolution (the one place
+    every consumer asks)."""
+    if obj.mesh == "file":
+        from app import mesh_files
+
+        return mesh_files.mesh_of(obj)
     if is_glu_sphere(obj):
         return glu_sphere_mesh(obj.slices, obj.stacks)
     return build_mesh(obj.mesh, obj.resolution or DEFAULT_RESOLUTION[obj.mesh])
@@ -238,6 +246,10 @@ def object_mesh(obj: SceneObject) -> MeshData:
 
 def mesh_key(obj: SceneObject) -> tuple[str, int, int, int]:
     """What decides an object's mesh: equal keys, the same `object_mesh`."""
+    if obj.mesh == "file":
+        from app import mesh_files
+
+        return (mesh_files.identity(obj), 0, 0, 0)
     if is_glu_sphere(obj):
         return ("glu-sphere", 0, obj.slices, obj.stacks)
     return (obj.mesh, obj.resolution or DEFAULT_RESOLUTION[obj.mesh], 0, 0)

@@ -17,10 +17,10 @@ PRESETS = ROOT / "presets"
 
 
 @pytest.fixture(scope="session")
-def gl_context() -> Iterator[moderngl.Context]:
-    ctx = headless_context()
-    yield ctx
-    ctx.release()
+def gl_context() -> moderngl.Context:
+    # The process's one headless context (app.render.context): commands run
+    # in-process by the tests draw through the same one.
+    return headless_context()
 
 
 @pytest.fixture(scope="session")

@@ -41,6 +41,7 @@ from app.gui import (
     panel_shader_log,
     panel_shading,
     panel_stats,
+    panel_sweep,
     panel_view,
     screenshots,
     settings,
@@ -51,6 +52,7 @@ from app.gui import (
 from app.gui.camera_control import orbit_light
 from app.gui.dialogs import Dialogs
 from app.gui.measure import Measurement, Measurer
+from app.gui.recorder import Recorder
 from app.gui.recovery import Recovery, RecoveryPrompt, leftovers
 from app.gui.state import SHOT_SIZES, AppState
 from app.gui.viewport import Viewport
@@ -113,6 +115,7 @@ class Lab:
         # The user's remembered settings (app/gui/settings.py): `run` loads
         # them and they are saved at exit; tests leave them None.
         self.settings: settings.Settings | None = None
+        self.recorder = Recorder()  # Record (app/gui/recorder.py)
 
     def _measure(self) -> None:
         """Start a requested measurement; show its heat map once it is in."""
@@ -155,6 +158,8 @@ class Lab:
 
     def before_exit(self) -> None:
         self._save_settings()
+        if self.recorder.active:  # a clip being recorded is finished, not lost
+            self.recorder.stop()
         # A clean exit: the recovery file has nothing left to recover.
         if self.recovery is not None:
             self.recovery.finish()
@@ -226,6 +231,7 @@ class Lab:
             self.recovery_prompt.draw(state)
         self._measure()
         titles.show_in_window(self.window, state)
+        panel_sweep.tick(self)  # the Sweep... dialog and Record
         if state.want_screenshot:
             state.want_screenshot = False
             self.take_screenshot()
@@ -280,6 +286,7 @@ class Lab:
             ("Plots", lambda: panel_plots.draw(state)),
             ("Split and term views", lambda: panel_compare.draw(state)),
             ("Energy budget", lambda: panel_energy.draw(state)),
+            ("Sweep and record", lambda: panel_sweep.draw(self)),
             ("Code view", lambda: panel_code.draw(
                 state, self.viewport.sources if self.viewport is not None else None)),
             ("Stats", lambda: panel_stats.draw(self.viewport.stats, self.frame_ms, state,
@@ -391,7 +398,8 @@ class Lab:
         params = self.runner_params
         if params is not None:
             # Idle at a few frames per second when nothing moves; never while animating.
-            params.fps_idling.enable_idling = self.idling_allowed and not state.animate_light
+            params.fps_idling.enable_idling = self.idling_allowed and not state.animate_light \
+                and not self.recorder.active
         if not state.animate_light or not state.scene.lights:
             return
         index = min(state.selected_light, len(state.scene.lights) - 1)

@@ -20,24 +20,43 @@ from app.scene import Scene
 
 def read_scene(path: Path) -> Scene:
     """A scene from a .toml preset or a PNG the lab wrote; PresetError otherwise."""
+    from app.mesh_files import check_files
+
     if path.suffix.lower() == ".png":
-        return load_scene_from_png(path)
-    why = not_a_scene(path)  # an OBJ, a photo...: say what it is, not "invalid TOML"
-    if why is not None:
-        raise PresetError(str(path), "", why)
-    return presets.load(path)
+        scene = load_scene_from_png(path)
+    else:
+        why = not_a_scene(path)  # an OBJ, a photo...: say what it is, not "invalid TOML"
+        if why is not None:
+            raise PresetError(str(path), "", why)
+        scene = presets.load(path)
+    check_files(scene)  # a mesh file that cannot be read: not opened, said why
+    return scene
 
 
 def open_path(state: AppState, path: Path) -> bool:
+    from app.mesh_files import is_mesh_file
+
+    if is_mesh_file(path):  # a mesh joins the scene rather than replacing it
+        from app.gui.mesh_open import add_mesh_file
+
+        return add_mesh_file(state, path)
+    import warnings
+
+    from app.meshes import MeshInputWarning
+
     try:
-        scene = read_scene(path)
+        # A mesh file changed since the picture, or repaired: said in the status line.
+        with warnings.catch_warnings(record=True) as notes:
+            warnings.simplefilter("always", MeshInputWarning)
+            scene = read_scene(path)
     except PresetError as e:
         state.status = f"Not opened: {e}"
         return False
     # A PNG is a picture of a scene, not a document to save back into.
     document = None if path.suffix.lower() == ".png" else path
+    said = "".join(f"; {n.message}" for n in notes if issubclass(n.category, MeshInputWarning))
     state.replace_document(scene, preset_name=None, path=document,
-                           status=f"Opened {printable(path)}")
+                           status=f"Opened {printable(path)}{said}")
     return True
 
 

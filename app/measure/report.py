@@ -780,7 +780,6 @@ def run_report(config: SweepConfig, output: Path, ctx: moderngl.Context | None =
     plan = report_plan(config, output, force)
     plan.check()
     start = time.perf_counter()
-    own_ctx = ctx is None
     ctx = headless_context() if ctx is None else ctx
     renderer = Renderer(ctx)
     all_features = baseline_renderer(ctx)
@@ -832,8 +831,6 @@ def run_report(config: SweepConfig, output: Path, ctx: moderngl.Context | None =
         if all_features is not None:
             all_features.release()
         renderer_name = str(ctx.info["GL_RENDERER"])
-        if own_ctx:
-            ctx.release()
     rows = [Row(p, len(build_mesh(p.mesh, p.resolution).triangles), label,
                 timings[timing_key(p)], timed_at[timing_key(p)], errors)
             for p, label, errors in measured]

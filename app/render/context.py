@@ -15,7 +15,17 @@ class NoOpenGLError(RuntimeError):
     """No usable OpenGL 3.3: the message says what is missing and what provides it."""
 
 
+# One headless context per process. A second standalone EGL context becomes
+# the current one, and a Renderer still holding the first then draws through
+# whatever is current: GL errors at best, a crash in llvmpipe at worst (seen
+# when a test ran `lightlab render` in-process beside the session's context).
+_SHARED: list[moderngl.Context] = []
+
+
 def headless_context() -> moderngl.Context:
+    """The process's headless context, made on first use; never release it."""
+    if _SHARED:
+        return _SHARED[0]
     try:
         ctx = moderngl.create_standalone_context(backend="egl", require=GL_REQUIRED)
     except Exception as e:  # glcontext raises bare Exceptions for a missing libEGL
@@ -24,4 +34,5 @@ def headless_context() -> moderngl.Context:
             f"({str(e).strip().splitlines()[0] if str(e).strip() else type(e).__name__}); "
             "install Mesa's EGL and llvmpipe: apt-get install libegl1 libegl-mesa0 libgl1-mesa-dri"
         ) from None
+    _SHARED.append(ctx)
     return ctx

@@ -183,7 +183,9 @@ class Renderer:
              flat: bool) -> tuple[moderngl.VertexArray, int]:
         key = (*meshes.mesh_key(obj), flat)
         mesh = self._meshes.pop(key, None)
-        if mesh is None:
+        if mesh is None and obj.mesh == "file":  # a mesh from a file (app.mesh_files)
+            mesh = self._upload_data(meshes.object_mesh(obj), flat)
+        elif mesh is None:
             kind, resolution, slices, stacks = meshes.mesh_key(obj)
             if slices:
                 mesh = self._upload_mesh(obj.mesh, 0, flat, glu=(slices, stacks))
@@ -207,6 +209,9 @@ class Renderer:
         """``glu``: GLU's sphere with these (slices, stacks) instead of ``kind``."""
         data = (meshes.glu_sphere_mesh(*glu) if glu is not None
                 else meshes.build_mesh(kind, resolution))
+        return self._upload_data(data, flat)
+
+    def _upload_data(self, data: meshes.MeshData, flat: bool) -> _GpuMesh:
         if flat:
             # Each triangle its own three vertices carrying the face normal.
             data = data.unwelded()
