@@ -205,6 +205,7 @@ def test_no_opengl_is_one_line_naming_the_package(monkeypatch: pytest.MonkeyPatc
         raise Exception("libEGL.so: cannot open shared object file")
 
     monkeypatch.setattr(moderngl, "create_standalone_context", no_egl)
+    monkeypatch.setattr("app.render.context._SHARED", [])  # as in a fresh process
     status = cli.main(["render", "phong-full", "-o", str(tmp_path / "x.png")])
     err = capsys.readouterr().err.strip().splitlines()
     assert status == 1
