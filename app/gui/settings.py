@@ -12,7 +12,6 @@ app.files.write_file.
 
 from __future__ import annotations
 
-import datetime as dt
 import os
 import sys
 import tomllib
@@ -70,14 +69,26 @@ def load(where: Path | None = None) -> tuple[Settings, str | None]:
     bad and set aside, one line saying so."""
     where = where or path()
     try:
-        return parse(_read_limited(where, MAX_BYTES)), None
-    except FileNotFoundError:
-        return Settings(), None
-    except OSError as e:
-        return Settings(), f"Settings not read: {where}: {e.strerror}"
+        raw = files.read_limited(where, MAX_BYTES)
+    except files.FileReadError as e:
+        if not where.exists():
+            return Settings(), None
+        if where.is_file() and where.stat().st_size > MAX_BYTES:
+            return Settings(), _set_aside(where, f"larger than {MAX_BYTES} bytes")
+        return Settings(), f"Settings not read: {e}"
+    try:
+        return parse(raw), None
     except SettingsError as e:
-        kept = _set_aside(where)
-        return Settings(), f"Settings {where} not used ({e}); kept as {kept.name}"
+        return Settings(), _set_aside(where, str(e))
+
+
+def _set_aside(where: Path, why: str) -> str:
+    """Set the bad file aside (app.files, never deleted); the line saying so."""
+    try:
+        kept = files.set_aside(where)
+    except OSError as e:
+        return f"Settings {where} not used ({why}); could not set it aside: {e}"
+    return f"Settings {where} not used ({why}); kept as {kept.name}"
 
 
 def parse(raw: bytes) -> Settings:
@@ -135,24 +146,3 @@ def _text(value: object, key: str) -> str | None:
     if not isinstance(value, str) or len(value) > 4096:
         raise SettingsError(f"{key} must be a path (text)")
     return value
-
-
-# The two file helpers below are app.files' to have (read_limited,
-# set_aside); kept small here until they are.
-
-def _read_limited(where: Path, limit: int) -> bytes:
-    with where.open("rb") as f:
-        raw = f.read(limit + 1)
-    if len(raw) > limit:
-        raise SettingsError(f"larger than {limit} bytes")
-    return raw
-
-
-def _set_aside(where: Path) -> Path:
-    stamp = dt.datetime.now().strftime("%Y%m%d-%H%M%S")
-    for n in range(100):
-        target = where.with_name(f"{where.name}.bad-{stamp}" + (f"-{n}" if n else ""))
-        if not target.exists():
-            where.rename(target)
-            return target
-    raise FileExistsError(f"{where}: no free name to set it aside")
