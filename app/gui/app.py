@@ -50,6 +50,7 @@ from app.gui import (
 from app.gui.camera_control import orbit_light
 from app.gui.dialogs import Dialogs
 from app.gui.measure import Measurement, Measurer
+from app.gui.recent import RecentFiles
 from app.gui.recovery import Recovery, RecoveryPrompt, leftovers
 from app.gui.state import SHOT_SIZES, AppState
 from app.gui.viewport import Viewport
@@ -111,6 +112,7 @@ class Lab:
         # The user's remembered settings (app/gui/settings.py): `run` loads
         # them and they are saved at exit; tests leave them None.
         self.settings: settings.Settings | None = None
+        self.recent = RecentFiles()  # the Scene panel's list, seeded from the settings
 
     def _measure(self) -> None:
         """Start a requested measurement; show its heat map once it is in."""
@@ -167,6 +169,8 @@ class Lab:
         geometry = getattr(self.window, "geometry", lambda: None)()
         if geometry is not None:
             remembered = replace(remembered, window_size=geometry[0], window_pos=geometry[1])
+        self.recent.note(self.state.path)
+        remembered = replace(remembered, recent_files=self.recent.names())
         if self.state.path is not None:
             remembered = remembered.with_file(self.state.path)
         try:
@@ -266,7 +270,7 @@ class Lab:
         imgui.push_item_width(-hello_imgui.em_size(8.5))
         state = self.state
         panels: tuple[tuple[str, Callable[[], None]], ...] = (
-            ("Scene", lambda: panel_scene.draw(state, self.dialogs)),
+            ("Scene", lambda: panel_scene.draw(state, self.dialogs, self.recent)),
             ("Lights", lambda: panel_lights.draw(state)),
             ("Objects", lambda: panel_objects.draw(state)),
             ("Material", lambda: panel_material.draw(state)),
@@ -497,6 +501,7 @@ def run(scene: Scene, *, preset_name: str | None = None, path: Path | None = Non
     lab = Lab(state, recovery=Recovery.for_user())
     lab.settings, problem = settings.load()
     state.ui_scale = lab.settings.ui_scale
+    lab.recent = RecentFiles(lab.settings.recent_files)
     if lab.settings.last_folder is not None and Path(lab.settings.last_folder).is_dir():
         lab.dialogs.start_folder = Path(lab.settings.last_folder)
     if problem is not None:

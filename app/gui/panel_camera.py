@@ -21,7 +21,10 @@ def draw(state: AppState) -> None:
         state.edit(replace(state.scene, camera=replace(cam, **changes)),  # type: ignore[arg-type]
                    key=f"camera.{key}")
 
+    # Wrapped at the panel's edge: one line at 1x ran past it at 2x.
+    imgui.push_text_wrap_pos(0.0)
     imgui.text_disabled("Left drag: orbit. Middle / Shift drag: pan. Wheel: zoom.")
+    imgui.pop_text_wrap_pos()
     if imgui.radio_button("Perspective", cam.projection is Projection.PERSPECTIVE):
         set_cam("projection", projection=Projection.PERSPECTIVE)
     imgui.same_line()

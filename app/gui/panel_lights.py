@@ -116,11 +116,10 @@ def _editor(state: AppState, index: int) -> None:
     light = state.scene.lights[index]
     imgui.push_id(f"light{index}")
     for kind in TYPES:
+        widgets.flow(kind is TYPES[0], kind.value)  # "spot" ran past the edge at 2x
         if imgui.radio_button(kind.value, light.type is kind) and light.type is not kind:
             change_light_type(state, index, kind)
         tooltips.tip("light.type")
-        if kind is not TYPES[-1]:
-            imgui.same_line()
     light = state.scene.lights[index]
     changed, colour = widgets.colour("Colour", light.color, "Light", "color", hdr=True)
     tooltips.tip("light.color")

@@ -6,9 +6,10 @@ from dataclasses import replace
 
 from imgui_bundle import imgui
 
-from app import meshes
+from app import glu_sphere, meshes
 from app.gui import widgets
 from app.gui.state import AppState
+from app.limits import control_range
 from app.presets import MAX_OBJECTS
 from app.scene import SceneObject, Transform
 
@@ -20,6 +21,31 @@ SLIDER_MAX_RESOLUTION = 256
 def _max_resolution(kind: str) -> int:
     per_kind: dict[str, int] = getattr(meshes, "MAX_RESOLUTION_OF", {})
     return per_kind.get(kind, meshes.MAX_RESOLUTION)
+
+
+def _resolution(state: AppState, index: int, obj: SceneObject) -> None:
+    resolution = obj.resolution or meshes.DEFAULT_RESOLUTION[obj.mesh]
+    high = _max_resolution(obj.mesh)
+    changed, value = imgui.slider_int("Resolution", resolution, meshes.MIN_RESOLUTION[obj.mesh],
+                                      min(SLIDER_MAX_RESOLUTION, high), "%d",
+                                      imgui.SliderFlags_.logarithmic)
+    if changed:
+        value = max(meshes.MIN_RESOLUTION[obj.mesh], min(high, value))
+        widgets.edit_object(state, index, "resolution", resolution=value)
+
+
+def _glu_counts(state: AppState, index: int, obj: SceneObject) -> None:
+    """A GLU sphere's mesh is gluSphere(slices, stacks): its resolution has no
+    effect, so the panel offers the two counts instead."""
+    imgui.text_disabled("GLU sphere: gluSphere(q, 1.0, slices, stacks)")
+    for name, low, value in (("slices", glu_sphere.MIN_SLICES, obj.slices),
+                             ("stacks", glu_sphere.MIN_STACKS, obj.stacks)):
+        high = int(control_range("SceneObject", name)[1])
+        low = max(low, int(control_range("SceneObject", name)[0]))
+        changed, new = imgui.slider_int(name.capitalize(), value, low, high, "%d",
+                                        imgui.SliderFlags_.always_clamp)
+        if changed:
+            widgets.edit_object(state, index, name, **{name: max(low, min(high, new))})
 
 
 def draw(state: AppState) -> None:
@@ -54,17 +80,15 @@ def draw(state: AppState) -> None:
     if imgui.begin_combo("Mesh", obj.mesh):
         for kind in meshes.MESH_KINDS:
             if imgui.selectable(kind, kind == obj.mesh)[0]:
-                widgets.edit_object(state, index, "mesh", mesh=kind, resolution=0)
+                # GLU's counts belong to the sphere alone.
+                widgets.edit_object(state, index, "mesh", mesh=kind, resolution=0,
+                                    slices=0, stacks=0)
         imgui.end_combo()
     obj = state.scene.objects[index]
-    resolution = obj.resolution or meshes.DEFAULT_RESOLUTION[obj.mesh]
-    high = _max_resolution(obj.mesh)
-    changed, value = imgui.slider_int("Resolution", resolution, meshes.MIN_RESOLUTION[obj.mesh],
-                                      min(SLIDER_MAX_RESOLUTION, high), "%d",
-                                      imgui.SliderFlags_.logarithmic)
-    if changed:
-        value = max(meshes.MIN_RESOLUTION[obj.mesh], min(high, value))
-        widgets.edit_object(state, index, "resolution", resolution=value)
+    if meshes.is_glu_sphere(obj):
+        _glu_counts(state, index, obj)
+    else:
+        _resolution(state, index, obj)
     t = obj.transform
     changed, v = widgets.drag3("Position", t.position, "Transform", "position", 0.02)
     if changed:

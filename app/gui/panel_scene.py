@@ -7,8 +7,10 @@ import functools
 from imgui_bundle import hello_imgui, imgui
 
 from app import presets, user_presets
+from app.files import printable
 from app.gui import documents
 from app.gui.dialogs import Dialogs
+from app.gui.recent import RecentFiles
 from app.gui.state import AppState, preset_names
 from app.presets import PresetError
 
@@ -55,7 +57,27 @@ def _description(state: AppState) -> None:
     imgui.pop_text_wrap_pos()
 
 
-def draw(state: AppState, dialogs: Dialogs) -> None:
+def _recent(state: AppState, recent: RecentFiles) -> None:
+    """The recent files, newest first; one no longer there is said so, in the
+    status line, and dropped from the list."""
+    recent.note(state.path)
+    imgui.set_next_item_width(-1)
+    shown = f"Recent files ({len(recent.paths)})" if recent.paths else "Recent files (none yet)"
+    if not imgui.begin_combo("##recent", shown):
+        return
+    for i, path in enumerate(list(recent.paths)):
+        if imgui.selectable(f"{path.name}###recent{i}", path == state.path)[0]:
+            if not path.is_file():
+                recent.drop(path)
+                state.status = f"Not opened: {printable(path)} is no longer there; " \
+                    "dropped from the recent files"
+            else:
+                documents.open_path(state, path)
+        imgui.set_item_tooltip(printable(path))
+    imgui.end_combo()
+
+
+def draw(state: AppState, dialogs: Dialogs, recent: RecentFiles | None = None) -> None:
     if not imgui.collapsing_header("Scene", imgui.TreeNodeFlags_.default_open):
         return
     catalogue = preset_catalogue()
@@ -84,6 +106,8 @@ def draw(state: AppState, dialogs: Dialogs) -> None:
     imgui.same_line()
     if imgui.button("Save As...", imgui.ImVec2(width, 0)):
         dialogs.ask_save_as(state)
+    if recent is not None:
+        _recent(state, recent)
     if imgui.button("Reset to preset", imgui.ImVec2(width * 2 + imgui.get_style().item_spacing.x,
                                                     0)):
         state.reset_to_origin()

@@ -30,6 +30,13 @@ def colour(label: str, value: Vec3, owner: str, name: str, *,
     flags = imgui.ColorEditFlags_.float
     if hdr:
         flags |= imgui.ColorEditFlags_.hdr
+    # ImGui sizes the picker by the font (12 frame heights wide, with a side
+    # preview): at 2.5x and 3x it is taller than a 720 px window. Capped at
+    # the window's height it scrolls instead of running off the bottom.
+    display = imgui.get_io().display_size
+    margin = imgui.get_style().display_safe_area_padding.y + 8.0
+    imgui.set_next_window_size_constraints(
+        imgui.ImVec2(0.0, 0.0), imgui.ImVec2(display.x, max(100.0, display.y - 2 * margin)))
     changed, new = imgui.color_edit3(label, list(value), flags)
     return changed, _clamp3(_vec(new), owner, name)
 

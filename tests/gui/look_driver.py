@@ -17,6 +17,7 @@ from __future__ import annotations
 import functools
 import itertools
 import json
+import shutil
 import sys
 import traceback
 from collections.abc import Callable
@@ -49,7 +50,8 @@ TEXT_CALLS: dict[str, tuple[int, ...]] = {
     "button": (0,), "small_button": (0,), "checkbox": (0,), "radio_button": (0,),
     "selectable": (0,), "begin_combo": (0, 1), "collapsing_header": (0,),
     "tree_node_ex": (0,), "set_tooltip": (0,), "set_item_tooltip": (0,),
-    "slider_float": (0, 4), "drag_float": (0, 5), "color_edit3": (0,), "input_float": (0,),
+    "slider_float": (0, 4), "slider_int": (0, 4), "drag_float": (0, 5), "color_edit3": (0,),
+    "input_float": (0,),
     "begin_table": (0,),
 }
 CUT_CALLS = ("text", "text_disabled", "text_colored", "button", "small_button", "checkbox",
@@ -67,9 +69,12 @@ class Recorder:
         self.seen: dict[str, list[str]] = {}
         self.on = False
         self.cut: set[str] = set()  # labels that run past the panel's edge, or out of a combo
+        self.log: list[str] | None = None  # every string drawn, while a step collects them
 
     def check(self, text: str) -> None:
         shown = text.split("##")[0]
+        if shown and self.log is not None:
+            self.log.append(shown)
         if shown and self.on:
             key = f"{imgui.get_font_size():.0f}px: {shown}"
             if key not in self.seen:
@@ -179,6 +184,8 @@ def step_every_string(ctx: Ctx, lab: Lab, out: Path) -> dict[str, Any]:
     result["missing"] = {k: v for k, v in RECORDER.seen.items() if v}
     result["characters"] = "".join(sorted({ch for k in RECORDER.seen for ch in k}))
     result["sizes"] = sorted({k.split("px")[0] for k in RECORDER.seen})
+    result["drawn_2x"] = sorted(k for k in RECORDER.seen if k.startswith("30px: spot")
+                                or k.startswith("30px: Left drag"))
     result["cut"] = sorted(RECORDER.cut)
     return result
 
@@ -259,22 +266,98 @@ def step_popup_opaque(ctx: Ctx, lab: Lab, out: Path) -> dict[str, Any]:
 def step_picker_inside(ctx: Ctx, lab: Lab, out: Path) -> dict[str, Any]:
     """The Background colour's picker, opened from the panel's lower half (at
     1x, only Shading open): ImGui would open it below the swatch, past the
-    window's bottom edge."""
+    window's bottom edge. At 3x the picker is taller than the window: it
+    must still end inside it (and scroll)."""
     ctx.set_ref(f"//{PANEL_WINDOW}")
     for header in HEADERS:
         ctx.item_close(header)
     ctx.item_open("Shading")
-    ctx.item_click("Background/##ColorButton")
-    settle(ctx, 4)
-    rect = in_frame(ctx, lab, lambda: _top_popup("##Popup_"))
-    display = in_frame(ctx, lab, lambda: tuple(imgui.get_io().display_size))
-    capture(ctx, out, "picker")
-    ctx.key_press(imgui.Key.escape)
+    result: dict[str, Any] = {}
+    for scale in (1.0, 2.5, 3.0):
+        lab.state.ui_scale = scale
+        settle(ctx, 4)
+        ctx.item_click("Background/##ColorButton")
+        settle(ctx, 4)
+        rect = in_frame(ctx, lab, lambda: _top_popup("##Popup_"))
+        display = in_frame(ctx, lab, lambda: tuple(imgui.get_io().display_size))
+        capture(ctx, out, f"picker-{scale:g}x")
+        ctx.key_press(imgui.Key.escape)
+        settle(ctx, 3)
+        open_after = in_frame(ctx, lab, lambda: _top_popup("##Popup_"))
+        result[f"{scale:g}x"] = {"picker": rect, "display": list(display),
+                                 "open_after_esc": open_after is not None}
+    lab.state.ui_scale = 1.0
     settle(ctx, 3)
-    open_after = in_frame(ctx, lab, lambda: _top_popup("##Popup_"))
     ctx.item_close("Shading")
     settle(ctx, 3)
-    return {"picker": rect, "display": list(display), "open_after_esc": open_after is not None}
+    return {**result["1x"], "scales": result}
+
+
+def _drawn(ctx: Ctx, frames: int = 3) -> list[str]:
+    """The strings the window draws over a few frames."""
+    RECORDER.log = []
+    settle(ctx, frames)
+    drawn, RECORDER.log = RECORDER.log, None
+    return drawn
+
+
+def step_recent_files(ctx: Ctx, lab: Lab, out: Path) -> dict[str, Any]:
+    """The Scene panel's recent files: one gone from the disk is said so and
+    dropped; the other opens."""
+    from app.gui.recent import RecentFiles
+
+    kept, gone = out / "lecture.toml", out / "gone.toml"
+    shutil.copyfile(ROOT / "presets" / "course-init.toml", kept)
+    lab.recent = RecentFiles([str(gone), str(kept)])
+    lab.state.replace_document(load_preset("phong-full"), preset_name="phong-full", path=None,
+                               status="")
+    ctx.set_ref(f"//{PANEL_WINDOW}")
+    for header in HEADERS:
+        ctx.item_close(header)
+    ctx.item_open("Scene")
+    result: dict[str, Any] = {"closed": _drawn(ctx)}
+    ctx.item_click("##recent")
+    result["listed"] = _drawn(ctx)
+    capture(ctx, out, "recent-open")
+    ctx.item_click("//$FOCUSED/###recent0")
+    result["after_gone"] = _drawn(ctx)
+    result["status_after_gone"] = lab.state.status
+    ctx.item_click("##recent")
+    result["listed_after_gone"] = _drawn(ctx)
+    ctx.item_click("//$FOCUSED/###recent0")
+    settle(ctx, 4)
+    result["opened"] = str(lab.state.path)
+    result["kept"] = str(kept.resolve())
+    result["after_open"] = _drawn(ctx)
+    ctx.item_close("Scene")
+    return result
+
+
+def step_glu_sphere_counts(ctx: Ctx, lab: Lab, out: Path) -> dict[str, Any]:
+    """course-init's GLU sphere: the Objects panel offers its slices and
+    stacks (not the resolution, which it ignores); fewer slices show in the view."""
+    state = lab.state
+    state.replace_document(load_preset("course-init"), preset_name="course-init", path=None,
+                           status="")
+    state.selected_object = 0
+    ctx.set_ref(f"//{PANEL_WINDOW}")
+    for header in HEADERS:
+        ctx.item_close(header)
+    ctx.item_open("Objects")
+    result: dict[str, Any] = {"glu": _drawn(ctx)}
+    before = view_pixels(ctx, lab).astype(int)
+    ctx.item_input_value("object0/Slices", 5)
+    settle(ctx, 4)
+    after = view_pixels(ctx, lab).astype(int)
+    obj = state.scene.objects[0]
+    result["counts"] = [obj.slices, obj.stacks]
+    result["changed_pixels"] = int((np.abs(after - before).sum(axis=-1) > 30).sum())
+    state.replace_document(load_preset("phong-full"), preset_name="phong-full", path=None,
+                           status="")
+    state.selected_object = 0
+    result["plain"] = _drawn(ctx)
+    ctx.item_close("Objects")
+    return result
 
 
 def _top_popup(prefix: str = "##Combo_") -> tuple[float, float, float, float] | None:
@@ -367,6 +450,8 @@ STEPS: tuple[tuple[str, Callable[[Ctx, Lab, Path], dict[str, Any]]], ...] = (
     ("picker_inside", step_picker_inside),
     ("plot_legend", step_plot_legend),
     ("off_view_marker", step_off_view_marker),
+    ("recent_files", step_recent_files),
+    ("glu_sphere_counts", step_glu_sphere_counts),
 )
 
 

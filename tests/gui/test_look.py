@@ -96,3 +96,47 @@ def test_a_light_out_of_view_gets_a_marker_at_the_edge_in_its_colour(
     assert data["True"]["left_edge"] >= 20, "a green marker at the left edge"
     assert data["True"]["right_edge"] == 0, "and only on the light's side"
     assert data["False"]["left_edge"] == 0, "no marker with the glyphs hidden"
+
+
+def test_the_picker_stays_inside_the_window_at_high_ui_scale(look: dict[str, Any]) -> None:
+    """At 2.5x and 3x ImGui's picker is taller than 720 px: it must end inside
+    the window (it scrolls), and Esc still closes it."""
+    scales = step(look, "picker_inside")["scales"]
+    for scale in ("2.5x", "3x"):
+        data = scales[scale]
+        assert data["picker"] is not None, f"the picker opened at {scale}"
+        x0, y0, x1, y1 = data["picker"]
+        w, h = data["display"]
+        assert x0 >= 0 and y0 >= 0 and x1 <= w and y1 <= h, (scale, data)
+        assert data["open_after_esc"] is False
+
+
+def test_no_label_is_cut_at_2x(look: dict[str, Any]) -> None:
+    """The Lights panel's "spot" radio and the Camera panel's hint ran past
+    the panel's edge at 2x: now they flow to the next line or wrap."""
+    data = step(look, "every_string")
+    cut_2x = [c for c in data["cut"] if c.startswith("30px")]
+    assert cut_2x == [], cut_2x
+    assert "30px: spot" in str(data["drawn_2x"]) and "30px: Left drag" in str(data["drawn_2x"])
+
+
+def test_recent_files_are_listed_and_a_missing_one_is_dropped(look: dict[str, Any]) -> None:
+    data = step(look, "recent_files")
+    assert "Recent files (2)" in data["closed"]
+    assert "gone.toml" in data["listed"] and "lecture.toml" in data["listed"]
+    status = data["status_after_gone"]
+    assert "gone.toml" in status and "no longer there" in status and "\n" not in status
+    assert any("no longer there" in t for t in data["after_gone"]), "the status line says so"
+    assert "Recent files (1)" in data["after_gone"]
+    assert "gone.toml" not in data["listed_after_gone"]
+    assert data["opened"] == data["kept"], "the remaining one opened"
+    assert any("lecture.toml" in t for t in data["after_open"])
+
+
+def test_a_glu_sphere_shows_slices_and_stacks_not_resolution(look: dict[str, Any]) -> None:
+    data = step(look, "glu_sphere_counts")
+    assert "Slices" in data["glu"] and "Stacks" in data["glu"]
+    assert "Resolution" not in data["glu"]
+    assert data["counts"] == [5, 16], "the slider set gluSphere's slices"
+    assert data["changed_pixels"] > 200, "five slices look faceted in the view"
+    assert "Resolution" in data["plain"] and "Slices" not in data["plain"]
