@@ -3,6 +3,7 @@ file lives, and a bad file set aside instead of stopping the lab."""
 
 from __future__ import annotations
 
+from dataclasses import replace
 from pathlib import Path
 
 import pytest
@@ -88,3 +89,19 @@ def test_the_lab_saves_its_scale_window_and_file_at_exit(
     where.unlink()
     Lab(AppState.from_scene(load_preset("phong-full"))).before_exit()
     assert not where.exists()
+
+
+def test_a_hand_written_file_is_set_aside_and_the_settings_saved(tmp_path: Path) -> None:
+    """A settings file without the lab's first line was refused by write_file
+    at every exit: the settings were never saved again. Now it is kept beside
+    itself and the new settings written."""
+    where = tmp_path / "settings.toml"
+    where.write_text("ui_scale = 2.0\n")
+    loaded, problem = settings.load(where)
+    assert problem is None and loaded.ui_scale == 2.0
+    said = settings.save(replace(loaded, ui_scale=1.5), where)
+    assert said is not None and "\n" not in said
+    kept = list(tmp_path.glob("settings.toml.old-*"))
+    assert len(kept) == 1 and kept[0].read_text() == "ui_scale = 2.0\n" and kept[0].name in said
+    assert settings.load(where) == (replace(loaded, ui_scale=1.5), None)
+    assert settings.save(replace(loaded, ui_scale=1.0), where) is None, "now the lab's file"

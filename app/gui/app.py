@@ -174,7 +174,9 @@ class Lab:
         if self.state.path is not None:
             remembered = remembered.with_file(self.state.path)
         try:
-            settings.save(remembered)
+            said = settings.save(remembered)
+            if said:
+                print(f"lightlab: {said}", file=sys.stderr)
         except OSError as e:
             print(f"lightlab: settings not saved: {e}", file=sys.stderr)
 

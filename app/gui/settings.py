@@ -110,7 +110,11 @@ def parse(raw: bytes) -> Settings:
                            _list(data.get("recent_files", []), "recent_files"))[:MAX_RECENT])
 
 
-def save(settings: Settings, where: Path | None = None) -> None:
+def save(settings: Settings, where: Path | None = None) -> str | None:
+    """Write the settings; None, or one line when a settings file the lab did
+    not write (a hand-written one) was in the way: it is set aside, not lost,
+    so that the settings are saved from now on (refusing kept them unsaved
+    at every exit)."""
     data: dict[str, Any] = {"ui_scale": settings.ui_scale,
                             "recent_files": list(settings.recent_files)}
     if settings.window_size is not None:
@@ -119,8 +123,15 @@ def save(settings: Settings, where: Path | None = None) -> None:
         data["window_pos"] = list(settings.window_pos)
     if settings.last_folder is not None:
         data["last_folder"] = settings.last_folder
-    files.write_file(where or path(), "# Lighting Lab's settings, written at exit.\n"
-                     + tomli_w.dumps(data))
+    where = where or path()
+    text = "# Lighting Lab's settings, written at exit.\n" + tomli_w.dumps(data)
+    try:
+        files.write_file(where, text)
+    except files.ForeignFileError:
+        kept = files.set_aside(where, "old")
+        files.write_file(where, text)
+        return f"Settings {where}: the lab did not write the file there; kept as {kept.name}"
+    return None
 
 
 def _pair(data: dict[str, Any], key: str, low: int, high: int) -> tuple[int, int] | None:
