@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import functools
+import sys
 
 from imgui_bundle import hello_imgui, imgui
 
@@ -43,18 +44,48 @@ def _user_presets(state: AppState) -> None:
         imgui.set_item_tooltip(str(path))
 
 
+FLT_MAX = sys.float_info.max
+
+
+def _fit(text: str, room: float) -> str:
+    """`text` cut at a word to fit `room` pixels, "..." after it (ImGui would
+    clip it mid-word at the box's edge: "one sun on a shiny" at 2x)."""
+    if imgui.calc_text_size(text).x <= room:
+        return text
+    words = text.split(" ")
+    while len(words) > 1:
+        words.pop()
+        short = " ".join(words).rstrip(":,") + "..."
+        if imgui.calc_text_size(short).x <= room:
+            return short
+    return text
+
+
 def _description(state: AppState) -> None:
     text = state.scene.description.strip()
     if not text:
         return
-    imgui.push_text_wrap_pos(0.0)
+    # The line above the text is always there, so that the buttons below do
+    # not jump by a line when the scene becomes edited or is saved (a click
+    # aimed at "Recent files" after Save As hit "Reset" instead).
     if state.unsaved_work:
         # The description is the one the scene was opened with: say so.
         origin = state.restored_from or state.preset_name or (
             state.path.name if state.path else "the scene as opened")
         imgui.text_disabled(f"Edited since; {origin} was described as:")
-    imgui.text_disabled(text)
-    imgui.pop_text_wrap_pos()
+    else:
+        imgui.text_disabled("Described as:")
+    # At 2x a long description filled the panel: a few lines, the rest scrolls.
+    lines = 6
+    imgui.set_next_window_size_constraints(
+        imgui.ImVec2(0.0, 0.0), imgui.ImVec2(FLT_MAX, imgui.get_text_line_height() * lines
+                                              + 2 * imgui.get_style().window_padding.y))
+    if imgui.begin_child("##description", imgui.ImVec2(0.0, 0.0),
+                         imgui.ChildFlags_.auto_resize_y):
+        imgui.push_text_wrap_pos(0.0)
+        imgui.text_disabled(text)
+        imgui.pop_text_wrap_pos()
+    imgui.end_child()
 
 
 def _recent(state: AppState, recent: RecentFiles) -> None:
@@ -82,7 +113,9 @@ def draw(state: AppState, dialogs: Dialogs, recent: RecentFiles | None = None) -
         return
     catalogue = preset_catalogue()
     # The picker names what is on show: a preset only while it is that preset.
-    preview = state.document_label()
+    room = imgui.get_content_region_avail().x - imgui.get_frame_height() \
+        - 2 * imgui.get_style().frame_padding.x
+    preview = _fit(state.document_label(), room)
     showing_preset = state.preset_name if not state.unsaved_work else None
     imgui.set_next_item_width(-1)
     if imgui.begin_combo("##preset", preview, imgui.ComboFlags_.height_large):
@@ -108,9 +141,12 @@ def draw(state: AppState, dialogs: Dialogs, recent: RecentFiles | None = None) -
         dialogs.ask_save_as(state)
     if recent is not None:
         _recent(state, recent)
-    if imgui.button("Reset to preset", imgui.ImVec2(width * 2 + imgui.get_style().item_spacing.x,
-                                                    0)):
+    # A file is not a preset: the reset goes back to the scene as opened.
+    reset = "Reset to preset" if state.preset_name else "Reset to opened"
+    if imgui.button(f"{reset}###reset", imgui.ImVec2(
+            width * 2 + imgui.get_style().item_spacing.x, 0)):
         state.reset_to_origin()
+    imgui.set_item_tooltip("Back to the scene as it was opened (Undo brings the edits back)")
     imgui.same_line()
     imgui.begin_disabled(not state.history.undo_stack)
     if imgui.button("Undo"):
