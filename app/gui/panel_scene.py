@@ -75,11 +75,10 @@ def _description(state: AppState) -> None:
         imgui.text_disabled(f"Edited since; {origin} was described as:")
     else:
         imgui.text_disabled("Described as:")
-    # At 2x a long description filled the panel: a few lines, the rest scrolls.
-    lines = 6
-    imgui.set_next_window_size_constraints(
-        imgui.ImVec2(0.0, 0.0), imgui.ImVec2(FLT_MAX, imgui.get_text_line_height() * lines
-                                              + 2 * imgui.get_style().window_padding.y))
+    # At 2x a long description filled the panel: at most a fifth of the
+    # window's height (all of course-init's at 1x in 720 px), the rest scrolls.
+    high = max(3 * imgui.get_text_line_height(), 0.2 * imgui.get_io().display_size.y)
+    imgui.set_next_window_size_constraints(imgui.ImVec2(0.0, 0.0), imgui.ImVec2(FLT_MAX, high))
     if imgui.begin_child("##description", imgui.ImVec2(0.0, 0.0),
                          imgui.ChildFlags_.auto_resize_y):
         imgui.push_text_wrap_pos(0.0)
