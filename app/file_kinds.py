@@ -9,7 +9,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
-WHAT_THE_LAB_OPENS = "the lab opens scene presets (.toml) and PNGs the lab saved"
+WHAT_THE_LAB_OPENS = ("the lab opens scene presets (.toml), PNGs the lab saved, and meshes "
+                      "(OBJ, PLY, STL, OFF, glTF/GLB), which join the scene")
 BY_SUFFIX = {
     ".obj": "a Wavefront OBJ mesh", ".stl": "an STL mesh", ".ply": "a PLY mesh",
     ".gltf": "a glTF model", ".glb": "a glTF model", ".fbx": "an FBX model",

@@ -52,6 +52,7 @@ from app.gui import (
 from app.gui.camera_control import orbit_light
 from app.gui.dialogs import Dialogs
 from app.gui.measure import Measurement, Measurer
+from app.gui.recent import RecentFiles
 from app.gui.recorder import Recorder
 from app.gui.recovery import Recovery, RecoveryPrompt, leftovers
 from app.gui.state import SHOT_SIZES, AppState
@@ -116,6 +117,7 @@ class Lab:
         # them and they are saved at exit; tests leave them None.
         self.settings: settings.Settings | None = None
         self.recorder = Recorder()  # Record (app/gui/recorder.py)
+        self.recent = RecentFiles()  # the Scene panel's list, seeded from the settings
 
     def _measure(self) -> None:
         """Start a requested measurement; show its heat map once it is in."""
@@ -174,10 +176,14 @@ class Lab:
         geometry = getattr(self.window, "geometry", lambda: None)()
         if geometry is not None:
             remembered = replace(remembered, window_size=geometry[0], window_pos=geometry[1])
+        self.recent.note(self.state.path)
+        remembered = replace(remembered, recent_files=self.recent.names())
         if self.state.path is not None:
             remembered = remembered.with_file(self.state.path)
         try:
-            settings.save(remembered)
+            said = settings.save(remembered)
+            if said:
+                print(f"lightlab: {said}", file=sys.stderr)
         except OSError as e:
             print(f"lightlab: settings not saved: {e}", file=sys.stderr)
 
@@ -275,7 +281,7 @@ class Lab:
         imgui.push_item_width(-hello_imgui.em_size(8.5))
         state = self.state
         panels: tuple[tuple[str, Callable[[], None]], ...] = (
-            ("Scene", lambda: panel_scene.draw(state, self.dialogs)),
+            ("Scene", lambda: panel_scene.draw(state, self.dialogs, self.recent)),
             ("Lights", lambda: panel_lights.draw(state)),
             ("Objects", lambda: panel_objects.draw(state)),
             ("Material", lambda: panel_material.draw(state)),
@@ -509,6 +515,7 @@ def run(scene: Scene, *, preset_name: str | None = None, path: Path | None = Non
     lab = Lab(state, recovery=Recovery.for_user())
     lab.settings, problem = settings.load()
     state.ui_scale = lab.settings.ui_scale
+    lab.recent = RecentFiles(lab.settings.recent_files)
     if lab.settings.last_folder is not None and Path(lab.settings.last_folder).is_dir():
         lab.dialogs.start_folder = Path(lab.settings.last_folder)
     if problem is not None:

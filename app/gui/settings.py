@@ -12,7 +12,6 @@ app.files.write_file.
 
 from __future__ import annotations
 
-import datetime as dt
 import os
 import sys
 import tomllib
@@ -70,14 +69,26 @@ def load(where: Path | None = None) -> tuple[Settings, str | None]:
     bad and set aside, one line saying so."""
     where = where or path()
     try:
-        return parse(_read_limited(where, MAX_BYTES)), None
-    except FileNotFoundError:
-        return Settings(), None
-    except OSError as e:
-        return Settings(), f"Settings not read: {where}: {e.strerror}"
+        raw = files.read_limited(where, MAX_BYTES)
+    except files.FileReadError as e:
+        if not where.exists():
+            return Settings(), None
+        if where.is_file() and where.stat().st_size > MAX_BYTES:
+            return Settings(), _set_aside(where, f"larger than {MAX_BYTES} bytes")
+        return Settings(), f"Settings not read: {e}"
+    try:
+        return parse(raw), None
     except SettingsError as e:
-        kept = _set_aside(where)
-        return Settings(), f"Settings {where} not used ({e}); kept as {kept.name}"
+        return Settings(), _set_aside(where, str(e))
+
+
+def _set_aside(where: Path, why: str) -> str:
+    """Set the bad file aside (app.files, never deleted); the line saying so."""
+    try:
+        kept = files.set_aside(where)
+    except OSError as e:
+        return f"Settings {where} not used ({why}); could not set it aside: {e}"
+    return f"Settings {where} not used ({why}); kept as {kept.name}"
 
 
 def parse(raw: bytes) -> Settings:
@@ -99,7 +110,11 @@ def parse(raw: bytes) -> Settings:
                            _list(data.get("recent_files", []), "recent_files"))[:MAX_RECENT])
 
 
-def save(settings: Settings, where: Path | None = None) -> None:
+def save(settings: Settings, where: Path | None = None) -> str | None:
+    """Write the settings; None, or one line when a settings file the lab did
+    not write (a hand-written one) was in the way: it is set aside, not lost,
+    so that the settings are saved from now on (refusing kept them unsaved
+    at every exit)."""
     data: dict[str, Any] = {"ui_scale": settings.ui_scale,
                             "recent_files": list(settings.recent_files)}
     if settings.window_size is not None:
@@ -108,8 +123,15 @@ def save(settings: Settings, where: Path | None = None) -> None:
         data["window_pos"] = list(settings.window_pos)
     if settings.last_folder is not None:
         data["last_folder"] = settings.last_folder
-    files.write_file(where or path(), "# Lighting Lab's settings, written at exit.\n"
-                     + tomli_w.dumps(data))
+    where = where or path()
+    text = "# Lighting Lab's settings, written at exit.\n" + tomli_w.dumps(data)
+    try:
+        files.write_file(where, text)
+    except files.ForeignFileError:
+        kept = files.set_aside(where, "old")
+        files.write_file(where, text)
+        return f"Settings {where}: the lab did not write the file there; kept as {kept.name}"
+    return None
 
 
 def _pair(data: dict[str, Any], key: str, low: int, high: int) -> tuple[int, int] | None:
@@ -135,24 +157,3 @@ def _text(value: object, key: str) -> str | None:
     if not isinstance(value, str) or len(value) > 4096:
         raise SettingsError(f"{key} must be a path (text)")
     return value
-
-
-# The two file helpers below are app.files' to have (read_limited,
-# set_aside); kept small here until they are.
-
-def _read_limited(where: Path, limit: int) -> bytes:
-    with where.open("rb") as f:
-        raw = f.read(limit + 1)
-    if len(raw) > limit:
-        raise SettingsError(f"larger than {limit} bytes")
-    return raw
-
-
-def _set_aside(where: Path) -> Path:
-    stamp = dt.datetime.now().strftime("%Y%m%d-%H%M%S")
-    for n in range(100):
-        target = where.with_name(f"{where.name}.bad-{stamp}" + (f"-{n}" if n else ""))
-        if not target.exists():
-            where.rename(target)
-            return target
-    raise FileExistsError(f"{where}: no free name to set it aside")

@@ -109,18 +109,16 @@ def test_the_user_presets_folder(monkeypatch: pytest.MonkeyPatch, tmp_path: Path
     assert [p.name for p in listing()] == ["a.toml", "b.toml"]
 
 
-def test_an_obj_says_what_it_is(tmp_path: Path) -> None:
-    obj = tmp_path / "bunny.obj"
-    obj.write_text("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n")
-    state = _state()
-    before = state.scene
-    assert not open_path(state, obj)
-    assert state.scene == before
-    assert "Wavefront OBJ mesh" in state.status and ".toml" in state.status
-    assert "TOML" not in state.status
+def test_a_file_that_is_no_scene_says_what_it_is(tmp_path: Path) -> None:
     jpeg = tmp_path / "photo.dat"
     jpeg.write_bytes(b"\xff\xd8\xff\xe0" + bytes(20))
-    assert "JPEG image" in (not_a_scene(jpeg) or "")
+    state = _state()
+    before = state.scene
+    assert not open_path(state, jpeg)
+    assert state.scene == before
+    assert "JPEG image" in state.status and ".toml" in state.status
+    assert "TOML" not in state.status
+    assert "Wavefront OBJ mesh" in (not_a_scene(tmp_path / "bunny.obj") or "")
     assert not_a_scene(tmp_path / "scene.toml") is None
 
 
