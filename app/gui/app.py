@@ -539,12 +539,23 @@ def run(scene: Scene, *, preset_name: str | None = None, path: Path | None = Non
     return lab
 
 
+WATCHDOG_S = 600.0
+
+
 def run_with_test(lab: Lab, test: Callable[..., None], size: tuple[int, int] = (1280, 720),
                   *, speed: object = None) -> None:
     """Run the lab with one ImGui Test Engine test driving it (see tests/gui)."""
     from imgui_bundle.immapp import testing
 
+    def watched(ctx: object) -> None:
+        # Each driver is one long engine test. The engine's own watchdog kills
+        # a test after 60 s, which two loaded cores can pass while every step
+        # is still progressing; the caller's process timeout is the limit.
+        engine_io = imgui.test_engine.get_io(hello_imgui.get_imgui_test_engine())
+        engine_io.config_watchdog_kill_test = WATCHDOG_S
+        test(ctx)
+
     params = runner_params(lab, size)
-    testing.run(test_function=test, runner_params=params,
+    testing.run(test_function=watched, runner_params=params,
                 add_ons_params=immapp.AddOnsParams(with_implot=True),
                 run_speed=speed or testing.TestRunSpeed.fast)

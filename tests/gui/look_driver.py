@@ -29,7 +29,7 @@ ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT))
 
 import numpy as np  # noqa: E402
-from imgui_bundle import hello_imgui, imgui, implot  # noqa: E402
+from imgui_bundle import imgui, implot  # noqa: E402
 from imgui_bundle.immapp import testing  # noqa: E402
 from PIL import Image  # noqa: E402
 
@@ -466,11 +466,6 @@ def main(out: Path) -> int:
     results: dict[str, Any] = {}
 
     def test(ctx: Ctx) -> None:
-        # On two shared cores the whole run can pass the engine's 60 s
-        # watchdog, which then aborts the last steps: the pytest timeout
-        # (test_look.py) is the limit that counts.
-        engine_io = imgui.test_engine.get_io(hello_imgui.get_imgui_test_engine())
-        engine_io.config_watchdog_kill_test = 110.0
         ctx.yield_(5)
         for name, step in STEPS:
             try:
