@@ -5,13 +5,15 @@ Scenes are drawn from the documented ranges (app/limits.py): any mesh,
 frequency, specular model and sides; shininess from 0 to 1e5, Warn exponents
 to 1e4, cutoffs from 0 to 90 degrees, intensities from 1e-8 to 1e6, any
 attenuation. Each scene's tolerance comes from its own numbers
-(catalogue.scene_tolerance). Hypothesis is derandomised so CI sees the same
-scenes every run.
+(catalogue.scene_tolerance), and is held against unclamped frames (a clamped
+frame cannot be off by more than 1, while a bright scene's tolerance is more).
+Hypothesis is derandomised so CI sees the same scenes every run.
 """
 
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
 import numpy as np
 from hypothesis import HealthCheck, given, note, settings
@@ -135,13 +137,17 @@ def scenes(draw: st.DrawFn) -> Scene:
     return scene
 
 
-@settings(max_examples=25, deadline=None, derandomize=True, database=None,
-          suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.too_slow])
-@given(scene=scenes())
-def test_random_scenes_match_the_reference(renderer: Renderer, scene: Scene) -> None:
-    gpu = renderer.render_image(scene, W, H, dtype="f32").astype(np.float64)
+def _beyond(renderer: Renderer, scene: Scene, drawn: Scene | None = None) -> tuple[int, str]:
+    """Pixels where the GPU's unclamped float32 frame of `drawn` (default: the
+    scene) is farther from the unclamped float64 reference of `scene` than the
+    scene's tolerance, and a line saying how far.
+
+    Unclamped on both sides: the tolerance grows with the lights' intensity
+    (float32's error does), so clamped frames, which cannot differ by more
+    than 1, would make every bright scene pass whatever the GPU drew."""
+    gpu = renderer.render_image(drawn or scene, W, H, dtype="f32", clamp=False).astype(np.float64)
     assert np.isfinite(gpu).all(), "NaN or Inf in the GPU frame"
-    ref = reference.render(scene, W, H)
+    ref = reference.render(scene, W, H, clamp=False)
     assert np.isfinite(ref.color).all(), "NaN or Inf in the reference"
     mask = ref.interior(margin=1)
     if scene.shading.frequency is Frequency.FLAT:
@@ -151,8 +157,44 @@ def test_random_scenes_match_the_reference(renderer: Renderer, scene: Scene) -> 
     tolerance = cat.scene_tolerance(scene, max(nearest, 0.5))
     err = np.abs(gpu - ref.color).max(axis=-1)[mask]
     over = int((err > tolerance).sum())
-    note(f"{mask.sum()} pixels compared, tolerance {tolerance:.2e}, max error "
-         f"{err.max() if err.size else 0.0:.2e}")
-    assert over <= cat.DISCONTINUITY_PIXELS, (
-        f"{over} of {err.size} pixels beyond {tolerance:.2e} (max {err.max():.2e})"
+    return over, (f"{over} of {err.size} pixels beyond {tolerance:.2e} (max error "
+                  f"{err.max() if err.size else 0.0:.2e}, largest value {ref.color.max():.2e})")
+
+
+@settings(max_examples=25, deadline=None, derandomize=True, database=None,
+          suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.too_slow])
+@given(scene=scenes())
+def test_random_scenes_match_the_reference(renderer: Renderer, scene: Scene) -> None:
+    over, line = _beyond(renderer, scene)
+    note(line)
+    assert over <= cat.DISCONTINUITY_PIXELS, line
+
+
+def _bright(factor: float = 1.0) -> Scene:
+    """A sun at the top of the documented intensity range, on a sphere."""
+    return Scene(
+        camera=Camera(eye=(0.0, 0.0, 4.0), fov_y=30.0),
+        lights=(Light(type=LightType.DIRECTIONAL, direction=(-0.4, -0.5, -1.0),
+                      intensity=1e6 * factor),),
+        objects=(SceneObject(mesh="sphere", resolution=24,
+                             material=Material(kd=(0.6, 0.3, 0.2), ks=(0.5, 0.5, 0.5),
+                                               shininess=30.0)),),
     )
+
+
+def test_a_bright_scene_drawn_wrong_fails_the_property(renderer: Renderer) -> None:
+    """Negative control: at intensity 1e6 (tolerance about 1) the property
+    still sees a GPU frame drawn with the light 0.1% too bright, or with the
+    shininess 30 -> 31; with clamped frames both would pass."""
+    scene = _bright()
+    assert _beyond(renderer, scene)[0] <= cat.DISCONTINUITY_PIXELS
+    assert cat.scene_tolerance(scene, 0.5) > 0.5, "the tolerance a clamped frame never reaches"
+    brighter = _bright(1.001)
+    assert _beyond(renderer, scene, brighter)[0] > 100
+    obj = scene.objects[0]
+    shinier = replace(scene, objects=(replace(obj, material=replace(obj.material,
+                                                                     shininess=31.0)),))
+    assert _beyond(renderer, scene, shinier)[0] > 20
+    clamped = np.abs(renderer.render_image(brighter, W, H, dtype="f32").astype(np.float64)
+                     - reference.render(scene, W, H).color).max()
+    assert clamped < cat.scene_tolerance(scene, 0.5), "the old comparison let it pass"

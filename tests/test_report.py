@@ -14,10 +14,12 @@ import math
 import sys
 from collections import defaultdict
 from pathlib import Path
+from typing import Any
 
 import moderngl
 import numpy as np
 import pytest
+from PIL import Image
 
 from app import reference
 from app.cli import _parser
@@ -128,18 +130,79 @@ def test_csv_and_markdown_are_written_and_agree(quick: tuple[rp.Report, Path]) -
         assert int(row["runs"]) == rp.QUICK.rounds
 
 
-def test_plot_written_or_skipped_with_a_reason(quick: tuple[rp.Report, Path],
-                                               tmp_path: Path,
-                                               monkeypatch: pytest.MonkeyPatch) -> None:
+def _plot_problems(fig: Any, report: rp.Report) -> list[str]:
+    """What is wrong with the error-vs-time figure: one panel per (size, exponent),
+    in each one line per (frequency, model) through exactly that series' points."""
+    recs = [r.record() for r in report.plotted_rows()]
+    sizes = sorted({(int(r["width"]), int(r["height"])) for r in recs})
+    exps = list(report.config.exponents)
+    axes = [ax for ax in fig.get_axes() if ax.get_title()]
+    problems: list[str] = []
+    titles = sorted(ax.get_title() for ax in axes)
+    want = sorted(f"{w}x{h}, n = {n:g}" for w, h in sizes for n in exps)
+    if titles != want:
+        problems.append(f"panels {titles}, expected {want}")
+    for ax in axes:
+        if ax.get_xscale() != "log" or ax.get_yscale() != "log":
+            problems.append(f"{ax.get_title()}: not log-log")
+        size, n = ax.get_title().split(", n = ")
+        w, h = (int(v) for v in size.split("x"))
+        lines = {ln.get_label(): ln for ln in ax.get_lines()}
+        for freq in report.config.frequencies:
+            for model in report.config.models:
+                label = f"{freq.value}, {model.value} specular"
+                series = sorted((r for r in recs if (int(r["width"]), int(r["height"])) == (w, h)
+                                 and float(r["exponent"]) == float(n)
+                                 and r["frequency"] == freq.value and r["model"] == model.value),
+                                key=lambda r: int(r["resolution"]))
+                if label not in lines:
+                    problems.append(f"{ax.get_title()}: no curve {label!r}")
+                    continue
+                xs, ys = (np.asarray(v, float) for v in lines[label].get_data())
+                want_x = [float(r[report.time_column]) for r in series]
+                want_y = [float(r[rp.PLOTTED_METRIC]) for r in series]
+                if not (len(series) >= 2 and np.array_equal(xs, want_x)
+                        and np.array_equal(ys, want_y)):
+                    problems.append(f"{ax.get_title()}: {label!r} is not its rows' points")
+        if "Pareto front" not in lines:
+            problems.append(f"{ax.get_title()}: no Pareto front")
+    return problems
+
+
+def test_the_plot_has_a_panel_per_size_and_exponent_and_a_curve_per_series(
+        quick: tuple[rp.Report, Path], tmp_path: Path,
+        monkeypatch: pytest.MonkeyPatch) -> None:
+    """matplotlib is a main dependency (pyproject.toml): the real plot is drawn."""
+    import matplotlib.pyplot as plt
+
     report, out = quick
-    try:
-        import matplotlib  # noqa: F401
-    except ImportError:
-        assert report.plot.startswith("skipped")
-        assert not (out / rp.PLOT_NAME).exists()
-    else:
-        assert (out / rp.PLOT_NAME).stat().st_size > 10_000
-    # Without matplotlib the report says so instead of failing.
+    assert not report.plot.startswith("skipped"), report.plot
+    with Image.open(out / rp.PLOT_NAME) as png:
+        assert png.format == "PNG" and png.size[0] > 600 and png.size[1] > 400
+        pixels = np.asarray(png.convert("RGB")).reshape(-1, 3)
+    # The curves' colours are in the picture, not only in the figure object.
+    for colour in ("#7f7f7f", "#1f77b4", "#d62728"):
+        rgb = np.array([int(colour[i:i + 2], 16) for i in (1, 3, 5)])
+        assert (np.abs(pixels.astype(int) - rgb).max(axis=1) <= 8).sum() > 50, colour
+    # Draw it again, keeping the figure, and read its panels and curves.
+    figures: list[Any] = []
+    monkeypatch.setattr(plt, "close", figures.append)
+    rp.plot(report, tmp_path / rp.PLOT_NAME)
+    (fig,) = figures
+    assert _plot_problems(fig, report) == []
+    # Control: the same check rejects a figure with a curve gone and one moved.
+    fig.get_axes()[0].get_lines()[0].remove()
+    line = fig.get_axes()[-1].get_lines()[1]
+    line.set_ydata(np.asarray(line.get_ydata()) * 1.01)
+    assert len(_plot_problems(fig, report)) == 2
+    monkeypatch.undo()
+    plt.close(fig)
+
+
+def test_without_matplotlib_the_plot_is_skipped_with_a_reason(
+        tmp_path: Path, quick: tuple[rp.Report, Path],
+        monkeypatch: pytest.MonkeyPatch) -> None:
+    report, _ = quick
     monkeypatch.setitem(sys.modules, "matplotlib", None)
     message = rp.plot(report, tmp_path / rp.PLOT_NAME)
     assert message.startswith("skipped") and "matplotlib" in message

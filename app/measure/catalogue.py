@@ -98,7 +98,11 @@ def scene_tolerance(scene: Scene, min_distance: float) -> float:
     tol = BASE_TOLERANCE
     for light in scene.active_lights():
         if light.type is LightType.AMBIENT:
-            continue  # part of ka·Ia: rounded once, inside BASE_TOLERANCE
+            # ka·Ia, rounded a few times: inside BASE_TOLERANCE for a lesson's
+            # light, but relative to Ia for a bright one (1e6 gives ~0.1).
+            tol += max(max(o.material.ka) for o in scene.objects) \
+                * max(light.ambient_rgb()) * FACTOR_ERROR_U * U32 if scene.objects else 0.0
+            continue
         att = 1.0
         if light.type is not LightType.DIRECTIONAL:
             kc, kl, kq = light.attenuation
