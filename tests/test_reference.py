@@ -5,7 +5,6 @@ docs/lighting-model.md, and against itself where only a relation is known
 from __future__ import annotations
 
 import math
-import time
 from dataclasses import replace
 
 import numpy as np
@@ -564,7 +563,11 @@ def test_to_u8_rounds_like_opengl() -> None:
     np.testing.assert_array_equal(u8, [[[0, 128, 255], [0, 255, 100]]])
 
 
-def test_timing_512_with_four_lights() -> None:
+def test_four_lights_add_up() -> None:
+    """Superposition: unclamped, the picture under four lights (one of each
+    kind) is the sum of the four pictures each light gives alone, for every
+    frequency and the exact geometry. (This replaces a 512x512 timing that
+    asserted nothing: speed is `lightlab bench`'s.)"""
     lights = (
         Light(direction=(-1.0, -1.0, -1.0)),
         Light(type=LightType.POINT, position=(2.0, 2.0, 2.0), attenuation=(1.0, 0.1, 0.01)),
@@ -573,15 +576,17 @@ def test_timing_512_with_four_lights() -> None:
         Light(direction=(1.0, 0.0, -1.0), color=(0.3, 0.2, 0.1)),
     )
     floor = SceneObject("plane", 0, Transform(position=(0.0, -1.0, 0.0), scale=(3.0, 1.0, 3.0)))
-    sc = scene(sphere(64, Material(ks=(0.5, 0.5, 0.5), shininess=30.0)), floor,
-               lights=lights, camera=Camera(eye=(0.0, 1.0, 3.5)))
-    render(sc, 64, 64)  # build and cache the meshes outside the timing
-    for frequency in Frequency:
-        sc_f = Scene(camera=sc.camera, lights=sc.lights, objects=sc.objects,
-                     shading=Shading(frequency=frequency))
-        start = time.perf_counter()
-        render(sc_f, 512, 512)
-        print(f"\n512x512, 4 lights, {frequency}: {time.perf_counter() - start:.3f} s")
-    start = time.perf_counter()
-    render(sc, 512, 512, geometry="exact")
-    print(f"512x512, 4 lights, exact: {time.perf_counter() - start:.3f} s")
+    sc = scene(sphere(16, Material(ks=(0.5, 0.5, 0.5), shininess=30.0)), floor,
+               lights=lights, camera=Camera(eye=(0.0, 1.0, 3.5)),
+               global_ambient=(0.0, 0.0, 0.0))
+    cases = [*((f, "same") for f in Frequency), (Frequency.PHONG, "exact")]
+    for frequency, geometry in cases:
+        sc_f = replace(sc, shading=replace(sc.shading, frequency=frequency))
+        both = render(sc_f, 40, 40, clamp=False, geometry=geometry)  # type: ignore[arg-type]
+        alone = [render(replace(sc_f, lights=(light,)), 40, 40, clamp=False,
+                        geometry=geometry).color for light in lights]  # type: ignore[arg-type]
+        hit = both.object_id >= 0
+        assert hit.mean() > 0.3
+        assert np.allclose(both.color[hit], sum(alone)[hit], rtol=0, atol=1e-12), frequency
+        for single in alone:  # each light shows: none is dropped from the sum
+            assert single[hit].max() > 0.05

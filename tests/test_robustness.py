@@ -82,26 +82,52 @@ def test_truncated_presets(path: Path) -> None:
             assert "\n" not in str(e)
 
 
-def test_huge_and_deep_files_are_refused_quickly(tmp_path: Path) -> None:
+def test_huge_and_deep_files_are_refused_quickly(tmp_path: Path,
+                                                 monkeypatch: pytest.MonkeyPatch) -> None:
+    """Refused by their size before any parsing (not by a timer: speed is
+    `lightlab bench`'s), and a deep nesting is a PresetError, not a RecursionError."""
     big = tmp_path / "big.toml"
     big.write_bytes(b"# " + b"x" * (10 << 20))
-    start = time.perf_counter()
+    parsed: list[int] = []
+    real_loads = presets.tomllib.loads
+    monkeypatch.setattr(presets.tomllib, "loads",
+                        lambda text: parsed.append(len(text)) or real_loads(text))
     with pytest.raises(PresetError, match="at most 1 MiB"):
         presets.load(big)
+    assert parsed == [], "the 10 MiB file was parsed before it was refused"
     deep = "x = " + "[" * 5000 + "]" * 5000
     with pytest.raises(PresetError):
         presets.loads(deep, "deep.toml")
-    assert time.perf_counter() - start < 5.0
+    assert parsed == [len(deep)], "control: a small file is parsed"
 
 
-def test_save_to_read_only_folder_is_one_clear_line(tmp_path: Path) -> None:
-    if os.geteuid() == 0:
-        pytest.skip("root writes into read-only folders")
-    folder = tmp_path / "ro"
-    folder.mkdir()
-    folder.chmod(0o500)
-    with pytest.raises(ImageWriteError, match="cannot write here"):
-        save_png(folder / "x.png", np.zeros((2, 2, 3), np.uint8), Scene())
+def test_save_to_read_only_folder_is_one_clear_line(tmp_path: Path,
+                                                    monkeypatch: pytest.MonkeyPatch) -> None:
+    """A folder the lab may not write into: one line, whoever runs the suite.
+    As a user, a folder chmod'ed read-only; as root (who writes into those),
+    sysfs, which refuses a new file to anyone; and, for both, a read-only
+    file system as the kernel reports it (EROFS from the temporary file)."""
+    image = np.zeros((2, 2, 3), np.uint8)
+    save_png(tmp_path / "ok.png", image, Scene())  # control: a writable folder is fine
+    assert load_scene_from_png(tmp_path / "ok.png") == Scene()
+    if os.geteuid() != 0:
+        folder = tmp_path / "ro"
+        folder.mkdir()
+        folder.chmod(0o500)
+    else:
+        folder = Path("/sys")
+    with pytest.raises(ImageWriteError, match=r"cannot write here \(") as caught:
+        save_png(folder / "x.png", image, Scene())
+    assert "\n" not in str(caught.value) and not (folder / "x.png").exists()
+    import tempfile
+
+    def read_only(*args: Any, **kwargs: Any) -> Any:
+        raise OSError(30, "Read-only file system")
+
+    monkeypatch.setattr(tempfile, "mkstemp", read_only)
+    with pytest.raises(ImageWriteError, match=r"cannot write here \(Read-only file system\)"):
+        save_png(tmp_path / "y.png", image, Scene())
+    assert not (tmp_path / "y.png").exists()
 
 
 def test_a_failed_write_keeps_the_old_file(tmp_path: Path) -> None:
