@@ -6,6 +6,8 @@ tests/gui/test_gui.py, so they share its one run of the lab."""
 from __future__ import annotations
 
 import math
+import re
+from dataclasses import replace
 from typing import Any
 
 import numpy as np
@@ -64,6 +66,60 @@ def test_ctrl_click_probes_the_pixel_and_matches_the_reference(run: dict[str, An
     equation = data["equation"]
     assert equation.startswith("R: I = ") and "^60" in equation
     assert data["arrow_pixels"] > 50, "the vectors are drawn at the probed point"
+    # What the panel SHOWS (ImGui's log of the text it drew), against numbers
+    # computed here, not the ones the GUI stored.
+    text = _section(data["panel_text"], "Pixel probe")
+    assert _probe_panel_problems(text, scene, w, h, x, y) == []
+    # Control: the same reading rejects a panel showing another pixel's numbers.
+    other = text.replace(f"reference {_c(expected.reference)}", "reference (0.500, 0.500, 0.500)")
+    assert len(_probe_panel_problems(other, scene, w, h, x, y)) == 1
+
+
+def _section(text: str, title: str) -> str:
+    """One collapsing header's text from a whole frame's log."""
+    start = text.index(f"### {title} ###")
+    end = text.find("###", start + len(title) + 8)
+    return text[start:end if end > 0 else None]
+
+
+def _c(v: Any) -> str:
+    return "(" + ", ".join(f"{c:.3f}" for c in v) + ")"
+
+
+def _numbers(text: str, after: str) -> list[float]:
+    """The numbers on the first shown line that starts with `after`."""
+    for line in text.splitlines():
+        if line.strip().startswith(after):
+            return [float(n) for n in re.findall(r"[-+]?\d+\.\d+|[-+]?\d+",
+                                                   line.strip()[len(after):])]
+    return []
+
+
+def _probe_panel_problems(text: str, scene: Any, w: int, h: int, x: int, y: int) -> list[str]:
+    problems = []
+    if f"Pixel ({x}, {y})" not in text:
+        problems.append("the probed pixel is not named")
+    ref = reference.render(scene, w, h).color[y, x]
+    shown_ref = _numbers(text, "reference")[:3]
+    if not (len(shown_ref) == 3 and np.abs(np.subtract(shown_ref, ref)).max() <= 5e-4 + 1e-9):
+        problems.append(f"reference shown {shown_ref}, computed {ref}")
+    gpu = _numbers(text, "GPU ")[:3]
+    if not (len(gpu) == 3 and np.abs(np.subtract(gpu, ref)).max() <= 1 / 255 + 5e-4):
+        problems.append(f"GPU shown {gpu}, not within 1/255 of {ref}")
+    expected = probing.probe(scene, w, h, x, y)
+    assert expected is not None
+    lp = expected.at_pixel.lights[0]
+    for label, value in (("N.L =", lp.n_dot_l), ("R.V =", lp.r_dot_v)):
+        shown = _numbers(text, label)[:1]
+        if not (shown and abs(shown[0] - value) <= 5e-5 + 1e-12):
+            problems.append(f"{label} shown {shown}, computed {value:.5f}")
+    total = _numbers(text, "sum")[:3]
+    if not (len(total) == 3 and np.abs(np.subtract(total, ref)).max() <= 5e-4 + 1e-9):
+        problems.append(f"sum shown {total}, the reference is {ref}")
+    for line in expected.equation_text().splitlines():
+        if line not in text:
+            problems.append(f"equation line missing: {line}")
+    return problems
 
 
 def test_the_plots_are_marked_at_the_probed_values(run: dict[str, Any]) -> None:
@@ -149,11 +205,31 @@ def test_code_view_shows_the_fixed_function_c_and_the_variant_glsl(
         run: dict[str, Any]) -> None:
     data = _step(run, "code_view")
     scene = presets.load(data["scene"])
-    assert data["c"] == fixed_function_c(scene)
+    expected_c = fixed_function_c(scene)
+    assert data["c"] == expected_c
     assert data["clipboard"] == data["c"], "Copy puts the C on the clipboard"
     expected = assemble("mesh.frag", variant_for(scene).defines()).text
     assert data["glsl"] == data["variant_fragment"] == expected
+    # The text boxes SHOW that text (ImGui's log of what it drew) ...
+    assert expected_c in _section(data["c_shown"], "Code view")
+    assert expected in _section(data["glsl_shown"], "Code view")
+    # ... and not another scene's (control: the C of shininess 61, not 60).
+    obj = scene.objects[0]
+    other = replace(scene, objects=(replace(obj, material=replace(
+        obj.material, shininess=obj.material.shininess + 1.0)), *scene.objects[1:]))
+    assert fixed_function_c(other) not in data["c_shown"]
 
 
-def test_energy_budget_panel_draws(run: dict[str, Any]) -> None:
-    assert _step(run, "energy")["drawn"]
+def test_energy_budget_panel_warns_where_kd_plus_ks_exceeds_one(run: dict[str, Any]) -> None:
+    shown = _step(run, "energy")["shown"]
+    for name, case in shown.items():
+        text = _section(case["text"], "Energy budget")
+        assert f"of object {case['object']}" in text, name
+        over = [c for c, d, s in zip("RGB", case["kd"], case["ks"], strict=True) if d + s > 1.0]
+        warning = [line for line in text.splitlines() if line.startswith("kd + ks > 1")]
+        if over:
+            assert len(warning) == 1 and warning[0].startswith(
+                f"kd + ks > 1 in {', '.join(over)}:"), (name, warning)
+        else:
+            assert warning == [], f"{name}: a warning for a material within budget"
+    assert {"over", "red_over", "within"} <= set(shown), "one case of each"

@@ -19,6 +19,7 @@ from app.gui.app import Lab
 from app.gui.instruments import SplitMode, TermMode
 from app.gui.state import load_preset
 from tests.gui.frames import view_pixels
+from tests.gui.screen import shown_text
 
 Ctx = Any
 
@@ -72,6 +73,7 @@ def step_probe(ctx: Ctx, lab: Lab, out: Path) -> dict[str, Any]:
     ctx.set_ref("//Controls")
     ctx.item_open("Pixel probe")
     ctx.yield_(3)
+    panel_text = shown_text(ctx)  # what the panel shows, as ImGui drew it
     with_vectors = view_pixels(ctx, lab)
     result = state.probe
     w, h = lab.viewport.size if lab.viewport else (1, 1)
@@ -79,7 +81,7 @@ def step_probe(ctx: Ctx, lab: Lab, out: Path) -> dict[str, Any]:
     scene_file.write_text(presets.dumps(state.scene))
     data: dict[str, Any] = {
         "pixel": state.probe_pixel, "asked": [x, y], "size": [w, h],
-        "scene": str(scene_file),
+        "scene": str(scene_file), "panel_text": panel_text,
         "camera_kept": state.scene.camera == camera_before,
         "selection_kept": state.selected_object == selected_before,
         "arrow_pixels": int((np.abs(with_vectors.astype(int) - without.astype(int))
@@ -206,33 +208,48 @@ def step_code_view(ctx: Ctx, lab: Lab, out: Path) -> dict[str, Any]:
     ctx.item_click("**/Copy##Fixed-function C")
     ctx.yield_(2)
     clipboard = imgui.get_clipboard_text()
+    c_shown = shown_text(ctx)
     ctx.item_click("**/GLSL fragment")
     ctx.yield_(3)
     glsl = state.code_view_text
+    glsl_shown = shown_text(ctx)
     sources = lab.viewport.sources if lab.viewport else None
     ctx.item_close("Code view")
     (out / "code-scene.toml").write_text(presets.dumps(state.scene))
     return {"c": c_text, "clipboard": clipboard, "glsl": glsl,
+            "c_shown": c_shown, "glsl_shown": glsl_shown,
             "variant_fragment": sources[2] if sources else None,
             "scene": str(out / "code-scene.toml")}
 
 
-def step_energy(ctx: Ctx, lab: Lab, out: Path) -> dict[str, Any]:
-    _clean_scene(ctx, lab)
+def _with_material(ctx: Ctx, lab: Lab, kd: tuple[float, float, float],
+                   ks: tuple[float, float, float]) -> None:
     state = lab.state
-    # Chrome-like: kd + ks > 1 in some channel, so the warning shows.
     m = state.scene.objects[0].material
-    objects = (replace(state.scene.objects[0], material=replace(m, kd=(0.8, 0.8, 0.8),
-                                                                 ks=(0.6, 0.6, 0.6))),
+    objects = (replace(state.scene.objects[0], material=replace(m, kd=kd, ks=ks)),
                *state.scene.objects[1:])
     state.edit(replace(state.scene, objects=objects))
+    ctx.yield_(3)
+
+
+def step_energy(ctx: Ctx, lab: Lab, out: Path) -> dict[str, Any]:
+    """The Energy budget panel's text for a chrome-like material (kd + ks > 1
+    in every channel), then for one within budget (the control)."""
+    _clean_scene(ctx, lab)
     ctx.set_ref("//Controls")
     ctx.item_open("Energy budget")
-    ctx.yield_(3)
+    shown = {}
+    for name, kd, ks in (("over", (0.8, 0.8, 0.8), (0.6, 0.6, 0.6)),
+                         ("red_over", (0.8, 0.3, 0.3), (0.5, 0.5, 0.5)),
+                         ("within", (0.5, 0.4, 0.3), (0.3, 0.3, 0.3))):
+        _with_material(ctx, lab, kd, ks)
+        shown[name] = {"kd": kd, "ks": ks, "text": shown_text(ctx),
+                       "object": lab.state.selected_object}
     ctx.item_close("Energy budget")
-    ctx.key_press(imgui.Key.mod_ctrl | imgui.Key.z)
+    for _ in range(3):
+        ctx.key_press(imgui.Key.mod_ctrl | imgui.Key.z)
     ctx.yield_(2)
-    return {"drawn": True}
+    return {"shown": shown}
 
 
 STEPS: tuple[tuple[str, Callable[[Ctx, Lab, Path], dict[str, Any]]], ...] = (

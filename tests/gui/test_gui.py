@@ -27,7 +27,7 @@ from app.render.renderer import Renderer
 from .instrument_checks import (  # noqa: F401
     test_code_view_shows_the_fixed_function_c_and_the_variant_glsl,
     test_ctrl_click_probes_the_pixel_and_matches_the_reference,
-    test_energy_budget_panel_draws,
+    test_energy_budget_panel_warns_where_kd_plus_ks_exceeds_one,
     test_normals_show_and_hide,
     test_split_view_halves_are_the_two_settings,
     test_term_views_match_termviews_on_the_cpu,

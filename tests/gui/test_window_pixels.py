@@ -1,0 +1,222 @@
+"""What the REAL window showed (tests/gui/window_steps.py, read from the X
+server after the frame was presented) against independent renders: the
+headless Renderer of the same scene at the same size (the path `lightlab
+render` takes, in its own GL context), and frame_error's heat map of that
+frame against the float64 reference. One run of the lab of its own
+(tests/gui/window_driver.py), started once for this module.
+
+The comparisons leave out only the mouse pointer's box (Xvfb draws the
+pointer into the capture); everything else in the view must agree within
+1/255. Overlays drawn over the view (labels, markers) are kept off in these
+steps, so the looks of the panels and glyphs cannot move these checks.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pytest
+
+from app import presets
+from app.measure.frame_error import frame_error
+from app.render.renderer import Renderer
+from tests.conftest import PRESETS
+
+ROOT = Path(__file__).resolve().parents[2]
+DRIVER = Path(__file__).with_name("window_driver.py")
+RUN_TIMEOUT_S = 120
+POINTER = (16, 24)  # the X pointer's box, from its hot spot (Xvfb's default arrow: 12 x 19)
+
+
+@pytest.fixture(scope="module")
+def run(display: str, tmp_path_factory: pytest.TempPathFactory) -> dict[str, Any]:
+    out = tmp_path_factory.mktemp("window")
+    env = {**os.environ, "DISPLAY": display, "PYTHONPATH": str(ROOT)}
+    proc = subprocess.run([sys.executable, str(DRIVER), str(out)], env=env, cwd=ROOT,
+                          capture_output=True, text=True, timeout=RUN_TIMEOUT_S)
+    results_file = out / "results.json"
+    assert results_file.exists(), (
+        f"the lab did not finish:\n{proc.stdout[-3000:]}\n{proc.stderr[-3000:]}")
+    results: dict[str, Any] = json.loads(results_file.read_text())
+    results["_log"] = proc.stdout[-4000:] + proc.stderr[-4000:]
+    assert results["_engine"]["error"] is None, results["_log"]
+    return results
+
+
+def _step(run: dict[str, Any], name: str) -> dict[str, Any]:
+    assert name in run, f"step {name} did not run (an earlier step failed):\n{run['_log']}"
+    data = run[name]
+    assert "exception" not in data, data["exception"]
+    assert not data["engine_error"], f"the test engine failed in {name}:\n{run['_log']}"
+    return data
+
+
+def _shot(run: dict[str, Any], step: str, name: str) -> dict[str, Any]:
+    shot = dict(_step(run, step)["shots"][name])
+    shot["image"] = np.load(shot["pixels"]).astype(int)
+    shot["scene_"] = presets.load(Path(shot["scene"]))
+    return shot
+
+
+def _view(shot: dict[str, Any]) -> np.ndarray:
+    """The view's rectangle of a capture (a view capture already is one)."""
+    x, y, w, h = shot["rect"]
+    image = shot["image"]
+    return image if image.shape[:2] == (h, w) else image[y:y + h, x:x + w]
+
+
+def _not_pointer(shot: dict[str, Any], shape: tuple[int, ...],
+                 origin: tuple[int, int] = (0, 0)) -> np.ndarray:
+    keep = np.ones(shape[:2], bool)
+    cx, cy = shot["cursor"][0] - origin[0], shot["cursor"][1] - origin[1]
+    keep[max(cy - 2, 0):max(cy + POINTER[1], 0), max(cx - 2, 0):max(cx + POINTER[0], 0)] = False
+    return keep
+
+
+def _off(a: np.ndarray, b: np.ndarray, keep: np.ndarray) -> np.ndarray:
+    """|a - b| per pixel (the worst channel), over the kept pixels."""
+    return np.abs(a - b).max(axis=-1)[keep]
+
+
+def _matches(shot: dict[str, Any], expected: np.ndarray) -> tuple[int, float]:
+    """(worst difference in levels, share of pixels more than one level off)."""
+    view = _view(shot)
+    assert view.shape == expected.shape, (view.shape, expected.shape)
+    x, y, _, _ = shot["rect"]
+    off = _off(view, expected, _not_pointer(shot, view.shape, (x, y)))
+    assert off.size > 0.95 * view.shape[0] * view.shape[1]
+    return int(off.max()), float((off > 1).mean())
+
+
+def _render(renderer: Renderer, shot: dict[str, Any]) -> np.ndarray:
+    _, _, w, h = shot["rect"]
+    return renderer.render_image(shot["scene_"], w, h).astype(int)
+
+
+def test_the_window_shows_the_view_as_rendered_headless(run: dict[str, Any],
+                                                        renderer: Renderer) -> None:
+    shot = _shot(run, "window_view", "view")
+    expected = _render(renderer, shot)
+    worst, share = _matches(shot, expected)
+    assert worst <= 1, f"the window's view is {worst}/255 off ({share:.2%} of pixels)"
+    # Negative control: the texture blitted with v flipped must fail this check.
+    flipped = _shot(run, "window_view", "flipped")
+    worst, share = _matches(flipped, expected)
+    assert worst > 100 and share > 0.2, "the check cannot see an upside-down view"
+
+
+def test_the_window_shows_the_heat_map_of_the_frame(run: dict[str, Any],
+                                                    renderer: Renderer) -> None:
+    data = _step(run, "window_view")
+    assert data["heatmap_shown"]
+    shot = _shot(run, "window_view", "heatmap")
+    _, _, w, h = shot["rect"]
+    scene = shot["scene_"]
+    expected = frame_error(scene, renderer.render_image(scene, w, h, dtype="f32"),
+                           w, h).heatmap_rgb_u8.astype(int)
+    worst, share = _matches(shot, expected)
+    assert worst <= 1, f"the heat map on screen is {worst}/255 off ({share:.2%} of pixels)"
+    _, share = _matches(shot, _render(renderer, shot))
+    assert share > 0.5, "the window shows the frame, not its heat map"
+    worst, share = _matches(_shot(run, "window_view", "heatmap_flipped"), expected)
+    assert worst > 100 and share > 0.1, "the check cannot see an upside-down heat map"
+
+
+def test_a_preset_picked_in_the_panel_is_what_the_window_shows(
+        run: dict[str, Any], renderer: Renderer) -> None:
+    """The picture on screen is the preset FILE's scene (read here, not the
+    lab's state), and not the scene it replaced."""
+    shot = _shot(run, "window_gestures", "preset")
+    assert shot["preset"] == "specular-falloff"
+    _, _, w, h = shot["rect"]
+    from_file = presets.load(PRESETS / "specular-falloff.toml")
+    worst, share = _matches(shot, renderer.render_image(from_file, w, h).astype(int))
+    assert worst <= 1, f"the window is {worst}/255 off the preset file ({share:.2%})"
+    before = _shot(run, "window_gestures", "before")
+    assert _matches(shot, _render(renderer, before))[1] > 0.05, "the old scene still shows"
+
+
+def test_orbit_and_zoom_change_what_the_window_shows(run: dict[str, Any],
+                                                     renderer: Renderer) -> None:
+    before = _shot(run, "window_gestures", "before")
+    assert _matches(before, _render(renderer, before))[0] <= 1
+    for name in ("orbited", "zoomed"):
+        shot = _shot(run, "window_gestures", name)
+        assert shot["scene_"].camera != before["scene_"].camera, f"{name}: the camera kept"
+        worst, share = _matches(shot, _render(renderer, shot))
+        assert worst <= 1, f"{name}: the window is {worst}/255 off its scene ({share:.2%})"
+        _, moved = _matches(shot, _view(before))
+        assert moved > 0.05, f"{name}: the window's picture did not change ({moved:.2%})"
+
+    def red(shot: dict[str, Any]) -> int:
+        v = _view(shot)
+        return int(((v[..., 0] > 60) & (v[..., 0] > 2 * v[..., 1] + 20)).sum())
+
+    zoomed = _shot(run, "window_gestures", "zoomed")
+    assert red(zoomed) > 1.1 * red(before), "zooming in shows the sphere larger"
+
+
+def test_tab_shows_the_view_over_the_whole_window(run: dict[str, Any],
+                                                  renderer: Renderer) -> None:
+    panels = _shot(run, "window_gestures", "panels")
+    presenting = _shot(run, "window_gestures", "presenting")
+    height, width = presenting["image"].shape[:2]
+    assert presenting["rect"] == [0, 0, width, height], "the view fills the window"
+    worst, share = _matches(presenting, _render(renderer, presenting))
+    assert worst <= 1, f"presenting: {worst}/255 off ({share:.2%})"
+    # With the panels, the view is narrower and the rest of the window is not the view.
+    x, _, w, _ = panels["rect"]
+    assert w < width and _matches(panels, _render(renderer, panels))[0] <= 1
+    full = renderer.render_image(panels["scene_"], width, height).astype(int)
+    beside = _off(panels["image"][:, x + w:], full[:, x + w:],
+                  _not_pointer(panels, panels["image"][:, x + w:].shape, (x + w, 0)))
+    assert (beside > 1).mean() > 0.5, "the panels are drawn beside the view"
+
+
+def test_f11_fills_the_screen_with_the_lab(run: dict[str, Any], renderer: Renderer) -> None:
+    shot = _shot(run, "window_gestures", "full_screen")
+    height, width = shot["image"].shape[:2]
+    assert [width, height] == shot["screen"], "the window covers the whole screen"
+    panels = _shot(run, "window_gestures", "panels")
+    assert shot["rect"][2] > panels["rect"][2] and shot["rect"][3] > panels["rect"][3]
+    worst, share = _matches(shot, _render(renderer, shot))
+    assert worst <= 1, f"full screen: {worst}/255 off ({share:.2%})"
+
+
+def test_the_moving_frame_on_screen_is_the_scene_at_that_moment(
+        run: dict[str, Any], renderer: Renderer) -> None:
+    """While the light orbits the view may show a reduced frame, stretched: it
+    must still be this scene, upright (close to its full render on average,
+    far from the upside-down one); reduced, it is not the full frame itself."""
+    shot = _shot(run, "window_gestures", "moving")
+    before = _shot(run, "window_gestures", "before")
+    assert shot["scene_"].lights[0].position != before["scene_"].lights[0].position
+    expected = _render(renderer, shot)
+    view = _view(shot)
+    keep = _not_pointer(shot, view.shape)
+    mean = np.abs(view - expected)[keep].mean()
+    assert mean < 2.0, f"{mean:.2f} levels from the scene's render on average"
+    assert np.abs(view - expected[::-1])[keep].mean() > 20 * max(mean, 0.5)
+    if shot["reduced"]:
+        assert shot["shown_size"][0] < shot["rect"][2]
+        assert (_off(view, expected, keep) > 1).mean() > 0.001, "a reduced frame is coarser"
+    else:
+        assert _matches(shot, expected)[0] <= 1
+
+
+def test_the_plots_draw_their_marks_for_the_probed_pixel(run: dict[str, Any]) -> None:
+    marked = _shot(run, "window_plot_marks", "plots_marked")
+    unmarked = _shot(run, "window_plot_marks", "plots_unmarked")
+    assert marked["probe"], "the Ctrl+click probed a pixel"
+    x, y, w, h = marked["panel"]
+    a, b = marked["image"][y:y + h, x:x + w], unmarked["image"][y:y + h, x:x + w]
+    changed = np.abs(a - b).max(axis=-1) > 40
+    # The marks (a point on each curve, a line at the probed value) and no
+    # more: a shifted or scrolled panel would change most of it.
+    assert 30 < changed.sum() < 0.1 * changed.size, f"{changed.sum()} panel pixels changed"

@@ -1,0 +1,174 @@
+"""Steps for tests/gui/driver.py that read the REAL window (issue 18): the
+pixels the X server holds for the lab's window after the frame was presented,
+not the view's offscreen framebuffer. tests/gui/test_window_pixels.py compares
+them with independent renders (the headless Renderer, frame_error's heat map).
+
+The capture is the X server's copy of the window (Pillow's XCB grab of the
+lab's client area): what a person at the screen sees, after ImGui drew the
+view's texture into the default framebuffer and the buffers were swapped.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from imgui_bundle import imgui
+
+from app import presets
+from app.gui.app import Lab
+from tests.gui.instrument_steps import _clean_scene
+from tests.gui.screen import cursor_at, flipped_blit, view_on_screen, view_rect, window_pixels
+
+Ctx = Any
+
+def _measure(ctx: Ctx, lab: Lab) -> None:
+    ctx.set_ref("//Controls")
+    ctx.item_open("Stats")
+    ctx.item_click("**/Measure")
+    for _ in range(600):  # the reference takes about a second; the lab stays live
+        ctx.yield_()
+        if lab.measurer.result is not None and not lab.measurer.busy \
+                and lab.measurer.result.scene == lab.state.scene:
+            break
+
+
+class Shots:
+    """Captures saved for the pytest side, each with the scene it should show,
+    where the view lay and where the cursor was."""
+
+    def __init__(self, out: Path, lab: Lab) -> None:
+        self.out, self.lab, self.saved = out, lab, {}
+
+    def keep(self, name: str, pixels: np.ndarray, **extra: Any) -> None:
+        path = self.out / f"window-{name}.npy"
+        np.save(path, pixels)
+        scene = self.out / f"window-{name}.toml"
+        scene.write_text(presets.dumps(self.lab.state.scene))
+        self.saved[name] = {"pixels": str(path), "scene": str(scene),
+                            "rect": list(view_rect(self.lab)),
+                            "cursor": list(cursor_at(self.lab)), **extra}
+
+
+def _off_the_panels(ctx: Ctx, lab: Lab) -> None:
+    """The mouse to the view's top-left corner: no tooltip over the view, no hover."""
+    x, y, _, _ = view_rect(lab)
+    ctx.mouse_move_to_pos(imgui.ImVec2(x + 4, y + 4))
+
+
+def step_window_view(ctx: Ctx, lab: Lab, out: Path) -> dict[str, Any]:
+    """The view on screen with the heat map off and on, and with a flipped blit."""
+    _clean_scene(ctx, lab)
+    shots = Shots(out, lab)
+    _off_the_panels(ctx, lab)
+    shots.keep("view", view_on_screen(ctx, lab))
+    with flipped_blit():
+        shots.keep("flipped", view_on_screen(ctx, lab))
+    _measure(ctx, lab)
+    ctx.item_check("**/Show the error heat map")
+    shown = lab.state.show_heatmap
+    _off_the_panels(ctx, lab)
+    shots.keep("heatmap", view_on_screen(ctx, lab))
+    with flipped_blit():
+        shots.keep("heatmap_flipped", view_on_screen(ctx, lab))
+    ctx.item_uncheck("//Controls/**/Show the error heat map")
+    ctx.item_close("//Controls/Stats")
+    return {"shots": shots.saved, "heatmap_shown": shown}
+
+
+def step_window_gestures(ctx: Ctx, lab: Lab, out: Path) -> dict[str, Any]:
+    """Orbit, zoom, Tab, F11 and the light's animation, each read off the
+    screen together with the scene it should show."""
+    _clean_scene(ctx, lab)
+    shots = Shots(out, lab)
+    ctx.set_ref("//Controls")
+    ctx.item_open("Scene")
+    ctx.combo_click("##preset/###specular-falloff")
+    _off_the_panels(ctx, lab)
+    shots.keep("preset", view_on_screen(ctx, lab), preset=lab.state.preset_name)
+    _clean_scene(ctx, lab)
+    _off_the_panels(ctx, lab)
+    shots.keep("before", view_on_screen(ctx, lab))
+    x, y, w, h = view_rect(lab)
+    ctx.mouse_move_to_pos(imgui.ImVec2(x + 0.3 * w, y + 0.4 * h))
+    ctx.mouse_down(0)
+    ctx.mouse_move_to_pos(imgui.ImVec2(x + 0.3 * w + 80, y + 0.4 * h + 20))
+    ctx.mouse_up(0)
+    shots.keep("orbited", view_on_screen(ctx, lab))
+    ctx.key_press(imgui.Key.mod_ctrl | imgui.Key.z)
+    ctx.mouse_move_to_pos(imgui.ImVec2(x + 0.4 * w, y + 0.4 * h))
+    ctx.mouse_wheel_y(2)
+    shots.keep("zoomed", view_on_screen(ctx, lab))
+    ctx.key_press(imgui.Key.mod_ctrl | imgui.Key.z)
+    _off_the_panels(ctx, lab)
+    shots.keep("panels", window_pixels(ctx, lab))
+    ctx.key_press(imgui.Key.tab)
+    shots.keep("presenting", window_pixels(ctx, lab))
+    ctx.key_press(imgui.Key.tab)
+    ctx.key_press(imgui.Key.f11)
+    shots.keep("full_screen", window_pixels(ctx, lab, 12), screen=list(_screen_size()))
+    ctx.key_press(imgui.Key.f11)
+    ctx.yield_(12)
+    # The light's orbit: the frame on screen while it moves (reduced or not).
+    ctx.set_ref("//Controls")
+    ctx.item_open("View and classroom")
+    ctx.item_check("**/Orbit the light")
+    _off_the_panels(ctx, lab)
+    ctx.yield_(10)
+    viewport = lab.viewport
+    shown = viewport.shown_texture if viewport else None
+    shots.keep("moving", view_on_screen(ctx, lab, 0),
+               reduced=bool(viewport and viewport.reduced),
+               shown_size=list(shown.size) if shown is not None else None)
+    ctx.item_uncheck("**/Orbit the light")
+    ctx.item_close("View and classroom")
+    ctx.yield_(3)
+    return {"shots": shots.saved}
+
+
+def step_window_plot_marks(ctx: Ctx, lab: Lab, out: Path) -> dict[str, Any]:
+    """The Plots panel with and without a probed pixel: its marks are drawn."""
+    from app.gui.app import PANEL_WINDOW
+    from tests.gui.instrument_steps import _ctrl_click, _highlight_pixel
+
+    _clean_scene(ctx, lab)
+    shots = Shots(out, lab)
+    x, y = _highlight_pixel(lab)
+    vx, vy, _, _ = view_rect(lab)
+    _ctrl_click(ctx, vx + x, vy + y)
+    probe = list(lab.state.probe_pixel or ())
+    ctx.set_ref("//Controls")
+    # Room for the plots: the sections above them closed, the panel at its end.
+    for section in ("Scene", "Lights", "Objects", "Material", "Shading", "Pixel probe"):
+        ctx.item_close(section)
+    ctx.item_open("Plots")
+    ctx.scroll_to_bottom("//Controls")
+    _off_the_panels(ctx, lab)
+    panel = imgui.internal.find_window_by_name(PANEL_WINDOW)
+    rect = [round(panel.pos.x), round(panel.pos.y), round(panel.size.x), round(panel.size.y)]
+    shots.keep("plots_marked", window_pixels(ctx, lab), panel=rect, probe=probe)
+    # The same panel, the same scroll, no probed pixel: no marks.
+    lab.state.probe_pixel = None
+    shots.keep("plots_unmarked", window_pixels(ctx, lab), panel=rect)
+    ctx.item_close("Plots")
+    for section in ("Scene", "Lights", "Objects", "Material", "Shading"):
+        ctx.item_open(section)
+    ctx.scroll_to_top("//Controls")
+    ctx.yield_(3)
+    return {"shots": shots.saved}
+
+
+def _screen_size() -> tuple[int, int]:
+    import glfw
+
+    mode = glfw.get_video_mode(glfw.get_primary_monitor())
+    return (mode.size.width, mode.size.height)
+
+
+STEPS: tuple[tuple[str, Callable[[Ctx, Lab, Path], dict[str, Any]]], ...] = (
+    ("window_view", step_window_view),
+    ("window_gestures", step_window_gestures),
+    ("window_plot_marks", step_window_plot_marks),
+)
