@@ -15,7 +15,8 @@ should catch it there (PYTHONPATH pointing at the copy):
              its signature, so new functions are mutated too;
   reference  app/reference.py: every function named like a GLSL function
              (the same equation in float64), plus the functions that sum the
-             terms (names with light, shade or term in them, and _finish).
+             terms (ambient, shade_terms, names with light or term in them,
+             and _finish).
 
 The mutation operators: swapped arithmetic (+ -, * /), shifted comparisons
 (< <=, > >=, == !=), max(x, 0) -> abs(x) and back, dropped clamps (max, min,
@@ -31,22 +32,27 @@ import argparse
 import ast
 import copy
 import os
+import queue
 import re
 import shutil
 import subprocess
 import sys
 import tempfile
+import threading
 import time
 from collections.abc import Iterator
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 GLSL = "shaders/lighting.glsl"
 REFERENCE = "app/reference.py"
+# Fastest and sharpest first: pytest stops at the first failure (-x).
+EDGES = "tests/test_properties.py::test_the_equations_edges_match_the_reference"
 TESTS = {
-    "glsl": ["tests/test_gpu_vs_reference.py", "tests/test_fixed_function.py"],
-    "reference": ["tests/test_reference.py", "tests/test_gpu_vs_reference.py"],
+    "glsl": [EDGES, "tests/test_gpu_vs_reference.py", "tests/test_fixed_function.py"],
+    "reference": [EDGES, "tests/test_reference.py", "tests/test_gpu_vs_reference.py"],
 }
 TIMEOUT_S = 300
 IGNORE = shutil.ignore_patterns(".git", ".venv", "__pycache__", "*.pyc", ".pytest_cache",
@@ -152,7 +158,7 @@ class _Mutator(ast.NodeTransformer):
         self.count += 1
         return hit
 
-    def visit_BinOp(self, node: ast.BinOp) -> ast.AST:  # noqa: N802 (ast's names)
+    def visit_BinOp(self, node: ast.BinOp) -> ast.AST:
         self.generic_visit(node)
         swaps = {ast.Add: ast.Sub, ast.Sub: ast.Add, ast.Mult: ast.Div, ast.Div: ast.Mult}
         new = swaps.get(type(node.op))
@@ -160,7 +166,7 @@ class _Mutator(ast.NodeTransformer):
             node.op = new()
         return node
 
-    def visit_Compare(self, node: ast.Compare) -> ast.AST:  # noqa: N802
+    def visit_Compare(self, node: ast.Compare) -> ast.AST:
         self.generic_visit(node)
         swaps = {ast.Lt: ast.LtE, ast.LtE: ast.Lt, ast.Gt: ast.GtE, ast.GtE: ast.Gt,
                  ast.Eq: ast.NotEq}
@@ -170,21 +176,21 @@ class _Mutator(ast.NodeTransformer):
                 node.ops[i] = new()
         return node
 
-    def visit_UnaryOp(self, node: ast.UnaryOp) -> ast.AST:  # noqa: N802
+    def visit_UnaryOp(self, node: ast.UnaryOp) -> ast.AST:
         self.generic_visit(node)
         if isinstance(node.op, ast.USub) and not isinstance(node.operand, ast.Constant) \
                 and self._hit(node, "negation dropped"):
             return node.operand
         return node
 
-    def visit_Constant(self, node: ast.Constant) -> ast.AST:  # noqa: N802
+    def visit_Constant(self, node: ast.Constant) -> ast.AST:
         if isinstance(node.value, float) and self._hit(node, f"constant {node.value!r}"):
             new = 0.1 if node.value == 0.0 else node.value * 1.1
             self.what += f" -> {new!r}"
             return ast.copy_location(ast.Constant(new), node)
         return node
 
-    def visit_Call(self, node: ast.Call) -> ast.AST:  # noqa: N802
+    def visit_Call(self, node: ast.Call) -> ast.AST:
         self.generic_visit(node)
         f = node.func
         name = f.attr if isinstance(f, ast.Attribute) else f.id if isinstance(f, ast.Name) else ""
@@ -218,8 +224,8 @@ def _reference_functions(tree: ast.Module, glsl_names: set[str]) -> list[ast.Fun
         if not isinstance(node, ast.FunctionDef):
             continue
         name = node.name.lstrip("_")
-        if name in glsl_names or name == "finish" or name == "ambient" \
-                or any(k in name for k in ("light", "shade", "term")):
+        if name in glsl_names or name in ("finish", "ambient", "shade_terms") \
+                or any(k in name for k in ("light", "term")):
             chosen.append(node)
     return chosen
 
@@ -276,7 +282,7 @@ def run_tests(tree: Path, tests: list[str]) -> tuple[str, str]:
         return "survived", ""
     out = proc.stdout + proc.stderr
     failed = next((ln for ln in out.splitlines() if ln.startswith(("FAILED", "ERROR"))), "")
-    if "ShaderCompileError" in out or "compile" in failed.lower() and "glsl" in out.lower():
+    if "ShaderCompileError" in out:
         return "stillborn", failed
     return "killed", failed
 
@@ -294,37 +300,57 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--list", action="store_true", help="list the mutants, run nothing")
     ap.add_argument("--limit", type=int, default=0, help="run only the first N mutants")
     ap.add_argument("--only", default="", help="run only mutants whose 'where' contains this")
+    ap.add_argument("--ids", default="", help="run only these mutants (numbers from --list)")
+    ap.add_argument("--jobs", type=int, default=1, help="mutants run at once (one tree each)")
     ap.add_argument("--markdown", type=Path, help="write the report as Markdown here")
     args = ap.parse_args(argv)
     targets = ["glsl", "reference"] if args.target == "all" else [args.target]
     with tempfile.TemporaryDirectory(prefix="lightlab-mutants-") as tmp:
-        tree = Path(tmp) / "tree"
-        shutil.copytree(ROOT, tree, ignore=IGNORE)
-        mutants = [m for m in all_mutants(tree, targets) if args.only in m.where]
+        trees = [Path(tmp) / f"tree{j}" for j in range(max(args.jobs, 1))]
+        for tree in trees:
+            shutil.copytree(ROOT, tree, ignore=IGNORE)
+        numbered = list(enumerate(all_mutants(trees[0], targets), 1))
+        wanted = {int(i) for i in args.ids.split(",") if i.strip()}
+        mutants = [m for i, m in numbered if args.only in m.where and (not wanted or i in wanted)]
+        ids = {id(m): i for i, m in numbered}
         if args.limit:
             mutants = mutants[:args.limit]
         if args.list:
             for m in mutants:
-                print(f"{m.target:9s} {m.where:32s} {m.what}")
+                print(f"#{ids[id(m)]:<4d} {m.target:9s} {m.where:32s} {m.what}")
             print(f"{len(mutants)} mutants")
             return 0
-        originals = {p: (tree / p).read_text() for p in (GLSL, REFERENCE)}
+        originals = {p: (trees[0] / p).read_text() for p in (GLSL, REFERENCE)}
         for target in targets:  # the unmutated tree must pass, or nothing is measured
-            status, failed = run_tests(tree, TESTS[target])
+            status, failed = run_tests(trees[0], TESTS[target])
             if status != "survived":
                 print(f"the unmutated tree fails its {target} tests: {failed}", file=sys.stderr)
                 return 1
-        results: list[tuple[Mutant, str, str]] = []
         start = time.monotonic()
-        for i, m in enumerate(mutants, 1):
-            write_text(tree / m.path, m.text)
+        free: queue.Queue[Path] = queue.Queue()
+        for tree in trees:
+            free.put(tree)
+        done = [0]
+        lock = threading.Lock()
+
+        def one(m: Mutant) -> tuple[Mutant, str, str]:
+            tree = free.get()
             try:
-                status, failed = run_tests(tree, TESTS[m.target])
+                write_text(tree / m.path, m.text)
+                try:
+                    status, failed = run_tests(tree, TESTS[m.target])
+                finally:
+                    write_text(tree / m.path, originals[m.path])
             finally:
-                write_text(tree / m.path, originals[m.path])
-            results.append((m, status, failed))
-            print(f"[{i}/{len(mutants)}] {status:9s} {m.target:9s} {m.where:32s} {m.what}",
-                  flush=True)
+                free.put(tree)
+            with lock:
+                done[0] += 1
+                print(f"[{done[0]}/{len(mutants)}] #{ids[id(m)]:<4d} {status:9s} {m.target:9s} "
+                      f"{m.where:32s} {m.what}", flush=True)
+            return m, status, failed
+
+        with ThreadPoolExecutor(len(trees)) as pool:
+            results = list(pool.map(one, mutants))
     report = _report(results, time.monotonic() - start)
     print(report)
     if args.markdown:

@@ -16,6 +16,7 @@ import math
 from dataclasses import replace
 
 import numpy as np
+import pytest
 from hypothesis import HealthCheck, given, note, settings
 from hypothesis import strategies as st
 
@@ -198,3 +199,75 @@ def test_a_bright_scene_drawn_wrong_fails_the_property(renderer: Renderer) -> No
     clamped = np.abs(renderer.render_image(brighter, W, H, dtype="f32").astype(np.float64)
                      - reference.render(scene, W, H).color).max()
     assert clamped < cat.scene_tolerance(scene, 0.5), "the old comparison let it pass"
+
+
+def _edge(name: str) -> Scene:
+    """Scenes at the equation's edges, where a wrong comparison, guard or
+    constant shows and a lesson's scene does not (found by tests/mutation.py)."""
+    m = Material(ka=(0.2, 0.1, 0.1), kd=(0.6, 0.4, 0.3), ks=(0.7, 0.7, 0.7), shininess=20.0)
+    sphere = SceneObject(mesh="sphere", resolution=24, material=m)
+    sun = Light(type=LightType.DIRECTIONAL, direction=(-0.3, -0.4, -1.0))
+    bulb = Light(type=LightType.POINT, position=(0.8, 0.9, 1.6), attenuation=(1.0, 0.3, 0.2),
+                 ambient=(0.3, 0.2, 0.1))
+    spot = Light(type=LightType.SPOT, position=(0.0, 0.0, 2.5), direction=(0.1, 0.1, -1.0),
+                 spot_cutoff=25.0, spot_exponent=8.0, attenuation=(0.5, 0.2, 0.1))
+    base = Scene(camera=Camera(eye=(0.0, 0.0, 3.5), fov_y=40.0), lights=(bulb,),
+                 objects=(sphere,))
+    shading = base.shading
+    if name == "shininess 0, Phong":  # 0^0 = 1 and x^0 = 1: ks Ls wherever N.L > 0
+        return replace(base, objects=(replace(sphere, material=replace(m, shininess=0.0)),))
+    if name == "shininess 0, Blinn":
+        return replace(base, objects=(replace(sphere, material=replace(m, shininess=0.0)),),
+                       shading=replace(shading, specular=SpecularModel.BLINN))
+    if name == "shininess 0.5, infinite viewer":  # x^n for n < 1 near the terminator
+        return replace(base, lights=(sun,), shading=replace(shading, local_viewer=False),
+                       objects=(replace(sphere, material=replace(m, shininess=0.5)),))
+    if name == "spot":
+        return replace(base, lights=(spot,))
+    if name == "spot, cutoff 0":  # a cone of no width lights nothing
+        return replace(base, lights=(replace(spot, spot_cutoff=0.0), sun))
+    if name == "spot, exponent 0, cutoff 90":
+        return replace(base, lights=(replace(spot, spot_cutoff=90.0, spot_exponent=0.0),))
+    if name == "no constant attenuation":  # kc = 0: 1/(kl d + kq d^2), the light close by
+        return replace(base, lights=(replace(bulb, position=(0.3, 0.4, 1.3),
+                                             attenuation=(0.0, 0.5, 0.5)),))
+    if name == "abs sides, from below":  # the floor seen from below, lit from above
+        plane = SceneObject(mesh="plane", resolution=4, material=m,
+                            transform=Transform(scale=(2.0, 1.0, 2.0)))
+        return replace(base, camera=Camera(eye=(0.3, -2.5, 1.5), fov_y=50.0),
+                       lights=(replace(bulb, position=(0.5, 1.5, 0.5)),), objects=(plane,),
+                       shading=replace(shading, sides=Sides.ABS))
+    if name == "two sides, from below":
+        plane = SceneObject(mesh="plane", resolution=4, material=m,
+                            transform=Transform(scale=(2.0, 1.0, 2.0)))
+        return replace(base, camera=Camera(eye=(0.3, -2.5, 1.5), fov_y=50.0),
+                       lights=(replace(bulb, position=(0.5, -1.5, 0.5)),), objects=(plane,),
+                       shading=replace(shading, sides=Sides.TWO))
+    if name == "emission, ambient only":
+        dark = replace(m, kd=(0.0, 0.0, 0.0), ks=(0.0, 0.0, 0.0), emission=(0.2, 0.1, 0.3))
+        return replace(base, objects=(replace(sphere, material=dark),))
+    if name == "bright, clamped":  # clamping, per pixel and per vertex
+        return replace(base, lights=(replace(bulb, intensity=3.0), sun),
+                       shading=replace(shading, frequency=Frequency.GOURAUD))
+    raise KeyError(name)
+
+
+EDGES = ("shininess 0, Phong", "shininess 0, Blinn", "shininess 0.5, infinite viewer", "spot",
+         "spot, cutoff 0", "spot, exponent 0, cutoff 90", "no constant attenuation",
+         "abs sides, from below", "two sides, from below", "emission, ambient only",
+         "bright, clamped")
+
+
+@pytest.mark.parametrize("name", EDGES)
+def test_the_equations_edges_match_the_reference(renderer: Renderer, name: str) -> None:
+    scene = _edge(name)
+    over, line = _beyond(renderer, scene)
+    assert over <= cat.DISCONTINUITY_PIXELS, line
+    # Clamped too, as the class sees it: within the scene's tolerance.
+    gpu = renderer.render_image(scene, W, H, dtype="f32").astype(np.float64)
+    ref = reference.render(scene, W, H)
+    mask = ref.interior(margin=1)
+    assert mask.sum() > 0.2 * W * H, "the object fills the frame"
+    err = np.abs(gpu - ref.color).max(axis=-1)[mask]
+    assert (err > cat.scene_tolerance(scene, 0.5)).sum() <= cat.DISCONTINUITY_PIXELS, (
+        f"clamped: max error {err.max():.2e}")
