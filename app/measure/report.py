@@ -1123,7 +1123,7 @@ def plot(report: Report, path: Path) -> str:
         from matplotlib import ticker
     except ImportError:
         return ("skipped: matplotlib is not installed "
-                "(pip install -e '.[report]' to draw it)")
+                "(it is one of the lab's dependencies: pip install matplotlib)")
     recs = [r.record() for r in report.plotted_rows()]
     sizes = sorted({(int(r["width"]), int(r["height"])) for r in recs})
     exps = list(report.config.exponents)
