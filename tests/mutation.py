@@ -51,7 +51,7 @@ REFERENCE = "app/reference.py"
 # Fastest and sharpest first: pytest stops at the first failure (-x).
 EDGES = "tests/test_properties.py::test_the_equations_edges_match_the_reference"
 TESTS = {
-    "glsl": [EDGES, "tests/test_gpu_vs_reference.py", "tests/test_fixed_function.py"],
+    "glsl": [EDGES, "tests/test_gpu_vs_reference.py"],
     "reference": [EDGES, "tests/test_reference.py", "tests/test_gpu_vs_reference.py"],
 }
 TIMEOUT_S = 300

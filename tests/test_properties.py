@@ -207,13 +207,17 @@ def _edge(name: str) -> Scene:
     m = Material(ka=(0.2, 0.1, 0.1), kd=(0.6, 0.4, 0.3), ks=(0.7, 0.7, 0.7), shininess=20.0)
     sphere = SceneObject(mesh="sphere", resolution=24, material=m)
     sun = Light(type=LightType.DIRECTIONAL, direction=(-0.3, -0.4, -1.0))
-    bulb = Light(type=LightType.POINT, position=(0.8, 0.9, 1.6), attenuation=(1.0, 0.3, 0.2),
+    bulb = Light(type=LightType.POINT, position=(0.3, 0.4, 3.0), attenuation=(1.0, 0.3, 0.2),
                  ambient=(0.3, 0.2, 0.1))
     spot = Light(type=LightType.SPOT, position=(0.0, 0.0, 2.5), direction=(0.1, 0.1, -1.0),
                  spot_cutoff=25.0, spot_exponent=8.0, attenuation=(0.5, 0.2, 0.1))
+    # Per-pixel Phong with a local viewer (Shading's defaults are OpenGL's:
+    # Gouraud, Blinn, an infinite viewer), the light near the eye so that the
+    # rim has N.L > 0 but R.V < 0.
+    shading = Shading(frequency=Frequency.PHONG, specular=SpecularModel.PHONG,
+                      local_viewer=True)
     base = Scene(camera=Camera(eye=(0.0, 0.0, 3.5), fov_y=40.0), lights=(bulb,),
-                 objects=(sphere,))
-    shading = base.shading
+                 objects=(sphere,), shading=shading)
     if name == "shininess 0, Phong":  # 0^0 = 1 and x^0 = 1: ks Ls wherever N.L > 0
         return replace(base, objects=(replace(sphere, material=replace(m, shininess=0.0)),))
     if name == "shininess 0, Blinn":
@@ -243,6 +247,15 @@ def _edge(name: str) -> Scene:
         return replace(base, camera=Camera(eye=(0.3, -2.5, 1.5), fov_y=50.0),
                        lights=(replace(bulb, position=(0.5, -1.5, 0.5)),), objects=(plane,),
                        shading=replace(shading, sides=Sides.TWO))
+    if name == "eye close to the floor":  # |eye - P| below 0.3: V from a short vector
+        plane = SceneObject(mesh="plane", resolution=8, material=m,
+                            transform=Transform(scale=(2.0, 1.0, 2.0)))
+        return replace(base, camera=Camera(eye=(0.0, 0.2, 0.3), target=(0.0, 0.0, -0.2),
+                                           fov_y=60.0, near=0.02),
+                       lights=(replace(bulb, position=(0.1, 0.5, 0.2)),), objects=(plane,))
+    if name == "Blinn, infinite viewer, sun":
+        return replace(base, lights=(sun,), shading=replace(shading, specular=SpecularModel.BLINN,
+                                                            local_viewer=False))
     if name == "emission, ambient only":
         dark = replace(m, kd=(0.0, 0.0, 0.0), ks=(0.0, 0.0, 0.0), emission=(0.2, 0.1, 0.3))
         return replace(base, objects=(replace(sphere, material=dark),))
@@ -254,8 +267,8 @@ def _edge(name: str) -> Scene:
 
 EDGES = ("shininess 0, Phong", "shininess 0, Blinn", "shininess 0.5, infinite viewer", "spot",
          "spot, cutoff 0", "spot, exponent 0, cutoff 90", "no constant attenuation",
-         "abs sides, from below", "two sides, from below", "emission, ambient only",
-         "bright, clamped")
+         "abs sides, from below", "two sides, from below", "eye close to the floor",
+         "Blinn, infinite viewer, sun", "emission, ambient only", "bright, clamped")
 
 
 @pytest.mark.parametrize("name", EDGES)
