@@ -29,7 +29,7 @@ def window_pixels(ctx: Ctx, lab: Lab, frames: int = SETTLE) -> np.ndarray:
     if frames:
         ctx.yield_(frames)
     assert lab.window is not None, "no glfw window to read"
-    handle = lab.window.handle
+    handle: Any = getattr(lab.window, "handle", None)
     x, y = glfw.get_window_pos(handle)
     w, h = glfw.get_framebuffer_size(handle)
     shot = ImageGrab.grab(bbox=(x, y, x + w, y + h), xdisplay=os.environ["DISPLAY"])

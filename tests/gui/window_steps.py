@@ -40,7 +40,8 @@ class Shots:
     where the view lay and where the cursor was."""
 
     def __init__(self, out: Path, lab: Lab) -> None:
-        self.out, self.lab, self.saved = out, lab, {}
+        self.out, self.lab = out, lab
+        self.saved: dict[str, dict[str, Any]] = {}
 
     def keep(self, name: str, pixels: np.ndarray, **extra: Any) -> None:
         path = self.out / f"window-{name}.npy"
