@@ -256,6 +256,46 @@ def _edge(name: str) -> Scene:
     if name == "Blinn, infinite viewer, sun":
         return replace(base, lights=(sun,), shading=replace(shading, specular=SpecularModel.BLINN,
                                                             local_viewer=False))
+    if name == "Blinn, the light straight at the eye":  # L + V = 0 exactly: H undefined
+        plane = SceneObject(mesh="plane", resolution=4, material=m,
+                            transform=Transform(rotation=(-90.0, 0.0, 0.0)))  # faces away
+        return replace(base, lights=(replace(sun, direction=(0.0, 0.0, 1.0)),), objects=(plane,),
+                       shading=replace(shading, specular=SpecularModel.BLINN,
+                                       local_viewer=False))
+    if name == "grazing light, mirror view":  # N.L = 0.06, the eye along R: a bright glint
+        plane = SceneObject(mesh="plane", resolution=8, material=replace(m, shininess=10.0),
+                            transform=Transform(scale=(2.0, 1.0, 2.0)))
+        elevation = math.asin(0.06)
+        return replace(base, lights=(replace(sun, direction=(0.0, -0.06, -math.sqrt(1 - 0.0036))),),
+                       camera=Camera(eye=(0.0, 5.0 * math.sin(elevation),
+                                          -5.0 * math.cos(elevation)), fov_y=4.0),
+                       objects=(plane,))
+    if name == "grazing light, mirror view, Blinn":
+        scene = _edge("grazing light, mirror view")
+        return replace(scene, shading=replace(scene.shading, specular=SpecularModel.BLINN))
+    if name in ("one side, from below", "one side, from below, Blinn"):
+        # A back face seen under one-sided lighting: N.L > 0 but N.V < 0 (and N.H < 0).
+        plane = SceneObject(mesh="plane", resolution=4, material=replace(m, shininess=0.5),
+                            transform=Transform(scale=(2.0, 1.0, 2.0)))
+        model = SpecularModel.BLINN if name.endswith("Blinn") else SpecularModel.PHONG
+        return replace(base, camera=Camera(eye=(0.3, -2.5, 1.5), fov_y=50.0),
+                       lights=(replace(bulb, position=(-2.0, 0.4, -1.0)),), objects=(plane,),
+                       shading=replace(shading, specular=model))
+    if name == "grazing light, abs sides":
+        scene = _edge("grazing light, mirror view")
+        return replace(scene, shading=replace(scene.shading, sides=Sides.ABS))
+    if name == "spot, cutoff 90, exponent 2":  # cosines near 0 far out on a wide floor
+        plane = SceneObject(mesh="plane", resolution=8, material=m,
+                            transform=Transform(scale=(6.0, 1.0, 6.0)))
+        return replace(base, camera=Camera(eye=(0.0, 2.5, 4.0), target=(0.0, 0.0, -1.0),
+                                           fov_y=60.0),
+                       lights=(replace(spot, position=(0.0, 0.15, 0.0), direction=(0.0, -1.0, 0.0),
+                                       spot_cutoff=90.0, spot_exponent=2.0,
+                                       attenuation=(1.0, 0.0, 0.0)),), objects=(plane,))
+    if name == "light just above the surface":  # d < 0.1 around the light's foot
+        return replace(base, camera=Camera(eye=(0.0, 0.0, 3.5), fov_y=12.0),
+                       lights=(replace(bulb, position=(0.0, 0.0, 1.03),
+                                       attenuation=(1.0, 0.0, 0.0)),))
     if name == "emission, ambient only":
         dark = replace(m, kd=(0.0, 0.0, 0.0), ks=(0.0, 0.0, 0.0), emission=(0.2, 0.1, 0.3))
         return replace(base, objects=(replace(sphere, material=dark),))
@@ -268,7 +308,11 @@ def _edge(name: str) -> Scene:
 EDGES = ("shininess 0, Phong", "shininess 0, Blinn", "shininess 0.5, infinite viewer", "spot",
          "spot, cutoff 0", "spot, exponent 0, cutoff 90", "no constant attenuation",
          "abs sides, from below", "two sides, from below", "eye close to the floor",
-         "Blinn, infinite viewer, sun", "emission, ambient only", "bright, clamped")
+         "Blinn, infinite viewer, sun", "Blinn, the light straight at the eye",
+         "grazing light, mirror view", "grazing light, mirror view, Blinn",
+         "grazing light, abs sides", "one side, from below", "one side, from below, Blinn",
+         "spot, cutoff 90, exponent 2", "light just above the surface",
+         "emission, ambient only", "bright, clamped")
 
 
 @pytest.mark.parametrize("name", EDGES)
