@@ -247,11 +247,12 @@ def _edge(name: str) -> Scene:
         return replace(base, camera=Camera(eye=(0.3, -2.5, 1.5), fov_y=50.0),
                        lights=(replace(bulb, position=(0.5, -1.5, 0.5)),), objects=(plane,),
                        shading=replace(shading, sides=Sides.TWO))
-    if name == "eye close to the floor":  # |eye - P| below 0.3: V from a short vector
+    if name == "eye close to the floor":  # V from a short vector
         plane = SceneObject(mesh="plane", resolution=8, material=m,
                             transform=Transform(scale=(2.0, 1.0, 2.0)))
-        return replace(base, camera=Camera(eye=(0.0, 0.2, 0.3), target=(0.0, 0.0, -0.2),
-                                           fov_y=60.0, near=0.02),
+        # Looking straight down from 0.08: every |eye - P| is below 0.1.
+        return replace(base, camera=Camera(eye=(0.0, 0.08, 0.0), target=(0.0, 0.0, 0.0),
+                                           up=(0.0, 0.0, -1.0), fov_y=60.0, near=0.01),
                        lights=(replace(bulb, position=(0.1, 0.5, 0.2)),), objects=(plane,))
     if name == "Blinn, infinite viewer, sun":
         return replace(base, lights=(sun,), shading=replace(shading, specular=SpecularModel.BLINN,
