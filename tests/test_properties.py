@@ -5,15 +5,18 @@ Scenes are drawn from the documented ranges (app/limits.py): any mesh,
 frequency, specular model and sides; shininess from 0 to 1e5, Warn exponents
 to 1e4, cutoffs from 0 to 90 degrees, intensities from 1e-8 to 1e6, any
 attenuation. Each scene's tolerance comes from its own numbers
-(catalogue.scene_tolerance). Hypothesis is derandomised so CI sees the same
-scenes every run.
+(catalogue.scene_tolerance), and is held against unclamped frames (a clamped
+frame cannot be off by more than 1, while a bright scene's tolerance is more).
+Hypothesis is derandomised so CI sees the same scenes every run.
 """
 
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
 import numpy as np
+import pytest
 from hypothesis import HealthCheck, given, note, settings
 from hypothesis import strategies as st
 
@@ -135,13 +138,17 @@ def scenes(draw: st.DrawFn) -> Scene:
     return scene
 
 
-@settings(max_examples=25, deadline=None, derandomize=True, database=None,
-          suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.too_slow])
-@given(scene=scenes())
-def test_random_scenes_match_the_reference(renderer: Renderer, scene: Scene) -> None:
-    gpu = renderer.render_image(scene, W, H, dtype="f32").astype(np.float64)
+def _beyond(renderer: Renderer, scene: Scene, drawn: Scene | None = None) -> tuple[int, str]:
+    """Pixels where the GPU's unclamped float32 frame of `drawn` (default: the
+    scene) is farther from the unclamped float64 reference of `scene` than the
+    scene's tolerance, and a line saying how far.
+
+    Unclamped on both sides: the tolerance grows with the lights' intensity
+    (float32's error does), so clamped frames, which cannot differ by more
+    than 1, would make every bright scene pass whatever the GPU drew."""
+    gpu = renderer.render_image(drawn or scene, W, H, dtype="f32", clamp=False).astype(np.float64)
     assert np.isfinite(gpu).all(), "NaN or Inf in the GPU frame"
-    ref = reference.render(scene, W, H)
+    ref = reference.render(scene, W, H, clamp=False)
     assert np.isfinite(ref.color).all(), "NaN or Inf in the reference"
     mask = ref.interior(margin=1)
     if scene.shading.frequency is Frequency.FLAT:
@@ -151,8 +158,174 @@ def test_random_scenes_match_the_reference(renderer: Renderer, scene: Scene) -> 
     tolerance = cat.scene_tolerance(scene, max(nearest, 0.5))
     err = np.abs(gpu - ref.color).max(axis=-1)[mask]
     over = int((err > tolerance).sum())
-    note(f"{mask.sum()} pixels compared, tolerance {tolerance:.2e}, max error "
-         f"{err.max() if err.size else 0.0:.2e}")
-    assert over <= cat.DISCONTINUITY_PIXELS, (
-        f"{over} of {err.size} pixels beyond {tolerance:.2e} (max {err.max():.2e})"
+    return over, (f"{over} of {err.size} pixels beyond {tolerance:.2e} (max error "
+                  f"{err.max() if err.size else 0.0:.2e}, largest value {ref.color.max():.2e})")
+
+
+@settings(max_examples=25, deadline=None, derandomize=True, database=None,
+          suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.too_slow])
+@given(scene=scenes())
+def test_random_scenes_match_the_reference(renderer: Renderer, scene: Scene) -> None:
+    over, line = _beyond(renderer, scene)
+    note(line)
+    assert over <= cat.DISCONTINUITY_PIXELS, line
+
+
+def _bright(factor: float = 1.0) -> Scene:
+    """A sun at the top of the documented intensity range, on a sphere."""
+    return Scene(
+        camera=Camera(eye=(0.0, 0.0, 4.0), fov_y=30.0),
+        lights=(Light(type=LightType.DIRECTIONAL, direction=(-0.4, -0.5, -1.0),
+                      intensity=1e6 * factor),),
+        objects=(SceneObject(mesh="sphere", resolution=24,
+                             material=Material(kd=(0.6, 0.3, 0.2), ks=(0.5, 0.5, 0.5),
+                                               shininess=30.0)),),
     )
+
+
+def test_a_bright_scene_drawn_wrong_fails_the_property(renderer: Renderer) -> None:
+    """Negative control: at intensity 1e6 (tolerance about 1) the property
+    still sees a GPU frame drawn with the light 0.1% too bright, or with the
+    shininess 30 -> 31; with clamped frames both would pass."""
+    scene = _bright()
+    assert _beyond(renderer, scene)[0] <= cat.DISCONTINUITY_PIXELS
+    assert cat.scene_tolerance(scene, 0.5) > 0.5, "the tolerance a clamped frame never reaches"
+    brighter = _bright(1.001)
+    assert _beyond(renderer, scene, brighter)[0] > 100
+    obj = scene.objects[0]
+    shinier = replace(scene, objects=(replace(obj, material=replace(obj.material,
+                                                                     shininess=31.0)),))
+    assert _beyond(renderer, scene, shinier)[0] > 20
+    clamped = np.abs(renderer.render_image(brighter, W, H, dtype="f32").astype(np.float64)
+                     - reference.render(scene, W, H).color).max()
+    assert clamped < cat.scene_tolerance(scene, 0.5), "the old comparison let it pass"
+
+
+def _edge(name: str) -> Scene:
+    """Scenes at the equation's edges, where a wrong comparison, guard or
+    constant shows and a lesson's scene does not (found by tests/mutation.py)."""
+    m = Material(ka=(0.2, 0.1, 0.1), kd=(0.6, 0.4, 0.3), ks=(0.7, 0.7, 0.7), shininess=20.0)
+    sphere = SceneObject(mesh="sphere", resolution=24, material=m)
+    sun = Light(type=LightType.DIRECTIONAL, direction=(-0.3, -0.4, -1.0))
+    bulb = Light(type=LightType.POINT, position=(0.3, 0.4, 3.0), attenuation=(1.0, 0.3, 0.2),
+                 ambient=(0.3, 0.2, 0.1))
+    spot = Light(type=LightType.SPOT, position=(0.0, 0.0, 2.5), direction=(0.1, 0.1, -1.0),
+                 spot_cutoff=25.0, spot_exponent=8.0, attenuation=(0.5, 0.2, 0.1))
+    # Per-pixel Phong with a local viewer (Shading's defaults are OpenGL's:
+    # Gouraud, Blinn, an infinite viewer), the light near the eye so that the
+    # rim has N.L > 0 but R.V < 0.
+    shading = Shading(frequency=Frequency.PHONG, specular=SpecularModel.PHONG,
+                      local_viewer=True)
+    base = Scene(camera=Camera(eye=(0.0, 0.0, 3.5), fov_y=40.0), lights=(bulb,),
+                 objects=(sphere,), shading=shading)
+    if name == "shininess 0, Phong":  # 0^0 = 1 and x^0 = 1: ks Ls wherever N.L > 0
+        return replace(base, objects=(replace(sphere, material=replace(m, shininess=0.0)),))
+    if name == "shininess 0, Blinn":
+        return replace(base, objects=(replace(sphere, material=replace(m, shininess=0.0)),),
+                       shading=replace(shading, specular=SpecularModel.BLINN))
+    if name == "shininess 0.5, infinite viewer":  # x^n for n < 1 near the terminator
+        return replace(base, lights=(sun,), shading=replace(shading, local_viewer=False),
+                       objects=(replace(sphere, material=replace(m, shininess=0.5)),))
+    if name == "spot":
+        return replace(base, lights=(spot,))
+    if name == "spot, cutoff 0":  # a cone of no width lights nothing
+        return replace(base, lights=(replace(spot, spot_cutoff=0.0), sun))
+    if name == "spot, exponent 0, cutoff 90":
+        return replace(base, lights=(replace(spot, spot_cutoff=90.0, spot_exponent=0.0),))
+    if name == "no constant attenuation":  # kc = 0: 1/(kl d + kq d^2), the light close by
+        return replace(base, lights=(replace(bulb, position=(0.3, 0.4, 1.3),
+                                             attenuation=(0.0, 0.5, 0.5)),))
+    if name == "abs sides, from below":  # the floor seen from below, lit from above
+        plane = SceneObject(mesh="plane", resolution=4, material=m,
+                            transform=Transform(scale=(2.0, 1.0, 2.0)))
+        return replace(base, camera=Camera(eye=(0.3, -2.5, 1.5), fov_y=50.0),
+                       lights=(replace(bulb, position=(0.5, 1.5, 0.5)),), objects=(plane,),
+                       shading=replace(shading, sides=Sides.ABS))
+    if name == "two sides, from below":
+        plane = SceneObject(mesh="plane", resolution=4, material=m,
+                            transform=Transform(scale=(2.0, 1.0, 2.0)))
+        return replace(base, camera=Camera(eye=(0.3, -2.5, 1.5), fov_y=50.0),
+                       lights=(replace(bulb, position=(0.5, -1.5, 0.5)),), objects=(plane,),
+                       shading=replace(shading, sides=Sides.TWO))
+    if name == "eye close to the floor":  # V from a short vector
+        plane = SceneObject(mesh="plane", resolution=8, material=m,
+                            transform=Transform(scale=(2.0, 1.0, 2.0)))
+        # Looking straight down from 0.08: every |eye - P| is below 0.1.
+        return replace(base, camera=Camera(eye=(0.0, 0.08, 0.0), target=(0.0, 0.0, 0.0),
+                                           up=(0.0, 0.0, -1.0), fov_y=60.0, near=0.01),
+                       lights=(replace(bulb, position=(0.1, 0.5, 0.2)),), objects=(plane,))
+    if name == "Blinn, infinite viewer, sun":
+        return replace(base, lights=(sun,), shading=replace(shading, specular=SpecularModel.BLINN,
+                                                            local_viewer=False))
+    if name == "Blinn, the light straight at the eye":  # L + V = 0 exactly: H undefined
+        plane = SceneObject(mesh="plane", resolution=4, material=m,
+                            transform=Transform(rotation=(-90.0, 0.0, 0.0)))  # faces away
+        return replace(base, lights=(replace(sun, direction=(0.0, 0.0, 1.0)),), objects=(plane,),
+                       shading=replace(shading, specular=SpecularModel.BLINN,
+                                       local_viewer=False))
+    if name == "grazing light, mirror view":  # N.L = 0.06, the eye along R: a bright glint
+        plane = SceneObject(mesh="plane", resolution=8, material=replace(m, shininess=10.0),
+                            transform=Transform(scale=(2.0, 1.0, 2.0)))
+        elevation = math.asin(0.06)
+        return replace(base, lights=(replace(sun, direction=(0.0, -0.06, -math.sqrt(1 - 0.0036))),),
+                       camera=Camera(eye=(0.0, 5.0 * math.sin(elevation),
+                                          -5.0 * math.cos(elevation)), fov_y=4.0),
+                       objects=(plane,))
+    if name == "grazing light, mirror view, Blinn":
+        scene = _edge("grazing light, mirror view")
+        return replace(scene, shading=replace(scene.shading, specular=SpecularModel.BLINN))
+    if name in ("one side, from below", "one side, from below, Blinn"):
+        # A back face seen under one-sided lighting: N.L > 0 but N.V < 0 (and N.H < 0).
+        plane = SceneObject(mesh="plane", resolution=4, material=replace(m, shininess=0.5),
+                            transform=Transform(scale=(2.0, 1.0, 2.0)))
+        model = SpecularModel.BLINN if name.endswith("Blinn") else SpecularModel.PHONG
+        return replace(base, camera=Camera(eye=(0.3, -2.5, 1.5), fov_y=50.0),
+                       lights=(replace(bulb, position=(-2.0, 0.4, -1.0)),), objects=(plane,),
+                       shading=replace(shading, specular=model))
+    if name == "grazing light, abs sides":
+        scene = _edge("grazing light, mirror view")
+        return replace(scene, shading=replace(scene.shading, sides=Sides.ABS))
+    if name == "spot, cutoff 90, exponent 2":  # cosines near 0 far out on a wide floor
+        plane = SceneObject(mesh="plane", resolution=8, material=m,
+                            transform=Transform(scale=(6.0, 1.0, 6.0)))
+        return replace(base, camera=Camera(eye=(0.0, 2.5, 4.0), target=(0.0, 0.0, -1.0),
+                                           fov_y=60.0),
+                       lights=(replace(spot, position=(0.0, 0.15, 0.0), direction=(0.0, -1.0, 0.0),
+                                       spot_cutoff=90.0, spot_exponent=2.0,
+                                       attenuation=(1.0, 0.0, 0.0)),), objects=(plane,))
+    if name == "light just above the surface":  # d < 0.1 around the light's foot
+        return replace(base, camera=Camera(eye=(0.0, 0.0, 3.5), fov_y=12.0),
+                       lights=(replace(bulb, position=(0.0, 0.0, 1.03),
+                                       attenuation=(1.0, 0.0, 0.0)),))
+    if name == "emission, ambient only":
+        dark = replace(m, kd=(0.0, 0.0, 0.0), ks=(0.0, 0.0, 0.0), emission=(0.2, 0.1, 0.3))
+        return replace(base, objects=(replace(sphere, material=dark),))
+    if name == "bright, clamped":  # clamping, per pixel and per vertex
+        return replace(base, lights=(replace(bulb, intensity=3.0), sun),
+                       shading=replace(shading, frequency=Frequency.GOURAUD))
+    raise KeyError(name)
+
+
+EDGES = ("shininess 0, Phong", "shininess 0, Blinn", "shininess 0.5, infinite viewer", "spot",
+         "spot, cutoff 0", "spot, exponent 0, cutoff 90", "no constant attenuation",
+         "abs sides, from below", "two sides, from below", "eye close to the floor",
+         "Blinn, infinite viewer, sun", "Blinn, the light straight at the eye",
+         "grazing light, mirror view", "grazing light, mirror view, Blinn",
+         "grazing light, abs sides", "one side, from below", "one side, from below, Blinn",
+         "spot, cutoff 90, exponent 2", "light just above the surface",
+         "emission, ambient only", "bright, clamped")
+
+
+@pytest.mark.parametrize("name", EDGES)
+def test_the_equations_edges_match_the_reference(renderer: Renderer, name: str) -> None:
+    scene = _edge(name)
+    over, line = _beyond(renderer, scene)
+    assert over <= cat.DISCONTINUITY_PIXELS, line
+    # Clamped too, as the class sees it: within the scene's tolerance.
+    gpu = renderer.render_image(scene, W, H, dtype="f32").astype(np.float64)
+    ref = reference.render(scene, W, H)
+    mask = ref.interior(margin=1)
+    assert mask.sum() > 0.2 * W * H, "the object fills the frame"
+    err = np.abs(gpu - ref.color).max(axis=-1)[mask]
+    assert (err > cat.scene_tolerance(scene, 0.5)).sum() <= cat.DISCONTINUITY_PIXELS, (
+        f"clamped: max error {err.max():.2e}")

@@ -1142,7 +1142,7 @@ def plot(report: Report, path: Path, write: FileWriter = files.write_file) -> st
         from matplotlib import ticker
     except ImportError:
         return ("skipped: matplotlib is not installed "
-                "(pip install -e '.[report]' to draw it)")
+                "(it is one of the lab's dependencies: pip install matplotlib)")
     recs = [r.record() for r in report.plotted_rows()]
     sizes = sorted({(int(r["width"]), int(r["height"])) for r in recs})
     exps = list(report.config.exponents)
