@@ -7,6 +7,7 @@ never touched by a failed open or save.
 
 from __future__ import annotations
 
+import dataclasses
 from pathlib import Path
 
 from app import presets
@@ -89,7 +90,8 @@ def save_to(state: AppState, path: Path, *, replace: bool = False) -> bool:
     is the document the user opened and is saving back into."""
     if path.suffix.lower() != ".toml":
         path = path.with_suffix(".toml")
-    text = (lab_header("a scene saved from the lab") + presets.dumps(state.scene)).encode("utf-8")
+    scene = retitled(state, path)
+    text = (lab_header("a scene saved from the lab") + presets.dumps(scene)).encode("utf-8")
     own_document = state.path is not None and path == state.path
     try:
         write_file(path, text, force=replace or own_document)
@@ -98,6 +100,22 @@ def save_to(state: AppState, path: Path, *, replace: bool = False) -> bool:
         # the dirty mark stay as they were, so nothing is lost; say so.
         state.status = f"Not saved: {e}; the edits are kept, save them elsewhere"
         return False
+    if scene != state.scene:  # the new title is part of the saved document
+        state.scene = scene
     state.mark_saved(path)
     state.status = f"Saved {printable(path)}"
     return True
+
+
+def retitled(state: AppState, path: Path) -> Scene:
+    """The scene to save: an edited preset saved under a name of its own no
+    longer claims the preset's title and description ("The course's init():
+    ... exactly"), which would be untrue of the edit; it says what it is."""
+    scene, origin = state.scene, state.origin_scene
+    if (state.preset_name is None or scene == origin or scene.title != origin.title
+            or scene.description != origin.description):
+        return scene  # not an edited preset, or the user retitled it already
+    was = f" Its description was: {origin.description}" if origin.description else ""
+    return dataclasses.replace(
+        scene, title=f"{path.stem}: edited from the {state.preset_name} preset",
+        description=f"Made by editing the {state.preset_name} preset ({origin.title}).{was}")

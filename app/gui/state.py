@@ -201,7 +201,9 @@ class AppState:
         self.status = "Reset to the scene as opened (Ctrl+Z brings the edits back)"
 
     def mark_saved(self, path: Path) -> None:
-        self.saved_scene = self.scene
+        # The saved file is now the document: Reset goes back to it, not to
+        # the preset it was made from (whose Reset-then-Save would overwrite it).
+        self.saved_scene = self.origin_scene = self.scene
         self.path = path
         self.preset_name = None
         self.restored_from = None

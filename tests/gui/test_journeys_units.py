@@ -136,3 +136,35 @@ def test_every_structural_click_is_warmed_up() -> None:
         clicks.append(replace(scene, lights=(*scene.lights, added)))
         for click in clicks:
             assert variant_for(click) in warmed | {variant_for(scene)}, name
+
+
+def test_save_as_of_an_edited_preset_stops_claiming_its_title(tmp_path: Path) -> None:
+    from app import presets
+
+    state = _state("course-init")
+    preset_title = state.scene.title
+    material = replace(state.scene.objects[0].material, shininess=475.0)
+    state.edit(replace(state.scene, objects=(replace(state.scene.objects[0],
+                                                     material=material),)))
+    assert save_to(state, tmp_path / "lecture2")
+    saved = presets.load(tmp_path / "lecture2.toml")
+    assert saved.title == "lecture2: edited from the course-init preset"
+    assert preset_title in saved.description and "Made by editing" in saved.description
+    assert saved.objects[0].material.shininess == 475.0
+    # Reset now means the file as saved, so Reset-then-Save cannot overwrite
+    # lecture2 with the preset.
+    state.edit(replace(state.scene, background=(0.5, 0.5, 0.5)))
+    state.reset_to_origin()
+    assert state.scene == saved
+
+
+def test_save_as_keeps_a_title_the_user_gave_and_an_unedited_preset_s(tmp_path: Path) -> None:
+    from app import presets
+
+    state = _state("course-init")
+    assert save_to(state, tmp_path / "same")
+    assert presets.load(tmp_path / "same.toml").title == state.scene.title
+    state = _state("course-init")
+    state.edit(replace(state.scene, title="Lecture 2: the highlight"))
+    assert save_to(state, tmp_path / "mine")
+    assert presets.load(tmp_path / "mine.toml").title == "Lecture 2: the highlight"
