@@ -61,7 +61,7 @@ class Bounds:
 def object_bounds(scene: Scene) -> list[Bounds]:
     out = []
     for obj in scene.objects:
-        mesh = meshes.build_mesh(obj.mesh, obj.resolution or meshes.DEFAULT_RESOLUTION[obj.mesh])
+        mesh = meshes.object_mesh(obj)  # GLU spheres and file meshes too
         m = model_matrix(obj.transform)
         world = mesh.positions @ m[:3, :3].T + m[:3, 3]
         low, high = world.min(axis=0), world.max(axis=0)

@@ -10,7 +10,11 @@ cd "$root"
 # Python's venv; Xvfb for the GUI tests on a machine without a display.
 packages=(libegl1 libegl-mesa0 libgl1-mesa-dri libgl1 libglx-mesa0 python3-venv)
 # The tests also compile the code view's C against the GL headers.
-if [ "$purpose" = test ]; then packages+=(xvfb xauth gcc libc6-dev libgl-dev libopengl-dev); fi
+# The GUI tests read the window back (ImageMagick's import) and drive a real pointer (xdotool);
+# the fixed-function harness calls Mesa's GLU, and the code view's C includes GLUT's header.
+if [ "$purpose" = test ]; then
+  packages+=(xvfb xauth gcc libc6-dev libgl-dev libopengl-dev imagemagick xdotool libglu1-mesa libglu1-mesa-dev libglut-dev)
+fi
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "ok installed" || missing+=("$p")

@@ -152,7 +152,9 @@ class ExercisePanel:
             return False
         text = self.text()
         try:
-            write_file(self.path, text)
+            # The file open in the editor is the student's document: saving
+            # back into it is what they asked, whoever wrote it first.
+            write_file(self.path, text, force=True)
         except FileWriteError as e:
             self.message = str(e)
             return False
