@@ -6,13 +6,12 @@ triangles, the very geometry the renderer draws, and takes the equation of
 docs/lighting-model.md apart at the point it hits: every vector, dot product,
 angle and factor of every enabled light, and every term's RGB value.
 
-The RGB values come from app.reference's public functions (`shade_terms`,
-`view_vectors`, `diffuse`, `specular_*`, `attenuation`, `spot_warn`), so they
-are the float64 oracle's numbers, not a third copy of the equation: each
-light's terms are `shade_terms` of the scene with that light alone, and the
-total is `shade_terms` of the whole scene; the tests hold the parts to the
-whole. The vectors and factors shown beside them are recomputed here from the
-same public term functions, and the tests hold those to the terms too.
+The probe runs the reference's own steps on the reference's own arrays:
+app.world_meshes for the triangles, app.raycast.cast_pixel (cast_triangles'
+pair test for one ray), app.surface for P and N, and app.shading.shade with
+per_light=True, whose per-light terms and app.light_geometry vectors are the
+very ones the render sums. So the probe shows the reference's numbers by
+construction; the tests hold it to reference.render anyway.
 
 The pixel's colour depends on where the scene is shaded (`shading.frequency`):
 
@@ -34,211 +33,42 @@ Pure numpy: no GL, no GUI.
 
 from __future__ import annotations
 
-import dataclasses
-import functools
 import math
-from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
 import numpy.typing as npt
 
-from app import reference
-from app.arrays import FloatArray, IntArray
-from app.meshes import object_mesh
-from app.raycast import view_depth
+from app import equation
+from app.arrays import FloatArray
+from app.light_geometry import LightGeometry, light_geometry
+from app.raycast import cast_pixel
 from app.scene import (
-    Camera,
     FlatNormal,
     Frequency,
     Light,
     LightType,
     Material,
     Scene,
-    SceneObject,
     Sides,
     SpecularModel,
     Terms,
     Vec3,
 )
-from app.transforms import model_matrix, normal_matrix, projection_matrix, view_matrix
+from app.shading import LightTerms, ambient, shade
+from app.surface import interpolate, surface_at
+from app.terms import diffuse, specular, view_vector
+from app.world_meshes import WorldMeshes, world_meshes
 
 RGB = tuple[float, float, float]
 Flags = tuple[bool, bool, bool]
 
-CHANNEL_NAMES = ("R", "G", "B")
+CHANNEL_NAMES = equation.CHANNEL_NAMES
 
-
-# ---------------------------------------------------------------- geometry
-
-
-@dataclass(frozen=True, eq=False)
-class WorldGeometry:
-    """Every object's triangles in world space, concatenated, built exactly as
-    app.reference builds them (so a probe and a render see the same surface)."""
-
-    positions: FloatArray  # (V, 3)
-    normals: FloatArray  # (V, 3) unit, through the normal matrix
-    triangles: IntArray  # (T, 3) into positions
-    face_normals: FloatArray  # (T, 3) unit, from the winding, through the normal matrix
-    triangle_object: IntArray  # (T,) index into scene.objects
-    triangle_local: IntArray  # (T,) index within that object's mesh
-
-    @property
-    def corners(self) -> FloatArray:
-        """(T, 3, 3): corner k of triangle i."""
-        return self.positions[self.triangles]
-
-
-@functools.lru_cache(maxsize=4)
-def world_geometry(objects: tuple[SceneObject, ...]) -> WorldGeometry:
-    """The objects' meshes in world space. Cached on the (frozen, hashable)
-    objects: hovering re-probes every frame while only the lights or the
-    camera change, and a fine mesh costs more to transform than to cast."""
-    parts = [_object_in_world(obj) for obj in objects]
-    counts = [len(p[0]) for p in parts]
-    offsets = np.cumsum([0, *counts[:-1]]).astype(np.int64)
-    geometry = WorldGeometry(
-        positions=np.concatenate([p[0] for p in parts]) if parts else np.zeros((0, 3)),
-        normals=np.concatenate([p[1] for p in parts]) if parts else np.zeros((0, 3)),
-        triangles=(
-            np.concatenate([p[2] + o for p, o in zip(parts, offsets, strict=True)])
-            if parts else np.zeros((0, 3), dtype=np.int64)
-        ),
-        face_normals=np.concatenate([p[3] for p in parts]) if parts else np.zeros((0, 3)),
-        triangle_object=(
-            np.concatenate([np.full(len(p[2]), i, dtype=np.int64) for i, p in enumerate(parts)])
-            if parts else np.zeros(0, dtype=np.int64)
-        ),
-        triangle_local=(
-            np.concatenate([np.arange(len(p[2]), dtype=np.int64) for p in parts])
-            if parts else np.zeros(0, dtype=np.int64)
-        ),
-    )
-    # Shared through the cache: nobody may edit it in place.
-    for name in ("positions", "normals", "triangles", "face_normals",
-                 "triangle_object", "triangle_local"):
-        getattr(geometry, name).flags.writeable = False
-    return geometry
-
-
-def _object_in_world(obj: SceneObject) -> tuple[FloatArray, FloatArray, IntArray, FloatArray]:
-    mesh = object_mesh(obj)
-    model = model_matrix(obj.transform)
-    # Row vectors: p_world = M p_obj is p @ M.T; normals go through M⁻ᵀ.
-    to_world = normal_matrix(model).T
-    return (
-        mesh.positions @ model[:3, :3].T + model[:3, 3],
-        reference.safe_normalize(mesh.normals @ to_world),
-        np.asarray(mesh.triangles, dtype=np.int64),
-        reference.safe_normalize(mesh.face_normals() @ to_world),
-    )
-
-
-def normal_segments(scene: Scene, length: float = 0.1) -> FloatArray:
-    """(K, 2, 3) world-space line segments showing the normals the lighting
-    uses (issue 7's "normals" overlay): each vertex normal from its vertex, or
-    for flat shading each face normal from its triangle's centroid."""
-    geometry = world_geometry(scene.objects)
-    if scene.shading.frequency is Frequency.FLAT and scene.shading.flat_normal is FlatNormal.FACE:
-        start = geometry.corners.mean(axis=1)
-        direction = geometry.face_normals
-    else:
-        start, direction = geometry.positions, geometry.normals
-    return np.stack([start, start + length * direction], axis=1)
-
-
-def pixel_ray(
-    camera: Camera, width: int, height: int, x: int, y: int
-) -> tuple[FloatArray, FloatArray]:
-    """World origin (on the near plane) and unit direction of the ray through
-    pixel (x, y)'s centre: app.transforms.pixel_rays for one pixel."""
-    inv = np.linalg.inv(projection_matrix(camera, width / height) @ view_matrix(camera))
-    nx = (x + 0.5) / width * 2.0 - 1.0
-    ny = 1.0 - (y + 0.5) / height * 2.0
-
-    def unproject(z: float) -> FloatArray:
-        world: FloatArray = np.array([nx, ny, z, 1.0]) @ inv.T
-        return world[:3] / world[3]
-
-    near = unproject(-1.0)
-    d = unproject(1.0) - near
-    return near, d / np.linalg.norm(d)
-
-
-@dataclass(frozen=True)
-class PixelHit:
-    triangle: int  # index into WorldGeometry.triangles
-    t: float  # ray parameter (world units from the near-plane origin)
-    bary: FloatArray  # (3,) weights of corners a, b, c: perspective-correct
-    front_facing: bool  # counter-clockwise as seen along the ray
-
-
-def cast_pixel(
-    geometry: WorldGeometry, camera: Camera, width: int, height: int, x: int, y: int
-) -> PixelHit | None:
-    """The nearest triangle under pixel (x, y)'s centre, by the same rules as
-    app.raycast.cast_triangles: Moller-Trumbore on the closed triangle, kept
-    where the hit's view depth lies in [near, far], ties to the lower index."""
-    if len(geometry.triangles) == 0:
-        return None
-    o, d = pixel_ray(camera, width, height, x, y)
-    corners = geometry.corners
-    a = corners[:, 0]
-    e1 = corners[:, 1] - a
-    e2 = corners[:, 2] - a
-    pvec = np.cross(d, e2)
-    det = np.einsum("ij,ij->i", e1, pvec)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        inv = 1.0 / det
-        tvec = o - a
-        u = np.einsum("ij,ij->i", tvec, pvec) * inv
-        qvec = np.cross(tvec, e1)
-        v = (qvec @ d) * inv
-        t = np.einsum("ij,ij->i", e2, qvec) * inv
-    # Edges count as inside, so neighbouring triangles leave no cracks; a ray
-    # parallel to a triangle (det 0) misses it, as a GPU rasterises nothing there.
-    hit = (det != 0.0) & (u >= 0.0) & (v >= 0.0) & (u + v <= 1.0) & np.isfinite(t)
-    if not hit.any():
-        return None
-    # View depth is affine on a triangle: interpolate its corners' depths.
-    depth = view_depth(camera, corners[hit].reshape(-1, 3)).reshape(-1, 3)
-    uh, vh = u[hit], v[hit]
-    z = depth[:, 0] + uh * (depth[:, 1] - depth[:, 0]) + vh * (depth[:, 2] - depth[:, 0])
-    keep = (z >= camera.near) & (z <= camera.far)
-    if not keep.any():
-        return None
-    candidates = np.flatnonzero(hit)[keep]
-    # argmin takes the first of equal t: the lower triangle index, as raycast does.
-    best = int(candidates[np.argmin(t[candidates])])
-    winding = np.cross(e1[best], e2[best])
-    return PixelHit(
-        triangle=best,
-        t=float(t[best]),
-        bary=np.array([1.0 - u[best] - v[best], u[best], v[best]]),
-        front_facing=bool(winding @ d < 0.0),
-    )
-
-
-# ---------------------------------------------------------------- one light's vectors
-
-
-@dataclass(frozen=True, eq=False)
-class LightVectors:
-    """The vectors and factors of one light at points (..., 3), vectorised so
-    that a single probe and a whole term-view image share this code."""
-
-    L: FloatArray  # (..., 3) unit, towards the light
-    N: FloatArray  # (..., 3) the normal this light sees, after the side rule
-    R: FloatArray  # (..., 3) L mirrored about N
-    H: FloatArray  # (..., 3) normalize(L + V), the zero vector where L = -V
-    n_dot_l: FloatArray  # (...)
-    r_dot_v: FloatArray
-    n_dot_h: FloatArray
-    distance: FloatArray  # (...) |P_light - P|; nan for a directional light
-    attenuation: FloatArray  # 1 / (kc + kl d + kq d²); 1 for a directional light
-    spot: FloatArray  # Warn's factor; 1 for point and directional lights
-    spot_cos: FloatArray  # cos(gamma) from the spot's axis; nan for other lights
+# The names this module used to define (tests and the term views import them).
+WorldGeometry = WorldMeshes
+world_geometry = world_meshes
+LightVectors = LightGeometry
 
 
 def light_vectors(
@@ -248,62 +78,22 @@ def light_vectors(
     N: npt.ArrayLike,  # noqa: N803
     V: npt.ArrayLike,  # noqa: N803
     front_facing: npt.ArrayLike,
-) -> LightVectors:
-    """L, N (side-flipped), R, H and the dot products of a directional, point
-    or spot `light` at points P with the mesh's unit normals N, as
-    docs/lighting-model.md defines them (including its guards: d = 0 takes L
-    as the side normal)."""
-    p = np.asarray(P, dtype=np.float64)
-    n = np.asarray(N, dtype=np.float64)
-    v = np.asarray(V, dtype=np.float64)
-    front = np.asarray(front_facing, dtype=bool)
-    sides = scene.shading.sides
-    # `two` flips the normal for every light on a back face; `abs` flips it
-    # per light, with that light's L.
-    n_side = np.where(front[..., None], n, -n) if sides is Sides.TWO else n
-    shape = np.broadcast_shapes(p.shape, n_side.shape, v.shape)
-    lead = shape[:-1]
-    nan = np.full(lead, np.nan)
-    if light.type is LightType.DIRECTIONAL:
-        towards = np.broadcast_to(
-            reference.safe_normalize(-np.asarray(light.direction, dtype=np.float64)), shape
-        )
-        distance, att, spot, spot_cos = nan, np.ones(lead), np.ones(lead), nan
-    elif light.type in (LightType.POINT, LightType.SPOT):
-        to = np.asarray(light.position, dtype=np.float64) - p
-        distance = np.broadcast_to(np.sqrt(np.sum(to * to, axis=-1)), lead)
-        # On the light itself the direction is undefined: straight above, as the doc says.
-        safe_d = np.where(distance > 0.0, distance, 1.0)[..., None]
-        towards = np.where((distance > 0.0)[..., None], to / safe_d, n_side)
-        att = np.broadcast_to(reference.attenuation(light.attenuation, distance), lead)
-        if light.type is LightType.SPOT:
-            cos_cutoff = math.cos(math.radians(light.spot_cutoff))
-            spot = reference.spot_warn(light.direction, towards, cos_cutoff, light.spot_exponent)
-            axis = reference.safe_normalize(light.direction)
-            spot_cos = -np.sum(towards * axis, axis=-1)
-        else:
-            spot, spot_cos = np.ones(lead), nan
+) -> LightGeometry:
+    """app.light_geometry.light_geometry under the scene's side rule."""
+    return light_geometry(light, scene.shading.sides, P, N, V, front_facing)
+
+
+def normal_segments(scene: Scene, length: float = 0.1) -> FloatArray:
+    """(K, 2, 3) world-space line segments showing the normals the lighting
+    uses (issue 7's "normals" overlay): each vertex normal from its vertex, or
+    for flat shading each face normal from its triangle's centroid."""
+    geometry = world_meshes(scene.objects)
+    if scene.shading.frequency is Frequency.FLAT and scene.shading.flat_normal is FlatNormal.FACE:
+        start = geometry.corners.mean(axis=1)
+        direction = geometry.face_normals
     else:
-        raise ValueError("an ambient light has no direction: it is part of Ia")
-    n_i = np.broadcast_to(n_side, shape)
-    if sides is Sides.ABS:
-        n_i = np.where((_dot(n_i, towards) < 0.0)[..., None], -n_i, n_i)
-    n_dot_l = _dot(n_i, towards)
-    r = 2.0 * n_dot_l[..., None] * n_i - towards
-    h = reference.safe_normalize(towards + v)
-    return LightVectors(
-        L=np.broadcast_to(towards, shape).copy(),
-        N=np.asarray(n_i, dtype=np.float64).copy(),
-        R=r,
-        H=np.broadcast_to(h, shape).copy(),
-        n_dot_l=n_dot_l,
-        r_dot_v=_dot(r, v),
-        n_dot_h=_dot(n_i, h),
-        distance=np.asarray(distance, dtype=np.float64),
-        attenuation=np.asarray(att, dtype=np.float64),
-        spot=np.asarray(spot, dtype=np.float64),
-        spot_cos=np.asarray(spot_cos, dtype=np.float64),
-    )
+        start, direction = geometry.positions, geometry.normals
+    return np.stack([start, start + length * direction], axis=1)
 
 
 def angle_deg(cosine: float, *vectors: FloatArray) -> float:
@@ -449,36 +239,15 @@ class Probe:
         the same (a grey material under white light), or only `channel`. For
         Gouraud and flat shading a last line says how the vertices' colours
         make the pixel's, since the equation at P is then not what is shown."""
-        lines = point_equation(self.at_pixel, self.material, self.specular_model,
-                               channel=channel, digits=digits)
-        if self.frequency is Frequency.FLAT:
-            lines += "\nflat: the pixel shows the provoking vertex's colour:\n"
-            lines += point_equation(self.vertices[0], self.material, self.specular_model,
-                                    channel=channel, digits=digits)
-        elif self.frequency is Frequency.GOURAUD:
-            lines += "\ngouraud: the pixel blends the vertices' clamped colours:\n"
-            lines += self._blend_text(channel, digits)
-        return lines
+        return equation.equation_text(self, channel, digits)
 
     def vertex_equation_text(self, k: int, channel: int | None = None, digits: int = 2) -> str:
         """The equation at `vertices[k]` (Gouraud's corners, flat's provoking vertex)."""
-        return point_equation(self.vertices[k], self.material, self.specular_model,
-                              channel=channel, digits=digits)
+        return equation.vertex_equation_text(self, k, channel, digits)
 
     def equation_symbols(self) -> str:
         """The equation in symbols, for the line above `equation_text`."""
-        spec = "(R·V)^n" if self.specular_model is SpecularModel.PHONG else "(N·H)^n"
-        return f"I = ke + Ia·ka + Σ att·spot·(La·ka + Ld·kd·(N·L) + Ls·ks·{spec})"
-
-    def _blend_text(self, channel: int | None, digits: int) -> str:
-        def one(c: int) -> str:
-            parts = " + ".join(
-                f"{w:.{digits}f}·{vertex.clamped[c]:.{digits}f}"
-                for w, vertex in zip(self.weights, self.vertices, strict=True)
-            )
-            return f"I = {parts} = {self.reference[c]:.{digits}f}"
-
-        return _per_channel(one, channel)
+        return equation.equation_symbols(self.specular_model)
 
 
 # ---------------------------------------------------------------- probing
@@ -491,8 +260,8 @@ def probe(scene: Scene, width: int, height: int, x: float, y: float) -> Probe | 
     px, py = math.floor(x), math.floor(y)
     if not (0 <= px < width and 0 <= py < height) or not scene.objects:
         return None
-    geometry = world_geometry(scene.objects)
-    hit = cast_pixel(geometry, scene.camera, width, height, px, py)
+    geometry = world_meshes(scene.objects)
+    hit = cast_pixel(geometry.corners, scene.camera, width, height, px, py)
     if hit is None:
         return None
     tri = hit.triangle
@@ -501,39 +270,36 @@ def probe(scene: Scene, width: int, height: int, x: float, y: float) -> Probe | 
     corners = geometry.triangles[tri]
     bary = hit.bary
     front = hit.front_facing
-    point = _interpolate(geometry.positions[corners], bary)
+    # The reference's hit -> surface step, for this one hit.
+    here = surface_at(scene, geometry, np.array([tri]), bary[None])
+    point, normal = here.point[0], here.normal[0]
     frequency = scene.shading.frequency
+    at_pixel = shade_point(scene, material, point, normal, front)
 
     vertices: tuple[ShadedPoint, ...]
     weights: tuple[float, ...]
     if frequency is Frequency.FLAT:
-        face = reference.flat_normals(scene, geometry.normals, corners[None],
-                                      geometry.face_normals[tri][None])[0]
-        at_pixel = shade_point(scene, material, point, face, front)
-        # OpenGL's provoking vertex is the triangle's last.
-        vertices = (shade_point(scene, material, geometry.positions[corners[2]], face, front),)
+        # OpenGL's provoking vertex is the triangle's last; `normal` is flat's.
+        vertices = (shade_point(scene, material, geometry.positions[corners[2]], normal, front),)
         weights = (1.0,)
         unclamped = np.asarray(vertices[0].total)
         value = np.asarray(vertices[0].clamped)
+    elif frequency is Frequency.GOURAUD:
+        # Under `two` the reference lights the vertices for the side the
+        # pixel's triangle shows (OpenGL's front or back colour).
+        vertices = tuple(
+            shade_point(scene, material, geometry.positions[c], geometry.normals[c], front)
+            for c in corners
+        )
+        weights = (float(bary[0]), float(bary[1]), float(bary[2]))
+        # Clamped per vertex, then blended; convex weights can round to
+        # 1 + 2e-16, so clamp again as the reference does.
+        unclamped = _blend(bary, [v.total for v in vertices])
+        value = np.clip(_blend(bary, [v.clamped for v in vertices]), 0.0, 1.0)
     else:
-        normal = reference.safe_normalize(_interpolate(geometry.normals[corners], bary))
-        at_pixel = shade_point(scene, material, point, normal, front)
-        if frequency is Frequency.GOURAUD:
-            # Under `two` the reference lights the vertices for the side the
-            # pixel's triangle shows (OpenGL's front or back colour).
-            vertices = tuple(
-                shade_point(scene, material, geometry.positions[c], geometry.normals[c], front)
-                for c in corners
-            )
-            weights = (float(bary[0]), float(bary[1]), float(bary[2]))
-            # Clamped per vertex, then blended; convex weights can round to
-            # 1 + 2e-16, so clamp again as the reference does.
-            unclamped = _blend(bary, [v.total for v in vertices])
-            value = np.clip(_blend(bary, [v.clamped for v in vertices]), 0.0, 1.0)
-        else:
-            vertices, weights = (), ()
-            unclamped = np.asarray(at_pixel.total)
-            value = np.asarray(at_pixel.clamped)
+        vertices, weights = (), ()
+        unclamped = np.asarray(at_pixel.total)
+        value = np.asarray(at_pixel.clamped)
 
     shading = scene.shading
     return Probe(
@@ -567,16 +333,13 @@ def shade_point(
     """The equation at one point with the mesh's unit normal there, taken apart."""
     p = np.asarray(point, dtype=np.float64)
     n = np.asarray(normal, dtype=np.float64)
-    v = reference.view_vectors(scene, p)
-    whole = reference.shade_terms(scene, material, p, n, v, front_facing)
+    v = view_vector(scene, p)
+    shaded = shade(scene, material, p, n, v, front_facing, per_light=True)
+    whole = shaded.terms
     switch = scene.shading.terms
     ia = np.asarray(scene.ambient_intensity(), dtype=np.float64)
-    ambient_global = reference.ambient(material.ka, ia) if switch.ambient else np.zeros(3)
-    lights = tuple(
-        _probe_light(scene, material, index, light, p, n, v, front_facing)
-        for index, light in enumerate(scene.lights)
-        if light.enabled and light.type is not LightType.AMBIENT
-    )
+    ambient_global = ambient(material.ka, ia) if switch.ambient else np.zeros(3)
+    lights = tuple(_probe_light(scene, material, part, v) for part in shaded.lights)
     total = whole.total()
     return ShadedPoint(
         point=_rgb(p),
@@ -597,34 +360,16 @@ def shade_point(
     )
 
 
-def _probe_light(
-    scene: Scene,
-    material: Material,
-    index: int,
-    light: Light,
-    p: FloatArray,
-    n: FloatArray,
-    v: FloatArray,
-    front: bool,
-) -> LightProbe:
-    vec = light_vectors(scene, light, p, n, v, front)
-    # This light's terms are the reference's own: the scene with this light
-    # alone and no global ambient leaves exactly att·spot·(ka La, kd Ld.., ks Ls..).
-    alone = dataclasses.replace(
-        scene,
-        lights=(light,),
-        shading=dataclasses.replace(scene.shading, global_ambient=(0.0, 0.0, 0.0)),
-    )
-    terms = reference.shade_terms(alone, material, p, n, v, front)
-    specular = (
-        reference.specular_blinn if scene.shading.specular is SpecularModel.BLINN
-        else reference.specular_phong
-    )
-    base = vec.n_dot_h if scene.shading.specular is SpecularModel.BLINN else vec.r_dot_v
+def _probe_light(scene: Scene, material: Material, part: LightTerms, v: FloatArray) -> LightProbe:
+    """One light's record: the vectors and terms the sum itself used."""
+    light = scene.lights[part.index]
+    vec = part.geometry
+    model = scene.shading.specular
+    base = vec.n_dot_h if model is SpecularModel.BLINN else vec.r_dot_v
     distance = float(vec.distance)
     spot_cos = float(vec.spot_cos)
     return LightProbe(
-        index=index,
+        index=part.index,
         type=light.type,
         L=_rgb(vec.L),
         N=_rgb(vec.N),
@@ -640,109 +385,29 @@ def _probe_light(
         attenuation=float(vec.attenuation),
         spot=float(vec.spot),
         spot_angle=None if math.isnan(spot_cos) else angle_deg(spot_cos),
-        diffuse_factor=float(reference.diffuse(vec.N, vec.L)),
+        diffuse_factor=float(diffuse(vec.N, vec.L)),
         specular_base=max(float(base), 0.0),
-        specular_factor=float(specular(vec.N, vec.L, v, material.shininess)),
+        specular_factor=float(specular(model, vec.N, vec.L, v, material.shininess)),
         la=light.ambient_rgb(),
         ld=light.diffuse_rgb(),
         ls=light.specular_rgb(),
-        ambient=_rgb(terms.ambient),
-        diffuse=_rgb(terms.diffuse),
-        specular=_rgb(terms.specular),
+        ambient=_rgb(part.ambient),
+        diffuse=_rgb(part.diffuse),
+        specular=_rgb(part.specular),
     )
 
 
-# ---------------------------------------------------------------- the equation as text
-
-
-def point_equation(
-    point: ShadedPoint,
-    material: Material,
-    model: SpecularModel,
-    *,
-    channel: int | None = None,
-    digits: int = 2,
-) -> str:
-    """`point`'s equation with its numbers, one line per channel (or one line
-    when the channels read alike, or only `channel`).
-
-    Readability rules: a term that is switched off is left out (and named at
-    the end); emission and a light's ambient part appear only when non-zero;
-    att·spot is written in front of a light's bracket only when it is not 1;
-    the bracket is dropped for a lone light with att·spot = 1. Diffuse shows
-    max(N·L, 0); specular shows max(R·V, 0)^n (or N·H), its base with one more
-    digit per decade of n, and 0 where N·L <= 0."""
-    terms = point.switches
-    # A base near 1 raised to a large n: 0.9985^50 = 0.93, but "1.00^50" would
-    # read as 1. One more digit per decade of n keeps the power legible.
-    decades = math.ceil(math.log10(material.shininess)) if material.shininess > 1.0 else 0
-    base_digits = digits + decades
-
-    def one(c: int) -> str:
-        f = f".{digits}f"
-        parts: list[str] = []
-        if terms.emission and material.emission[c] != 0.0:
-            parts.append(f"{material.emission[c]:{f}}")
-        if terms.ambient:
-            parts.append(f"{point.ia[c]:{f}}·{material.ka[c]:{f}}")
-        lone = len(point.lights) == 1
-        for light in point.lights:
-            inner: list[str] = []
-            if terms.ambient and light.la[c] != 0.0:
-                inner.append(f"{light.la[c]:{f}}·{material.ka[c]:{f}}")
-            if terms.diffuse:
-                inner.append(f"{light.ld[c]:{f}}·{material.kd[c]:{f}}·{light.diffuse_factor:{f}}")
-            if terms.specular:
-                if light.n_dot_l > 0.0:
-                    power = f"{light.specular_base:.{base_digits}f}^{material.shininess:g}"
-                else:
-                    power = "0"  # behind the surface as this light sees it: no highlight
-                inner.append(f"{light.ls[c]:{f}}·{material.ks[c]:{f}}·{power}")
-            if not inner:
-                continue
-            body = " + ".join(inner)
-            if light.weight != 1.0:
-                parts.append(f"{light.weight:{f}}·({body})")
-            elif lone:
-                parts.append(body)
-            else:
-                parts.append(f"({body})")
-        total = point.total[c]
-        text = f"I = {' + '.join(parts) or '0'} = {total:{f}}"
-        if total > 1.0 or total < 0.0:
-            text += f" → {point.clamped[c]:{f}} (clipped)"
-        return text
-
-    text = _per_channel(one, channel)
-    off = [name for name in ("emission", "ambient", "diffuse", "specular")
-           if not getattr(terms, name)]
-    return f"{text}\n({', '.join(off)} switched off)" if off else text
-
-
-def _per_channel(one: Callable[[int], str], channel: int | None) -> str:
-    if channel is not None:
-        return f"{CHANNEL_NAMES[channel]}: {one(channel)}"
-    lines = [one(c) for c in range(3)]
-    if lines[0] == lines[1] == lines[2]:
-        return lines[0]
-    return "\n".join(f"{name}: {line}" for name, line in zip(CHANNEL_NAMES, lines, strict=True))
+# The equation as text is app.equation's; these names stay importable from here.
+point_equation = equation.point_equation
 
 
 # ---------------------------------------------------------------- helpers
 
 
-def _interpolate(values: FloatArray, bary: FloatArray) -> FloatArray:
-    """Σₖ bary[k] · values[k], in the reference's einsum form (same rounding)."""
-    out: FloatArray = np.einsum("nk,nkc->nc", bary[None], values[None])[0]
-    return out
-
-
 def _blend(bary: FloatArray, colours: list[RGB]) -> FloatArray:
-    return _interpolate(np.asarray(colours, dtype=np.float64), bary)
-
-
-def _dot(a: npt.ArrayLike, b: npt.ArrayLike) -> FloatArray:
-    return np.sum(np.asarray(a, dtype=np.float64) * np.asarray(b, dtype=np.float64), axis=-1)
+    """Σₖ bary[k] · colours[k], in the reference's einsum form (same rounding)."""
+    out: FloatArray = interpolate(np.asarray(colours, dtype=np.float64)[None], bary[None])[0]
+    return out
 
 
 def _rgb(v: npt.ArrayLike) -> RGB:

@@ -173,27 +173,95 @@ def _nearest_hits(
     """Per pixel: the nearest triangle hit (-1 for none) and its (u, v).
     Candidate pairs are enumerated box by box without a Python loop over
     triangles: pair k belongs to the triangle whose [start, end) holds k."""
-    origins, dirs = rays
     a = corners[:, 0]
     e1 = corners[:, 1] - a
     e2 = corners[:, 2] - a
     ends = np.cumsum(boxes.count)
     starts = ends - boxes.count
     total = int(ends[-1]) if len(ends) else 0
-    best = _Nearest(len(origins))
+    best = _Nearest(len(rays[0]))
     for begin in range(0, total, PAIR_CHUNK):
         k = np.arange(begin, min(begin + PAIR_CHUNK, total), dtype=np.int64)
         tri = np.searchsorted(ends, k, side="right")
         local = k - starts[tri]
         bw = boxes.bw[tri]
         pix = (boxes.y0[tri] + local // bw) * width + boxes.x0[tri] + local % bw
-        t, u, v, hit = _moller_trumbore(origins[pix], dirs[pix], a[tri], e1[tri], e2[tri])
-        # View depth is affine on the triangle: interpolate the corners' depths.
-        d = depth[tri]
-        z = d[:, 0] + u * (d[:, 1] - d[:, 0]) + v * (d[:, 2] - d[:, 0])
-        hit &= (z >= camera.near) & (z <= camera.far)
-        best.update(pix[hit], t[hit], tri[hit], u[hit], v[hit])
+        _test_pairs(best, pix, tri, rays, (a, e1, e2), depth, camera)
     return best.tri, best.u, best.v
+
+
+def _test_pairs(
+    best: _Nearest,
+    pix: IntArray,
+    tri: IntArray,
+    rays: tuple[FloatArray, FloatArray],
+    edges: tuple[FloatArray, FloatArray, FloatArray],
+    depth: FloatArray,
+    camera: Camera,
+) -> None:
+    """Ray pix[k] against triangle tri[k], for every pair k: hits whose view
+    depth lies in [near, far] go to `best` (nearest first, ties to the lower
+    triangle index). Both the image cast and the one-pixel cast use this."""
+    origins, dirs = rays
+    a, e1, e2 = edges
+    t, u, v, hit = _moller_trumbore(origins[pix], dirs[pix], a[tri], e1[tri], e2[tri])
+    # View depth is affine on the triangle: interpolate the corners' depths.
+    d = depth[tri]
+    z = d[:, 0] + u * (d[:, 1] - d[:, 0]) + v * (d[:, 2] - d[:, 0])
+    hit &= (z >= camera.near) & (z <= camera.far)
+    best.update(pix[hit], t[hit], tri[hit], u[hit], v[hit])
+
+
+@dataclass(frozen=True)
+class PixelHit:
+    triangle: int  # index into the corners given
+    t: float  # ray parameter (world units from the near-plane origin)
+    bary: FloatArray  # (3,) weights of corners a, b, c: perspective-correct
+    front_facing: bool  # counter-clockwise as seen along the ray
+
+
+def pixel_ray(
+    camera: Camera, width: int, height: int, x: int, y: int
+) -> tuple[FloatArray, FloatArray]:
+    """World origin (on the near plane) and unit direction of the ray through
+    pixel (x, y)'s centre: app.transforms.pixel_rays' arithmetic for one pixel."""
+    inv = np.linalg.inv(projection_matrix(camera, width / height) @ view_matrix(camera))
+    nx = (x + 0.5) / width * 2.0 - 1.0
+    ny = 1.0 - (y + 0.5) / height * 2.0
+
+    def unproject(z: float) -> FloatArray:
+        world: FloatArray = np.array([[nx, ny, z, 1.0]]) @ inv.T
+        return world[:, :3] / world[:, 3:4]
+
+    near = unproject(-1.0)
+    d = unproject(1.0) - near
+    return near, d / np.linalg.norm(d, axis=-1, keepdims=True)
+
+
+def cast_pixel(
+    corners: FloatArray, camera: Camera, width: int, height: int, x: int, y: int
+) -> PixelHit | None:
+    """The nearest of triangles `corners` (T, 3, 3) under pixel (x, y)'s centre:
+    cast_triangles' pair test (Moller-Trumbore, [near, far], ties to the lower
+    index) for one ray against every triangle, without the pixel boxes."""
+    corners = np.asarray(corners, dtype=np.float64).reshape(-1, 3, 3)
+    if len(corners) == 0:
+        return None
+    o, d = pixel_ray(camera, width, height, x, y)
+    a = corners[:, 0]
+    edges = (a, corners[:, 1] - a, corners[:, 2] - a)
+    best = _Nearest(1)
+    tri = np.arange(len(corners), dtype=np.int64)
+    _test_pairs(best, np.zeros(len(corners), dtype=np.int64), tri, (o, d), edges,
+                view_depth(camera, corners), camera)
+    hit = int(best.tri[0])
+    if hit < 0:
+        return None
+    c = corners[hit]
+    winding = np.cross(c[1] - c[0], c[2] - c[0])
+    u, v = float(best.u[0]), float(best.v[0])
+    return PixelHit(triangle=hit, t=float(best.t[0]), bary=np.array([1.0 - u - v, u, v]),
+                    front_facing=bool(winding @ d[0] < 0.0))
 
 
 def _moller_trumbore(

@@ -24,9 +24,12 @@ import numpy.typing as npt
 
 from app import reference
 from app.arrays import BoolArray, FloatArray, IntArray
-from app.probe import light_vectors, world_geometry
+from app.light_geometry import light_geometry
 from app.raycast import cast_triangles
-from app.scene import Frequency, LightType, Scene
+from app.scene import LightType, Scene
+from app.surface import surface_at
+from app.terms import view_vector
+from app.world_meshes import world_meshes
 
 TermName = Literal["emission", "ambient", "diffuse", "specular", "total"]
 
@@ -183,20 +186,15 @@ def dot_images(scene: Scene, width: int, height: int, light_index: int) -> DotIm
     nan = np.full(shape, np.nan)
     if not scene.objects:
         return DotImages(nan, nan.copy(), nan.copy(), np.full(shape, -1, dtype=np.int64))
-    geometry = world_geometry(scene.objects)
+    geometry = world_meshes(scene.objects)
     hits = cast_triangles(geometry.corners, scene.camera, width, height)
     tri = hits.triangle.reshape(-1)
     pixels = np.flatnonzero(tri >= 0)
     t = tri[pixels]
-    bary = hits.bary.reshape(-1, 3)[pixels]
-    corners = geometry.triangles[t]
-    p = np.einsum("nk,nkc->nc", bary, geometry.positions[corners])
-    if scene.shading.frequency is Frequency.FLAT:
-        n = reference.flat_normals(scene, geometry.normals, corners, geometry.face_normals[t])
-    else:
-        n = reference.safe_normalize(np.einsum("nk,nkc->nc", bary, geometry.normals[corners]))
-    v = reference.view_vectors(scene, p)
-    vec = light_vectors(scene, light, p, n, v, hits.front_facing.reshape(-1)[pixels])
+    here = surface_at(scene, geometry, t, hits.bary.reshape(-1, 3)[pixels])
+    v = view_vector(scene, here.point)
+    vec = light_geometry(light, scene.shading.sides, here.point, here.normal, v,
+                         hits.front_facing.reshape(-1)[pixels])
 
     def scatter(values: FloatArray) -> FloatArray:
         out = np.full(width * height, np.nan)
@@ -204,7 +202,7 @@ def dot_images(scene: Scene, width: int, height: int, light_index: int) -> DotIm
         return out.reshape(shape)
 
     object_id = np.full(width * height, -1, dtype=np.int64)
-    object_id[pixels] = geometry.triangle_object[t]
+    object_id[pixels] = here.object_of
 
     return DotImages(
         n_dot_l=scatter(vec.n_dot_l),

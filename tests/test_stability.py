@@ -13,7 +13,7 @@ import moderngl
 import numpy as np
 import pytest
 
-from app import cli, meshes, reference
+from app import cli, meshes, reference, terms
 from app.measure import catalogue as cat
 from app.measure import check
 from app.render.renderer import Renderer
@@ -95,7 +95,7 @@ def test_the_unguarded_attenuation_is_caught(
     renderer: Renderer, monkeypatch: pytest.MonkeyPatch
 ) -> None:
     """Without the floor, kc = 0 at d = 0 is 1/0 = inf, times kd's zero blue: NaN."""
-    monkeypatch.setattr(reference, "ATTENUATION_MIN_DENOMINATOR", 0.0)
+    monkeypatch.setattr(terms, "ATTENUATION_MIN_DENOMINATOR", 0.0)
     result = check.measure(_frame(renderer, "light on a vertex (d = 0, kc = 0)"))
     assert result.nan_inf > 0 and not result.passed
 

@@ -285,19 +285,12 @@ def _blocks(a: np.ndarray, height: int, width: int) -> np.ndarray:
 
 
 def shade_hits(scene: Scene, hits: SurfaceHits, mask: BoolArray) -> FloatArray:
-    """reference.shade_terms at the hits in `mask`, clamped: what
+    """reference.shade_objects at the hits in `mask`, clamped: what
     reference.render(geometry="exact") computes there (the tests hold the two
     equal), so a cast can be shaded for many materials."""
-    ids = hits.object_id[mask]
-    p, n, front = hits.point[mask], hits.normal[mask], hits.front_facing[mask]
-    out = np.zeros((len(ids), 3))
-    for index in np.unique(ids):
-        mine = ids == index
-        here = p[mine]
-        terms = reference.shade_terms(scene, scene.objects[int(index)].material, here, n[mine],
-                                      reference.view_vectors(scene, here), front[mine])
-        out[mine] = np.clip(terms.total(), 0.0, 1.0)
-    return out
+    terms = reference.shade_objects(scene, hits.object_id[mask], hits.point[mask],
+                                    hits.normal[mask], hits.front_facing[mask])
+    return np.clip(terms.total(), 0.0, 1.0)
 
 
 def same_geometry_reference(scene: Scene, level: int, width: int, height: int) -> _Reference:
