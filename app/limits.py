@@ -6,6 +6,7 @@ and by the GUI (to size its sliders), so the two can never disagree.
 
 from __future__ import annotations
 
+import operator
 from dataclasses import dataclass
 
 
@@ -96,3 +97,35 @@ def control_range(owner: str, name: str) -> tuple[float, float]:
 def clamp(owner: str, name: str, x: float) -> float:
     low, high = control_range(owner, name)
     return min(max(x, low), high)
+
+
+# ---------------------------------------------------------------- mesh kinds and resolutions
+
+MESH_KINDS: tuple[str, ...] = ("sphere", "cube", "torus", "plane", "teapot")
+DEFAULT_RESOLUTION: dict[str, int] = {
+    "sphere": 64,
+    "cube": 1,
+    "torus": 48,
+    "plane": 16,
+    "teapot": 10,
+}
+# A sphere or torus needs 3 segments around to enclose any volume at all.
+MIN_RESOLUTION: dict[str, int] = {"sphere": 3, "cube": 1, "torus": 3, "plane": 1, "teapot": 1}
+# The largest resolution of any kind (slider ends), and of each kind: past
+# about a million triangles a mesh only costs memory (the teapot at 1024 would
+# be 32 * 1025^2, some 34 million, vertices).
+MAX_RESOLUTION = 1024
+MAX_RESOLUTION_OF: dict[str, int] = {
+    "sphere": 1024, "cube": 256, "torus": 1024, "plane": 1024, "teapot": 128,
+}
+
+
+def check_resolution(kind: str, resolution: int) -> int:
+    if isinstance(resolution, bool):
+        raise TypeError(f"{kind} resolution must be an integer, got {resolution!r}")
+    value = operator.index(resolution)  # any integer type; floats raise TypeError
+    low = MIN_RESOLUTION[kind]
+    high = MAX_RESOLUTION_OF[kind]
+    if not low <= value <= high:
+        raise ValueError(f"{kind} resolution must be in [{low}, {high}], got {resolution}")
+    return value

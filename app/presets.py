@@ -22,7 +22,7 @@ from typing import Any
 import numpy as np
 import tomli_w
 
-from app import glu_sphere, meshes
+from app import glu_sphere, limits
 from app.files import FileReadError, printable, read_limited
 from app.limits import COLOUR_FIELDS, DIRECTION_FIELDS, MIN_SCALE, range_of
 from app.scene import MAX_LIGHTS, Camera, LightType, Projection, Scene, SceneObject
@@ -117,12 +117,12 @@ def check(scene: Scene, source: str) -> None:
                 raise PresetError(source, f"{key}.path",
                                   'expected the mesh file\'s path (mesh = "file")')
             continue
-        if obj.mesh not in meshes.MESH_KINDS:
+        if obj.mesh not in limits.MESH_KINDS:
             raise PresetError(
                 source, f"{key}.mesh",
-                f"expected one of {', '.join(meshes.MESH_KINDS)}, file, got {obj.mesh!r}",
+                f"expected one of {', '.join(limits.MESH_KINDS)}, file, got {obj.mesh!r}",
             )
-        low, high = meshes.MIN_RESOLUTION[obj.mesh], meshes.MAX_RESOLUTION_OF[obj.mesh]
+        low, high = limits.MIN_RESOLUTION[obj.mesh], limits.MAX_RESOLUTION_OF[obj.mesh]
         if obj.resolution != 0 and not low <= obj.resolution <= high:
             raise PresetError(
                 source,

@@ -8,7 +8,7 @@ import math
 import numpy as np
 import pytest
 
-from app import meshes, teapot_data
+from app import meshes, teapot, teapot_data
 from app.meshes import MeshData, build_mesh
 
 # (kind, resolution) pairs exercised by the invariants every mesh must hold:
@@ -324,13 +324,13 @@ def test_teapot_faces_outwards_wherever_it_is_seen_from_outside() -> None:
 
 
 def test_teapot_orientation_check_catches_flipped_patches() -> None:
-    grids = meshes._teapot_grids()
-    assert meshes._patches_face_outwards(grids).all()
+    grids = teapot.teapot_patches()
+    assert teapot.patches_face_outwards(grids).all()
     flipped = np.array(grids)
     flipped[::3] = flipped[::3, :, ::-1]  # reverse u: normals and winding turn inwards
     expected = np.ones(len(grids), dtype=bool)
     expected[::3] = False
-    np.testing.assert_array_equal(meshes._patches_face_outwards(flipped), expected)
+    np.testing.assert_array_equal(teapot.patches_face_outwards(flipped), expected)
 
 
 def test_teapot_surface_area_converges() -> None:
@@ -542,7 +542,7 @@ def test_teapot_normals_are_the_bezier_surfaces_by_finite_differences() -> None:
     fixed) against the cross product of central differences of the patch's
     points S(u, v), evaluated here from the binomial form; away from the
     collapsed edges, where the cross product vanishes."""
-    grids = meshes._teapot_grids()
+    grids = teapot.teapot_patches()
     t = np.linspace(0.05, 0.95, 7)
     v, u = (a.ravel() for a in np.meshgrid(t, t, indexing="ij"))
     h = 1e-5
@@ -554,7 +554,7 @@ def test_teapot_normals_are_the_bezier_surfaces_by_finite_differences() -> None:
         length = np.linalg.norm(expected, axis=1)
         ok = length > 1e-3 * length.max()
         expected = expected[ok] / length[ok, None]
-        got = meshes._patch_normals(grid, u, v)[ok]
+        got = teapot.patch_normals(grid, u, v)[ok]
         worst = max(worst, float(np.degrees(np.arccos(np.clip(
             np.einsum("nk,nk->n", got, expected), -1.0, 1.0))).max()))
     assert worst < 0.01, f"a teapot normal is {worst:.4f} degrees off the surface's"
@@ -562,8 +562,8 @@ def test_teapot_normals_are_the_bezier_surfaces_by_finite_differences() -> None:
 
 def test_teapot_vertices_lie_on_the_bezier_surfaces() -> None:
     """The tessellated points are S(u, v) too (up to the teapot's uniform scale)."""
-    grid = meshes._teapot_grids()[5]
-    part = meshes._tessellate_patch(grid, 4)
+    grid = teapot.teapot_patches()[5]
+    part = teapot.tessellate_patch(grid, 4)
     t = np.linspace(0.0, 1.0, 5)
     v, u = (a.ravel() for a in np.meshgrid(t, t, indexing="ij"))
     np.testing.assert_allclose(part.positions, _bezier_points(grid, u, v), atol=1e-12)
