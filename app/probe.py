@@ -40,7 +40,7 @@ import numpy as np
 import numpy.typing as npt
 
 from app import equation
-from app.arrays import FloatArray
+from app.arrays import RGB, Flags, FloatArray
 from app.light_geometry import LightGeometry, light_geometry
 from app.raycast import cast_pixel
 from app.scene import (
@@ -59,9 +59,6 @@ from app.shading import LightTerms, ambient, shade
 from app.surface import interpolate, surface_at
 from app.terms import diffuse, specular, view_vector
 from app.world_meshes import WorldMeshes, world_meshes
-
-RGB = tuple[float, float, float]
-Flags = tuple[bool, bool, bool]
 
 CHANNEL_NAMES = equation.CHANNEL_NAMES
 

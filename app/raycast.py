@@ -21,6 +21,7 @@ import numpy as np
 
 from app.arrays import BoolArray, FloatArray, IntArray
 from app.scene import Camera, Scene
+from app.terms import safe_normalize
 from app.transforms import model_matrix, normal_matrix, pixel_rays, projection_matrix, view_matrix
 
 # Candidate (triangle, pixel) pairs tested at once: bounds the memory of one
@@ -361,7 +362,7 @@ def cast_exact(scene: Scene, width: int, height: int) -> SurfaceHits:
             keep = np.isfinite(t) & (z >= cam.near) & (z <= cam.far) & (t < best_t)
             best_t[keep] = t[keep]
             object_id[keep] = index
-            normal[keep] = _normalize_rows(n_obj[keep] @ to_world)
+            normal[keep] = safe_normalize(n_obj[keep] @ to_world)
     hit = object_id >= 0
     point = np.where(hit[:, None], origins + np.where(hit, best_t, 0.0)[:, None] * dirs, 0.0)
     front = hit & (_dot(normal, dirs) < 0.0)
@@ -459,8 +460,3 @@ def _cross(a: FloatArray, b: FloatArray) -> FloatArray:
         ],
         axis=-1,
     )
-
-
-def _normalize_rows(v: FloatArray) -> FloatArray:
-    length = np.linalg.norm(v, axis=-1, keepdims=True)
-    return np.where(length > 0.0, v / np.where(length > 0.0, length, 1.0), 0.0)

@@ -11,7 +11,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from enum import StrEnum
 
-Vec3 = tuple[float, float, float]
+from app.arrays import Vec3 as Vec3  # re-exported: the scene modules annotate with it
 
 MAX_LIGHTS = 8
 

@@ -24,11 +24,8 @@ import numpy as np
 import numpy.typing as npt
 
 from app import reference
-from app.arrays import FloatArray
+from app.arrays import RGB, Flags, FloatArray
 from app.scene import Material, SpecularModel
-
-RGB = tuple[float, float, float]
-Flags = tuple[bool, bool, bool]
 
 LobeAxis = Literal["own", "mirror", "half"]
 MatchMethod = Literal["hwhm", "classic"]

@@ -11,22 +11,12 @@ from app import light_placement
 from app.gui import tooltips, widgets
 from app.gui.state import AppState
 from app.scene import MAX_LIGHTS, Light, LightType
+from app.teaching import ATTENUATION_RANGES
 
-# The Ogre3D wiki's point-light attenuation table, as LearnOpenGL reprints it:
-# (range in world units, kc, kl, kq) so that the light fades out near `range`.
-ATTENUATION_TABLE: tuple[tuple[int, float, float, float], ...] = (
-    (7, 1.0, 0.7, 1.8),
-    (13, 1.0, 0.35, 0.44),
-    (20, 1.0, 0.22, 0.20),
-    (32, 1.0, 0.14, 0.07),
-    (50, 1.0, 0.09, 0.032),
-    (65, 1.0, 0.07, 0.017),
-    (100, 1.0, 0.045, 0.0075),
-    (160, 1.0, 0.027, 0.0028),
-    (200, 1.0, 0.022, 0.0019),
-    (325, 1.0, 0.014, 0.0007),
-    (600, 1.0, 0.007, 0.0002),
-    (3250, 1.0, 0.0014, 0.000007),
+# The range presets, (range in world units, kc, kl, kq) as the combo lists
+# them: app.teaching's Ogre3D / LearnOpenGL table, so the light fades out near `range`.
+ATTENUATION_TABLE: tuple[tuple[int, float, float, float], ...] = tuple(
+    (int(row.range), row.kc, row.kl, row.kq) for row in ATTENUATION_RANGES
 )
 TYPES = (LightType.AMBIENT, LightType.DIRECTIONAL, LightType.POINT, LightType.SPOT)
 
