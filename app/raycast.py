@@ -63,7 +63,8 @@ def view_depth(camera: Camera, points: FloatArray) -> FloatArray:
     """Distance in front of the camera along its view axis (view-space -z), as
     OpenGL's near and far planes measure it."""
     row = view_matrix(camera)[2]
-    return -(points @ row[:3] + row[3])
+    depth: FloatArray = -(points @ row[:3] + row[3])
+    return depth
 
 
 def _pixel_homogeneous(camera: Camera, width: int, height: int) -> FloatArray:
@@ -78,7 +79,8 @@ def _pixel_homogeneous(camera: Camera, width: int, height: int) -> FloatArray:
         ]
     )
     clip = projection_matrix(camera, width / height) @ view_matrix(camera)
-    return to_pixels @ clip  # (3, 4)
+    folded: FloatArray = to_pixels @ clip  # (3, 4)
+    return folded
 
 
 # ---------------------------------------------------------------- triangles
@@ -186,7 +188,8 @@ def _nearest_hits(
         tri = np.searchsorted(ends, k, side="right")
         local = k - starts[tri]
         bw = boxes.bw[tri]
-        pix = (boxes.y0[tri] + local // bw) * width + boxes.x0[tri] + local % bw
+        pix = np.asarray((boxes.y0[tri] + local // bw) * width + boxes.x0[tri] + local % bw,
+                         dtype=np.int64)
         _test_pairs(best, pix, tri, rays, (a, e1, e2), depth, camera)
     return best.tri, best.u, best.v
 
@@ -447,7 +450,8 @@ _SHAPES: dict[str, Callable[[FloatArray, FloatArray], Candidates]] = {
 
 
 def _dot(a: FloatArray, b: FloatArray) -> FloatArray:
-    return np.einsum("...i,...i->...", a, b)
+    out: FloatArray = np.einsum("...i,...i->...", a, b)
+    return out
 
 
 def _cross(a: FloatArray, b: FloatArray) -> FloatArray:

@@ -25,7 +25,8 @@ class SurfaceSamples:
 
 def interpolate(values: FloatArray, bary: FloatArray) -> FloatArray:
     """Σₖ bary[:, k] · values[:, k]: values (n, 3 corners, 3), bary (n, 3)."""
-    return np.einsum("nk,nkc->nc", bary, values)
+    out: FloatArray = np.einsum("nk,nkc->nc", bary, values)
+    return out
 
 
 def flat_normals(scene: Scene, vertex_normals: FloatArray, triangles: IntArray,

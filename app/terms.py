@@ -79,7 +79,8 @@ def attenuation(k: ArrayLike, d: ArrayLike) -> FloatArray:
     denominator floored at ATTENUATION_MIN_DENOMINATOR."""
     kc, kl, kq = np.asarray(k, dtype=np.float64)
     d = np.asarray(d, dtype=np.float64)
-    return 1.0 / np.maximum(kc + d * (kl + d * kq), ATTENUATION_MIN_DENOMINATOR)
+    factor: FloatArray = 1.0 / np.maximum(kc + d * (kl + d * kq), ATTENUATION_MIN_DENOMINATOR)
+    return factor
 
 
 def spot_warn(axis: ArrayLike, l: ArrayLike, cos_cutoff: float, p: float) -> FloatArray:  # noqa: E741
@@ -134,4 +135,6 @@ def finish(colour: FloatArray, clamp: bool) -> FloatArray:
 
 def dot(a: ArrayLike, b: ArrayLike) -> FloatArray:
     """a · b over the last axis (GLSL's built-in dot)."""
-    return np.sum(np.asarray(a, dtype=np.float64) * np.asarray(b, dtype=np.float64), axis=-1)
+    out: FloatArray = np.sum(np.asarray(a, dtype=np.float64) * np.asarray(b, dtype=np.float64),
+                             axis=-1)
+    return out
