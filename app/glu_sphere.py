@@ -25,13 +25,11 @@ from __future__ import annotations
 
 import numpy as np
 
-# quad.c's CACHE_SIZE: the caches hold CACHE_SIZE - 1 slices or stacks and the seam.
-CACHE_SIZE = 240
-MAX_COUNT = CACHE_SIZE - 1
-MIN_SLICES = 2
-# GLU accepts one stack, but then both fans collapse onto the axis and draw
-# nothing; the lab asks for at least two so that a GLU sphere is a solid.
-MIN_STACKS = 2
+# The counts the lab accepts (quad.c's cache size caps them) are app.limits'.
+from app.limits import GLU_MAX_COUNT as MAX_COUNT
+from app.limits import GLU_MIN_SLICES as MIN_SLICES
+from app.limits import GLU_MIN_STACKS as MIN_STACKS
+
 _PI = 3.14159265358979323846  # quad.c's PI, a double
 
 _f32 = np.float32
@@ -41,23 +39,6 @@ def glu_counts(slices: int, stacks: int) -> tuple[int, int]:
     """The counts gluSphere really draws: each capped at CACHE_SIZE - 1."""
     return min(slices, MAX_COUNT), min(stacks, MAX_COUNT)
 
-
-def check_counts(slices: int, stacks: int) -> tuple[str, str] | None:
-    """(field, why) when (slices, stacks) is not a GLU sphere the lab draws, else None.
-
-    (0, 0) means "not a GLU sphere" and is fine."""
-    if slices == 0 and stacks == 0:
-        return None
-    if slices == 0 or stacks == 0:
-        field = "slices" if slices == 0 else "stacks"
-        return field, "expected slices and stacks together (gluSphere's two counts), or neither"
-    if not MIN_SLICES <= slices <= MAX_COUNT:
-        return "slices", (f"expected {MIN_SLICES} ... {MAX_COUNT} (gluSphere draws at most "
-                          f"{MAX_COUNT}), got {slices}")
-    if not MIN_STACKS <= stacks <= MAX_COUNT:
-        return "stacks", (f"expected {MIN_STACKS} ... {MAX_COUNT} (gluSphere draws at most "
-                          f"{MAX_COUNT}; one stack draws nothing), got {stacks}")
-    return None
 
 
 def _sin_cos(angles_f32: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

@@ -129,3 +129,33 @@ def check_resolution(kind: str, resolution: int) -> int:
     if not low <= value <= high:
         raise ValueError(f"{kind} resolution must be in [{low}, {high}], got {resolution}")
     return value
+
+
+# ---------------------------------------------------------------- GLU sphere counts
+
+# quad.c's CACHE_SIZE (app.glu_sphere): the caches hold CACHE_SIZE - 1 slices or
+# stacks and the seam.
+GLU_CACHE_SIZE = 240
+GLU_MAX_COUNT = GLU_CACHE_SIZE - 1
+GLU_MIN_SLICES = 2
+# GLU accepts one stack, but then both fans collapse onto the axis and draw
+# nothing; the lab asks for at least two so that a GLU sphere is a solid.
+GLU_MIN_STACKS = 2
+
+
+def check_glu_counts(slices: int, stacks: int) -> tuple[str, str] | None:
+    """(field, why) when (slices, stacks) is not a GLU sphere the lab draws, else None.
+
+    (0, 0) means "not a GLU sphere" and is fine."""
+    if slices == 0 and stacks == 0:
+        return None
+    if slices == 0 or stacks == 0:
+        field = "slices" if slices == 0 else "stacks"
+        return field, "expected slices and stacks together (gluSphere's two counts), or neither"
+    if not GLU_MIN_SLICES <= slices <= GLU_MAX_COUNT:
+        return "slices", (f"expected {GLU_MIN_SLICES} ... {GLU_MAX_COUNT} (gluSphere draws at most "
+                          f"{GLU_MAX_COUNT}), got {slices}")
+    if not GLU_MIN_STACKS <= stacks <= GLU_MAX_COUNT:
+        return "stacks", (f"expected {GLU_MIN_STACKS} ... {GLU_MAX_COUNT} (gluSphere draws at most "
+                          f"{GLU_MAX_COUNT}; one stack draws nothing), got {stacks}")
+    return None

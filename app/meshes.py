@@ -28,6 +28,7 @@ from app.limits import (
     MAX_RESOLUTION_OF,
     MESH_KINDS,
     MIN_RESOLUTION,
+    check_glu_counts,
     check_resolution,
 )
 from app.mesh_data import MeshData, MeshInputWarning, repair, repaired
@@ -69,7 +70,7 @@ def _cached_mesh(kind: str, resolution: int) -> MeshData:
 def glu_sphere_mesh(slices: int, stacks: int) -> MeshData:
     """GLU's unit sphere (z through the poles), as gluSphere(q, 1.0, slices, stacks)
     draws it (app.glu_sphere); shared and read-only like every built mesh."""
-    problem = glu_sphere.check_counts(slices, stacks)
+    problem = check_glu_counts(slices, stacks)
     if problem is not None or slices == 0:
         field, why = problem or ("slices", "expected slices and stacks")
         raise ValueError(f"GLU sphere {field}: {why}")

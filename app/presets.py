@@ -22,7 +22,7 @@ from typing import Any
 import numpy as np
 import tomli_w
 
-from app import glu_sphere, limits
+from app import limits
 from app.files import FileReadError, printable, read_limited
 from app.limits import COLOUR_FIELDS, DIRECTION_FIELDS, MIN_SCALE, range_of
 from app.scene import MAX_LIGHTS, Camera, LightType, Projection, Scene, SceneObject
@@ -145,7 +145,7 @@ def _check_glu_counts(obj: SceneObject, key: str, source: str) -> None:
     if (obj.slices or obj.stacks) and obj.mesh != "sphere":
         raise PresetError(source, f"{key}.slices",
                           f"slices and stacks are gluSphere's: a sphere only, not a {obj.mesh}")
-    problem = glu_sphere.check_counts(obj.slices, obj.stacks)
+    problem = limits.check_glu_counts(obj.slices, obj.stacks)
     if problem is not None:
         raise PresetError(source, f"{key}.{problem[0]}", problem[1])
 
