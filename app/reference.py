@@ -266,11 +266,8 @@ def _by_side(
         return front_terms, front_colour
     back_terms, back_colour = side(False)
     pick = front_facing[:, None]
-    terms = TermImages(
-        *(
-            np.where(pick, f, b)
-            for f, b in zip(_fields(front_terms), _fields(back_terms), strict=True)
-        )
+    terms = TermImages.of(
+        np.where(pick, f, b) for f, b in zip(_fields(front_terms), _fields(back_terms), strict=True)
     )
     return terms, np.where(pick, front_colour, back_colour)
 
@@ -304,7 +301,7 @@ def _background(scene: Scene, width: int, height: int) -> ReferenceImage:
     shape = (height, width)
     return ReferenceImage(
         color=np.broadcast_to(np.asarray(scene.background, dtype=np.float64), (*shape, 3)).copy(),
-        terms=TermImages(*(np.zeros((*shape, 3)) for _ in range(4))),
+        terms=TermImages.of(np.zeros((*shape, 3)) for _ in range(4)),
         object_id=np.full(shape, -1, dtype=np.int64),
         triangle_id=np.full(shape, -1, dtype=np.int64),
         edge_distance=np.full(shape, np.inf),
@@ -317,4 +314,4 @@ def _fields(t: TermImages) -> tuple[FloatArray, FloatArray, FloatArray, FloatArr
 
 
 def _map_terms(f: Callable[[FloatArray], FloatArray], t: TermImages) -> TermImages:
-    return TermImages(*(f(x) for x in _fields(t)))
+    return TermImages.of(f(x) for x in _fields(t))

@@ -6,6 +6,7 @@ shading all call these, so they show the same numbers by construction.
 
 from __future__ import annotations
 
+from collections.abc import Iterable
 from dataclasses import dataclass
 
 import numpy as np
@@ -14,7 +15,7 @@ import numpy.typing as npt
 from app.arrays import BoolArray, FloatArray, IntArray
 from app.light_geometry import LightGeometry, light_geometry
 from app.scene import LightType, Material, Scene
-from app.terms import light_terms, view_vector
+from app.terms import finish, light_terms, view_vector
 
 ArrayLike = npt.ArrayLike
 
@@ -22,18 +23,26 @@ ArrayLike = npt.ArrayLike
 @dataclass(frozen=True)
 class TermImages:
     """The equation's four terms, each (..., 3); the per-light ambient
-    ka ∘ Laᵢ is part of `ambient`, as the term switch treats it."""
+    ka ∘ Laᵢ is part of `ambient`, as the term switch treats it. The terms
+    are never clamped; `clamp` says whether their total is (finish)."""
 
     emission: FloatArray
     ambient: FloatArray
     diffuse: FloatArray
     specular: FloatArray
+    clamp: bool = False
 
     def total(self) -> FloatArray:
-        return self.emission + self.ambient + self.diffuse + self.specular
+        return finish(self.emission + self.ambient + self.diffuse + self.specular, self.clamp)
 
     def fields(self) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
         return self.emission, self.ambient, self.diffuse, self.specular
+
+    @classmethod
+    def of(cls, parts: Iterable[FloatArray], clamp: bool = False) -> TermImages:
+        """From the four terms in fields() order."""
+        emission, amb, dif, spec = parts
+        return cls(emission, amb, dif, spec, clamp=clamp)
 
 
 @dataclass(frozen=True)
@@ -117,10 +126,17 @@ def shade_terms(
 
 
 def shade_objects(
-    scene: Scene, object_of: IntArray, P: FloatArray, N: FloatArray, front: BoolArray  # noqa: N803
+    scene: Scene,
+    object_of: IntArray,
+    P: FloatArray,  # noqa: N803
+    N: FloatArray,  # noqa: N803
+    front: BoolArray,
+    *,
+    clamp: bool = False,
 ) -> TermImages:
     """shade_terms at points (k, 3), each with the material of its object
-    (object_of: index into scene.objects) and V from app.terms.view_vector."""
+    (object_of: index into scene.objects) and V from app.terms.view_vector;
+    clamp=True: total() is clamped to [0, 1], as the frame stores it."""
     out = [np.zeros(P.shape) for _ in range(4)]
     for index in np.unique(object_of):
         mine = object_of == index
@@ -129,7 +145,7 @@ def shade_objects(
         lit = shade_terms(scene, material, here, N[mine], view_vector(scene, here), front[mine])
         for whole, part in zip(out, lit.fields(), strict=True):
             whole[mine] = part
-    return TermImages(*out)
+    return TermImages.of(out, clamp=clamp)
 
 
 def _switched(on: bool, term: FloatArray) -> FloatArray:

@@ -288,9 +288,8 @@ def shade_hits(scene: Scene, hits: SurfaceHits, mask: BoolArray) -> FloatArray:
     """reference.shade_objects at the hits in `mask`, clamped: what
     reference.render(geometry="exact") computes there (the tests hold the two
     equal), so a cast can be shaded for many materials."""
-    terms = reference.shade_objects(scene, hits.object_id[mask], hits.point[mask],
-                                    hits.normal[mask], hits.front_facing[mask])
-    return np.clip(terms.total(), 0.0, 1.0)
+    return reference.shade_objects(scene, hits.object_id[mask], hits.point[mask],
+                                   hits.normal[mask], hits.front_facing[mask], clamp=True).total()
 
 
 def same_geometry_reference(scene: Scene, level: int, width: int, height: int) -> _Reference:
