@@ -209,11 +209,16 @@ def _test_pairs(
     origins, dirs = rays
     a, e1, e2 = edges
     t, u, v, hit = _moller_trumbore(origins[pix], dirs[pix], a[tri], e1[tri], e2[tri])
-    # View depth is affine on the triangle: interpolate the corners' depths.
-    d = depth[tri]
-    z = d[:, 0] + u * (d[:, 1] - d[:, 0]) + v * (d[:, 2] - d[:, 0])
-    hit &= (z >= camera.near) & (z <= camera.far)
+    hit &= _within_depth(depth[tri], u, v, camera)
     best.update(pix[hit], t[hit], tri[hit], u[hit], v[hit])
+
+
+def _within_depth(d: FloatArray, u: FloatArray, v: FloatArray, camera: Camera) -> BoolArray:
+    """The hit's view depth lies in [near, far], as OpenGL's clipping keeps it;
+    view depth is affine on the triangle, so the corners' depths d interpolate."""
+    z = d[:, 0] + u * (d[:, 1] - d[:, 0]) + v * (d[:, 2] - d[:, 0])
+    kept: BoolArray = (z >= camera.near) & (z <= camera.far)
+    return kept
 
 
 @dataclass(frozen=True)
@@ -253,18 +258,21 @@ def cast_pixel(
         return None
     o, d = pixel_ray(camera, width, height, x, y)
     a = corners[:, 0]
-    edges = (a, corners[:, 1] - a, corners[:, 2] - a)
+    # The one ray broadcast against every triangle: cast_triangles' pair test
+    # without gathering a copy of the ray per pair.
+    t, u, v, hit_mask = _moller_trumbore(o, d, a, corners[:, 1] - a, corners[:, 2] - a)
+    tri = np.flatnonzero(hit_mask)
+    keep = _within_depth(view_depth(camera, corners[tri]), u[tri], v[tri], camera)
+    tri = tri[keep]
     best = _Nearest(1)
-    tri = np.arange(len(corners), dtype=np.int64)
-    _test_pairs(best, np.zeros(len(corners), dtype=np.int64), tri, (o, d), edges,
-                view_depth(camera, corners), camera)
+    best.update(np.zeros(len(tri), dtype=np.int64), t[tri], tri, u[tri], v[tri])
     hit = int(best.tri[0])
     if hit < 0:
         return None
     c = corners[hit]
     winding = np.cross(c[1] - c[0], c[2] - c[0])
-    u, v = float(best.u[0]), float(best.v[0])
-    return PixelHit(triangle=hit, t=float(best.t[0]), bary=np.array([1.0 - u - v, u, v]),
+    bu, bv = float(best.u[0]), float(best.v[0])
+    return PixelHit(triangle=hit, t=float(best.t[0]), bary=np.array([1.0 - bu - bv, bu, bv]),
                     front_facing=bool(winding @ d[0] < 0.0))
 
 
