@@ -21,6 +21,7 @@ import numpy as np
 
 from app.arrays import BoolArray, FloatArray, IntArray
 from app.scene import Camera, Scene
+from app.terms import safe_normalize
 from app.transforms import model_matrix, normal_matrix, pixel_rays, projection_matrix, view_matrix
 
 # Candidate (triangle, pixel) pairs tested at once: bounds the memory of one
@@ -62,7 +63,8 @@ def view_depth(camera: Camera, points: FloatArray) -> FloatArray:
     """Distance in front of the camera along its view axis (view-space -z), as
     OpenGL's near and far planes measure it."""
     row = view_matrix(camera)[2]
-    return -(points @ row[:3] + row[3])
+    depth: FloatArray = -(points @ row[:3] + row[3])
+    return depth
 
 
 def _pixel_homogeneous(camera: Camera, width: int, height: int) -> FloatArray:
@@ -77,7 +79,8 @@ def _pixel_homogeneous(camera: Camera, width: int, height: int) -> FloatArray:
         ]
     )
     clip = projection_matrix(camera, width / height) @ view_matrix(camera)
-    return to_pixels @ clip  # (3, 4)
+    folded: FloatArray = to_pixels @ clip  # (3, 4)
+    return folded
 
 
 # ---------------------------------------------------------------- triangles
@@ -173,27 +176,104 @@ def _nearest_hits(
     """Per pixel: the nearest triangle hit (-1 for none) and its (u, v).
     Candidate pairs are enumerated box by box without a Python loop over
     triangles: pair k belongs to the triangle whose [start, end) holds k."""
-    origins, dirs = rays
     a = corners[:, 0]
     e1 = corners[:, 1] - a
     e2 = corners[:, 2] - a
     ends = np.cumsum(boxes.count)
     starts = ends - boxes.count
     total = int(ends[-1]) if len(ends) else 0
-    best = _Nearest(len(origins))
+    best = _Nearest(len(rays[0]))
     for begin in range(0, total, PAIR_CHUNK):
         k = np.arange(begin, min(begin + PAIR_CHUNK, total), dtype=np.int64)
         tri = np.searchsorted(ends, k, side="right")
         local = k - starts[tri]
         bw = boxes.bw[tri]
-        pix = (boxes.y0[tri] + local // bw) * width + boxes.x0[tri] + local % bw
-        t, u, v, hit = _moller_trumbore(origins[pix], dirs[pix], a[tri], e1[tri], e2[tri])
-        # View depth is affine on the triangle: interpolate the corners' depths.
-        d = depth[tri]
-        z = d[:, 0] + u * (d[:, 1] - d[:, 0]) + v * (d[:, 2] - d[:, 0])
-        hit &= (z >= camera.near) & (z <= camera.far)
-        best.update(pix[hit], t[hit], tri[hit], u[hit], v[hit])
+        pix = np.asarray((boxes.y0[tri] + local // bw) * width + boxes.x0[tri] + local % bw,
+                         dtype=np.int64)
+        _test_pairs(best, pix, tri, rays, (a, e1, e2), depth, camera)
     return best.tri, best.u, best.v
+
+
+def _test_pairs(
+    best: _Nearest,
+    pix: IntArray,
+    tri: IntArray,
+    rays: tuple[FloatArray, FloatArray],
+    edges: tuple[FloatArray, FloatArray, FloatArray],
+    depth: FloatArray,
+    camera: Camera,
+) -> None:
+    """Ray pix[k] against triangle tri[k], for every pair k: hits whose view
+    depth lies in [near, far] go to `best` (nearest first, ties to the lower
+    triangle index). Both the image cast and the one-pixel cast use this."""
+    origins, dirs = rays
+    a, e1, e2 = edges
+    t, u, v, hit = _moller_trumbore(origins[pix], dirs[pix], a[tri], e1[tri], e2[tri])
+    hit &= _within_depth(depth[tri], u, v, camera)
+    best.update(pix[hit], t[hit], tri[hit], u[hit], v[hit])
+
+
+def _within_depth(d: FloatArray, u: FloatArray, v: FloatArray, camera: Camera) -> BoolArray:
+    """The hit's view depth lies in [near, far], as OpenGL's clipping keeps it;
+    view depth is affine on the triangle, so the corners' depths d interpolate."""
+    z = d[:, 0] + u * (d[:, 1] - d[:, 0]) + v * (d[:, 2] - d[:, 0])
+    kept: BoolArray = (z >= camera.near) & (z <= camera.far)
+    return kept
+
+
+@dataclass(frozen=True)
+class PixelHit:
+    triangle: int  # index into the corners given
+    t: float  # ray parameter (world units from the near-plane origin)
+    bary: FloatArray  # (3,) weights of corners a, b, c: perspective-correct
+    front_facing: bool  # counter-clockwise as seen along the ray
+
+
+def pixel_ray(
+    camera: Camera, width: int, height: int, x: int, y: int
+) -> tuple[FloatArray, FloatArray]:
+    """World origin (on the near plane) and unit direction of the ray through
+    pixel (x, y)'s centre: app.transforms.pixel_rays' arithmetic for one pixel."""
+    inv = np.linalg.inv(projection_matrix(camera, width / height) @ view_matrix(camera))
+    nx = (x + 0.5) / width * 2.0 - 1.0
+    ny = 1.0 - (y + 0.5) / height * 2.0
+
+    def unproject(z: float) -> FloatArray:
+        world: FloatArray = np.array([[nx, ny, z, 1.0]]) @ inv.T
+        return world[:, :3] / world[:, 3:4]
+
+    near = unproject(-1.0)
+    d = unproject(1.0) - near
+    return near, d / np.linalg.norm(d, axis=-1, keepdims=True)
+
+
+def cast_pixel(
+    corners: FloatArray, camera: Camera, width: int, height: int, x: int, y: int
+) -> PixelHit | None:
+    """The nearest of triangles `corners` (T, 3, 3) under pixel (x, y)'s centre:
+    cast_triangles' pair test (Moller-Trumbore, [near, far], ties to the lower
+    index) for one ray against every triangle, without the pixel boxes."""
+    corners = np.asarray(corners, dtype=np.float64).reshape(-1, 3, 3)
+    if len(corners) == 0:
+        return None
+    o, d = pixel_ray(camera, width, height, x, y)
+    a = corners[:, 0]
+    # The one ray broadcast against every triangle: cast_triangles' pair test
+    # without gathering a copy of the ray per pair.
+    t, u, v, hit_mask = _moller_trumbore(o, d, a, corners[:, 1] - a, corners[:, 2] - a)
+    tri = np.flatnonzero(hit_mask)
+    keep = _within_depth(view_depth(camera, corners[tri]), u[tri], v[tri], camera)
+    tri = tri[keep]
+    best = _Nearest(1)
+    best.update(np.zeros(len(tri), dtype=np.int64), t[tri], tri, u[tri], v[tri])
+    hit = int(best.tri[0])
+    if hit < 0:
+        return None
+    c = corners[hit]
+    winding = np.cross(c[1] - c[0], c[2] - c[0])
+    bu, bv = float(best.u[0]), float(best.v[0])
+    return PixelHit(triangle=hit, t=float(best.t[0]), bary=np.array([1.0 - bu - bv, bu, bv]),
+                    front_facing=bool(winding @ d[0] < 0.0))
 
 
 def _moller_trumbore(
@@ -293,7 +373,7 @@ def cast_exact(scene: Scene, width: int, height: int) -> SurfaceHits:
             keep = np.isfinite(t) & (z >= cam.near) & (z <= cam.far) & (t < best_t)
             best_t[keep] = t[keep]
             object_id[keep] = index
-            normal[keep] = _normalize_rows(n_obj[keep] @ to_world)
+            normal[keep] = safe_normalize(n_obj[keep] @ to_world)
     hit = object_id >= 0
     point = np.where(hit[:, None], origins + np.where(hit, best_t, 0.0)[:, None] * dirs, 0.0)
     front = hit & (_dot(normal, dirs) < 0.0)
@@ -378,7 +458,8 @@ _SHAPES: dict[str, Callable[[FloatArray, FloatArray], Candidates]] = {
 
 
 def _dot(a: FloatArray, b: FloatArray) -> FloatArray:
-    return np.einsum("...i,...i->...", a, b)
+    out: FloatArray = np.einsum("...i,...i->...", a, b)
+    return out
 
 
 def _cross(a: FloatArray, b: FloatArray) -> FloatArray:
@@ -391,8 +472,3 @@ def _cross(a: FloatArray, b: FloatArray) -> FloatArray:
         ],
         axis=-1,
     )
-
-
-def _normalize_rows(v: FloatArray) -> FloatArray:
-    length = np.linalg.norm(v, axis=-1, keepdims=True)
-    return np.where(length > 0.0, v / np.where(length > 0.0, length, 1.0), 0.0)
