@@ -65,10 +65,10 @@ def test_one_baseline_program_per_frequency(gl_context: moderngl.Context) -> Non
     r = Renderer(gl_context, specialise=False)
     try:
         for name in sorted(ALL):
-            stats = r.draw(ALL[name](), r._target(W, H, "u8", 0).draw_fbo)
+            stats = r.draw(ALL[name](), r.offscreen(W, H).framebuffer)
             assert stats.variant == Variant.baseline(stats.variant.frequency)
         frequencies = {ALL[name]().shading.frequency for name in ALL}
-        assert len(r.programs._programs) == len(frequencies)
+        assert len(r.programs) == len(frequencies)
     finally:
         r.release()
 
@@ -106,7 +106,7 @@ def _spotless() -> Scene:
 
 def test_a_variant_keeps_only_the_uniforms_its_scene_uses(renderer: Renderer) -> None:
     scene = _spotless()
-    stats = renderer.draw(scene, renderer._target(W, H, "u8", 0).draw_fbo)
+    stats = renderer.draw(scene, renderer.offscreen(W, H).framebuffer)
     names = set(renderer.programs.get(stats.variant).program)
     assert not [n for n in names if n.startswith("u_spot_")]
     assert "u_point_attenuation" not in names and "u_eye" not in names
@@ -115,14 +115,14 @@ def test_a_variant_keeps_only_the_uniforms_its_scene_uses(renderer: Renderer) ->
 
 def test_a_slider_move_reuses_the_program(renderer: Renderer) -> None:
     scene = _spotless()
-    fbo = renderer._target(W, H, "u8", 0).draw_fbo
+    fbo = renderer.offscreen(W, H).framebuffer
     first = renderer.draw(scene, fbo).variant
-    count = len(renderer.programs._programs)
+    count = len(renderer.programs)
     moved = dataclasses.replace(scene, lights=(
         dataclasses.replace(scene.lights[0], color=(0.2, 0.4, 1.0), intensity=1.7),
         dataclasses.replace(scene.lights[1], position=(-2.0, 0.5, 1.0))))
     assert renderer.draw(moved, fbo).variant == first
-    assert len(renderer.programs._programs) == count
+    assert len(renderer.programs) == count
 
 
 def test_no_uniform_is_formed_for_an_unused_feature(
@@ -142,7 +142,7 @@ def test_no_uniform_is_formed_for_an_unused_feature(
     matte = Scene(shading=Shading(frequency=Frequency.PHONG),
                   lights=(Light(), Light(type=LightType.POINT, position=(1.0, 1.0, 2.0))),
                   objects=(SceneObject(material=Material(ks=(0.0, 0.0, 0.0))),))
-    renderer.draw(matte, renderer._target(W, H, "u8", 0).draw_fbo)
+    renderer.draw(matte, renderer.offscreen(W, H).framebuffer)
     assert "u_dir_kd_Ld" in written and "u_point_position" in written
     unused = [n for n in written if n.endswith(("ks_Ls", "ka_La", "attenuation"))
               or n.startswith("u_spot_") or n in ("u_ke", "u_shininess", "u_eye")]

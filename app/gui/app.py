@@ -365,7 +365,7 @@ class Lab:
                                  f"{self.shader_log.headline()}")
             return False
         # Draw again with the new programs (the scene itself did not change).
-        self.viewport._drawn_key = None
+        self.viewport.invalidate()
         count = len(self.viewport.renderer.programs)
         self.state.status = f"Shaders reloaded: {count} program{'s' * (count != 1)} recompiled"
         return True

@@ -184,9 +184,7 @@ def _clicks_child(args: dict[str, Any]) -> None:
 
     def warm_done() -> bool:
         viewport = lab.viewport
-        return viewport is not None and not viewport._warm_queue \
-            and not viewport._warm_pending \
-            and viewport._warm_source == (state.scene, state.selected_light)
+        return viewport is not None and viewport.warm_up_done(state)
 
     def gui() -> None:
         now = time.perf_counter()
@@ -210,8 +208,7 @@ def _clicks_child(args: dict[str, Any]) -> None:
         inner_after()
         if pending:
             viewport = lab.viewport
-            shown = viewport is not None and viewport._drawn_key is not None \
-                and viewport._drawn_key[0] == pending["scene"]
+            shown = viewport is not None and viewport.drawn_scene == pending["scene"]
             if shown:
                 clicks.append({"kind": pending["kind"], "warm": pending["warm"],
                                "ms": (time.perf_counter() - pending["start"]) * 1e3,

@@ -22,6 +22,7 @@ from app.render.compositing import Compositor
 from app.render.glyphs import LightGlyphs
 from app.render.programs import ShaderCompileError
 from app.render.renderer import DrawStats, Renderer
+from app.render.targets import FrameTimer, ViewTarget, image_texture, keep_binding
 from app.render.vectors import OverlayLines
 from app.scene import Scene
 from app.variants import variant_for
@@ -52,20 +53,16 @@ class Viewport:
         self.glyphs = LightGlyphs(ctx)
         self.lines = OverlayLines(ctx)
         self.compositor = Compositor(ctx)
-        self.texture: moderngl.Texture | None = None
+        self._view = ViewTarget(ctx)
         # The split view's two halves, each a whole view drawn by Renderer.draw.
-        self._halves: list[tuple[moderngl.Texture, moderngl.Renderbuffer,
-                                 moderngl.Framebuffer]] = []
+        self._halves = (ViewTarget(ctx), ViewTarget(ctx))
         self._probe_key: tuple[object, ...] | None = None
         self._split_drag = False
         self.sources: tuple[str, str, str] | None = None  # (variant, vertex, fragment)
-        self._depth: moderngl.Renderbuffer | None = None
-        self.framebuffer: moderngl.Framebuffer | None = None
         # The timer query is read one frame late, after the swap: reading it
         # at once would wait for the GPU (llvmpipe's threads) before ImGui
         # could even start building the frame.
-        self._query = ctx.query(time=True)
-        self._query_pending = False
+        self._timer = FrameTimer(ctx)
         self._drawn_key: tuple[object, ...] | None = None
         self.stats = FrameStats()
         self._drag: str | None = None  # "orbit", "pan", "light"
@@ -78,9 +75,7 @@ class Viewport:
         self._press = (0.0, 0.0)
         self._moved = False
         # The reduced-resolution target used during motion, and its state.
-        self._motion_texture: moderngl.Texture | None = None
-        self._motion_depth: moderngl.Renderbuffer | None = None
-        self._motion_framebuffer: moderngl.Framebuffer | None = None
+        self._motion = ViewTarget(ctx, smooth=True)
         self.motion_scale = 1.0
         self.reduced = False  # the texture on show is the reduced one
         self._last_redraw = 0.0
@@ -89,19 +84,40 @@ class Viewport:
 
     @property
     def size(self) -> tuple[int, int]:
-        return self.texture.size if self.texture is not None else (0, 0)
+        return self._view.size
+
+    @property
+    def texture(self) -> moderngl.Texture | None:
+        return self._view.texture
+
+    @property
+    def framebuffer(self) -> moderngl.Framebuffer | None:
+        return self._view.framebuffer
+
+    @property
+    def drawn_scene(self) -> Scene | None:
+        """The scene the view's frame now shows (None before the first frame
+        and after `invalidate`)."""
+        if self._drawn_key is None:
+            return None
+        scene = self._drawn_key[0]
+        assert isinstance(scene, Scene)
+        return scene
+
+    def invalidate(self) -> None:
+        """Draw the next frame afresh even if nothing it depends on changed
+        (after F5 reloads the shaders, or a lost GL state)."""
+        self._drawn_key = None
+
+    def warm_up_done(self, state: AppState) -> bool:
+        """True when every neighbouring variant of the scene on show has been
+        compiled (nothing is queued or waiting for the scene to hold still)."""
+        return not self._warm_queue and not self._warm_pending \
+            and self._warm_source == (state.scene, state.selected_light)
 
     def _resize(self, width: int, height: int) -> None:
-        if self.texture is not None and self.texture.size == (width, height):
-            return
-        for obj in (self.framebuffer, self.texture, self._depth):
-            if obj is not None:
-                obj.release()
-        self.texture = self.ctx.texture((width, height), 4)
-        self.texture.filter = (moderngl.NEAREST, moderngl.NEAREST)
-        self._depth = self.ctx.depth_renderbuffer((width, height))
-        self.framebuffer = self.ctx.framebuffer([self.texture], self._depth)
-        self._drawn_key = None
+        if self._view.ensure(width, height):
+            self._drawn_key = None
 
     def render(self, state: AppState, width: int, height: int,
                frame_ms: float = 0.0, *, full: bool = False) -> None:
@@ -111,9 +127,8 @@ class Viewport:
         frame after frame, the view scales its resolution to keep that within
         MOTION_BUDGET_MS; a frame with no change is drawn again at full size."""
         width, height = max(width, 1), max(height, 1)
-        if self._query_pending:
-            self.stats = replace(self.stats, gpu_ms=self._query.elapsed / 1e6)
-            self._query_pending = False
+        if self._timer.pending:
+            self.stats = replace(self.stats, gpu_ms=self._timer.elapsed_ms)
         before = self.size
         self._resize(width, height)
         view_labels.keep_probe(state, before, self.size)
@@ -135,12 +150,11 @@ class Viewport:
             self._last_redraw = now
         target = self._target(width, height, self.motion_scale if moving else 1.0)
         assert target is not None
-        # hello_imgui draws ImGui into the window's framebuffer afterwards: give
-        # it back exactly the binding and viewport it had.
-        previous = self.ctx.detect_framebuffer()
         start = time.perf_counter()
         try:
-            with self._query:
+            # hello_imgui draws ImGui into the window's framebuffer afterwards:
+            # give it back exactly the binding and viewport it had.
+            with keep_binding(self.ctx), self._timer.time():
                 stats, plain = self._draw_view(state, target)
                 # The Code view's GLSL: the program just drawn with (already
                 # compiled, so this is a cache lookup).
@@ -154,13 +168,10 @@ class Viewport:
                                      line_px=self._line_px(state, target))
         except (ShaderCompileError, ValueError, moderngl.Error) as e:
             # Keep the last good picture and say why; never lose the scene.
-            previous.use()
             state.status = f"Cannot draw this scene: {str(e).splitlines()[0]}"
             self._drawn_key = key
             return
         cpu = time.perf_counter() - start
-        previous.use()
-        self._query_pending = True
         self.stats = FrameStats(
             cpu_draw_ms=cpu * 1e3, gpu_ms=self.stats.gpu_ms,
             triangles=stats.triangles, variant=stats.variant.label(),
@@ -180,7 +191,7 @@ class Viewport:
         if state.split_mode is SplitMode.OFF:
             return self.renderer.draw(scene, target, term=term), term is None
         a, b = instruments.split_scenes(scene, state.split_mode, state.split_preset)
-        (ta, _, fa), (tb, _, fb) = self._split_targets(target.size)
+        (ta, fa), (tb, fb) = self._split_targets(target.size)
         stats = self.renderer.draw(a, fa, term=term)
         self.renderer.draw(b, fb, term=instruments.term_view(
             b, state.term_mode, state.term_light, state.marker_colour))
@@ -189,23 +200,13 @@ class Viewport:
         return stats, False
 
     def _split_targets(self, size: tuple[int, int]) -> list[
-            tuple[moderngl.Texture, moderngl.Renderbuffer, moderngl.Framebuffer]]:
-        if self._halves and self._halves[0][0].size != size:
-            self._release_halves()
-        if not self._halves:
-            for _ in range(2):
-                tex = self.ctx.texture(size, 4)
-                tex.filter = (moderngl.NEAREST, moderngl.NEAREST)
-                depth = self.ctx.depth_renderbuffer(size)
-                self._halves.append((tex, depth, self.ctx.framebuffer([tex], depth)))
-        return self._halves
-
-    def _release_halves(self) -> None:
-        for tex, depth, fbo in self._halves:
-            fbo.release()
-            depth.release()
-            tex.release()
-        self._halves = []
+            tuple[moderngl.Texture, moderngl.Framebuffer]]:
+        halves = []
+        for half in self._halves:
+            half.ensure(*size)
+            assert half.texture is not None and half.framebuffer is not None
+            halves.append((half.texture, half.framebuffer))
+        return halves
 
     def _update_probe(self, state: AppState, target: moderngl.Framebuffer,
                       plain: bool) -> None:
@@ -270,20 +271,12 @@ class Viewport:
         self.reduced = scale < 0.999
         if not self.reduced:
             return self.framebuffer
-        size = (max(1, round(width * scale)), max(1, round(height * scale)))
-        if self._motion_texture is None or self._motion_texture.size != size:
-            for obj in (self._motion_framebuffer, self._motion_texture, self._motion_depth):
-                if obj is not None:
-                    obj.release()
-            self._motion_texture = self.ctx.texture(size, 4)
-            self._motion_depth = self.ctx.depth_renderbuffer(size)
-            self._motion_framebuffer = self.ctx.framebuffer([self._motion_texture],
-                                                            self._motion_depth)
-        return self._motion_framebuffer
+        self._motion.ensure(max(1, round(width * scale)), max(1, round(height * scale)))
+        return self._motion.framebuffer
 
     @property
     def shown_texture(self) -> moderngl.Texture | None:
-        return self._motion_texture if self.reduced else self.texture
+        return self._motion.texture if self.reduced else self.texture
 
     def warm_up_one(self, state: AppState) -> bool:
         """Compile one not-yet-seen neighbouring variant; False when none is left."""
@@ -327,20 +320,16 @@ class Viewport:
             self.render(self._state, *self.size, full=True)
         # Through the framebuffer (glReadPixels), not glGetTexImage: the latter
         # read stale data under hello_imgui's GL state on Mesa.
-        previous = self.ctx.detect_framebuffer()
-        raw = self.framebuffer.read(components=3)
-        previous.use()
+        with keep_binding(self.ctx):
+            raw = self.framebuffer.read(components=3)
         w, h = self.framebuffer.size
         return np.frombuffer(raw, np.uint8).reshape(h, w, 3)[::-1].copy()
 
     def measure_pixels(self, scene: Scene, width: int, height: int) -> np.ndarray:
         """The scene alone as float32, offscreen at the view's size: what Measure holds
         against the reference (no glyph, arrow or term view in it)."""
-        previous = self.ctx.detect_framebuffer()
-        try:
+        with keep_binding(self.ctx):
             return self.renderer.render_image(scene, width, height, dtype="f32")
-        finally:
-            previous.use()
 
     def set_heatmap(self, rgb: np.ndarray | None) -> None:
         """Upload a heat map (H, W, 3 uint8, top row first) to show instead of the frame."""
@@ -348,19 +337,12 @@ class Viewport:
             self._heatmap.release()
             self._heatmap = None
         if rgb is not None:
-            h, w = rgb.shape[:2]
-            # Texture rows run bottom to top, like the view's framebuffer.
-            data = np.ascontiguousarray(rgb[::-1], dtype=np.uint8).tobytes()
-            self._heatmap = self.ctx.texture((w, h), 3, data)
-            self._heatmap.filter = (moderngl.NEAREST, moderngl.NEAREST)
+            self._heatmap = image_texture(self.ctx, rgb)
 
     def screenshot_pixels(self, scene: Scene, width: int, height: int) -> np.ndarray:
         """Offscreen, without glyphs, through the same draw path as `lightlab render`."""
-        previous = self.ctx.detect_framebuffer()
-        try:
+        with keep_binding(self.ctx):
             return self.renderer.render_image(scene, width, height)
-        finally:
-            previous.use()
 
     # ------------------------------------------------------------ ImGui
 
@@ -474,16 +456,14 @@ class Viewport:
                        burst_s=camera_control.ZOOM_BURST_S)
 
     def release(self) -> None:
-        self._release_halves()
+        for target in (*self._halves, self._motion, self._view):
+            target.release()
+        self._timer.release()
         self.lines.release()
         self.compositor.release()
         self.glyphs.release()
         self.renderer.release()
         self.set_heatmap(None)
-        for obj in (self.framebuffer, self.texture, self._depth, self._motion_framebuffer,
-                    self._motion_texture, self._motion_depth):
-            if obj is not None:
-                obj.release()
 
 
 def _instrument_key(state: AppState) -> tuple[object, ...]:

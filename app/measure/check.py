@@ -19,15 +19,14 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import TextIO
 
-import moderngl
 import numpy as np
 import numpy.typing as npt
 
 from app import meshes, reference
 from app.arrays import BoolArray
 from app.measure.catalogue import SPECKLE_LEVEL, Case, Catalogue, Sweep, catalogue
-from app.render.renderer import Renderer, _GpuMesh
-from app.scene import Frequency
+from app.render.renderer import Renderer
+from app.scene import Frequency, SceneObject
 
 F32 = npt.NDArray[np.float32]
 
@@ -94,53 +93,30 @@ def draw(renderer: Renderer, case: Case) -> Frame:
     return Frame(case, gpu, gpu_u8, ref, mask)
 
 
-class _GivenMeshRenderer(Renderer):
-    """A Renderer that draws one given mesh for every object. The renderer
-    only knows generated meshes; the mesh-input cases need broken ones, so
-    this overrides the one step that turns a mesh kind into vertex buffers."""
+class _GivenMesh:
+    """The mesh every object of a mesh-input case is drawn with (the renderer
+    only generates well-formed meshes; these cases need broken ones)."""
 
-    def __init__(self, ctx: moderngl.Context, mesh: meshes.MeshData) -> None:
-        super().__init__(ctx)
-        self._given = mesh
+    def __init__(self, mesh: meshes.MeshData) -> None:
+        self.mesh = mesh
 
-    def use_mesh(self, mesh: meshes.MeshData) -> None:
-        """Swap the mesh, dropping its buffers but keeping programs and
-        framebuffers: releasing a framebuffer and making a new one left
-        GL_INVALID_OPERATION on the next draw (llvmpipe, moderngl 5)."""
-        if mesh is self._given:
-            return
-        for vao in self._vaos.values():
-            vao.release()
-        for gpu_mesh in self._meshes.values():
-            gpu_mesh.vbo.release()
-            if gpu_mesh.ibo is not None:
-                gpu_mesh.ibo.release()
-        self._vaos.clear()
-        self._meshes.clear()
-        self._given = mesh
-
-    def _upload_mesh(self, kind: str, resolution: int, flat: bool) -> _GpuMesh:
-        # As the base class does, from the given mesh instead of kind's.
-        data = self._given
-        if flat:
-            with np.errstate(invalid="ignore", divide="ignore"):  # degenerate faces: 0/0
-                data = data.unwelded()
-        interleaved = np.hstack([data.positions, data.normals]).astype("f4")
-        vbo = self.ctx.buffer(interleaved.tobytes())
-        ibo = self.ctx.buffer(data.triangles.astype("u4").tobytes())
-        return _GpuMesh(vbo, ibo, len(data.triangles))
+    def __call__(self, obj: SceneObject, flat: bool) -> meshes.MeshData:
+        return self.mesh
 
 
-# One per base renderer (so per context), kept for the renderer's life.
-_GIVEN: weakref.WeakKeyDictionary[Renderer, _GivenMeshRenderer] = weakref.WeakKeyDictionary()
+# One per base renderer (so per context), kept for the renderer's life; its
+# programs and framebuffers serve every given mesh.
+_GIVEN: weakref.WeakKeyDictionary[Renderer, tuple[Renderer, _GivenMesh]] = \
+    weakref.WeakKeyDictionary()
 
 
-def _given_mesh_renderer(renderer: Renderer, mesh: meshes.MeshData) -> _GivenMeshRenderer:
+def _given_mesh_renderer(renderer: Renderer, mesh: meshes.MeshData) -> Renderer:
     given = _GIVEN.get(renderer)
     if given is None:
-        given = _GIVEN[renderer] = _GivenMeshRenderer(renderer.ctx, mesh)
-    given.use_mesh(mesh)
-    return given
+        source = _GivenMesh(mesh)
+        given = _GIVEN[renderer] = (Renderer(renderer.ctx, mesh_source=source), source)
+    given[1].mesh = mesh
+    return given[0]
 
 
 def measure(frame: Frame) -> CaseResult:
@@ -255,7 +231,7 @@ def format_report(report: Report) -> str:
 def run_check(out: TextIO = sys.stdout) -> int:
     from app.render.context import headless_context
 
-    # Released with the process: see _GivenMeshRenderer.use_mesh.
+    # Released with the process, with the renderer _given_mesh_renderer made.
     report = run_catalogue(Renderer(headless_context()))
     print(format_report(report), file=out)
     return 0 if report.passed else 1

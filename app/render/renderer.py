@@ -17,14 +17,15 @@ import functools
 import math
 from collections.abc import Callable
 from dataclasses import dataclass, replace
-from typing import Literal
 
 import moderngl
 import numpy as np
 
 from app import meshes
+from app.colourmaps import COOLWARM
 from app.render.blending import GL_CONSTANT_COLOR, GL_ONE_MINUS_CONSTANT_COLOR, set_blend_color
 from app.render.programs import CompiledProgram, ProgramCache
+from app.render.targets import Offscreen, PixelType
 from app.scene import (
     Camera,
     FlatNormal,
@@ -47,9 +48,13 @@ from app.transforms import (
 from app.transmission import drawing_order, is_transmissive
 from app.variants import Output, Variant, variant_for
 
-PixelType = Literal["u8", "f32"]
 # meshes.mesh_key(obj) and whether the mesh is unwelded for face-normal flat shading.
 _MeshKey = tuple[str, int, int, int, bool]
+# Hands the renderer the mesh to draw for an object instead of the generated
+# one: (the object, whether face-normal flat shading will draw it) -> its mesh,
+# welded (the renderer unwelds it for flat). app.measure.check draws broken
+# meshes through it.
+MeshSource = Callable[[SceneObject, bool], meshes.MeshData]
 
 # The caches are bounded, so a long session holds what it uses now and not
 # everything it ever drew (the soak in app/measure/soak.py checks the memory):
@@ -87,16 +92,20 @@ class _GpuMesh:
     vbo: moderngl.Buffer
     ibo: moderngl.Buffer | None
     triangles: int
+    # A mesh_source's data, held while cached: its id() is in the cache key.
+    source: meshes.MeshData | None = None
 
 
 class Renderer:
-    def __init__(self, ctx: moderngl.Context, *, specialise: bool = True) -> None:
+    def __init__(self, ctx: moderngl.Context, *, specialise: bool = True,
+                 mesh_source: MeshSource | None = None) -> None:
         self.ctx = ctx
         self.specialise = specialise
+        self.mesh_source = mesh_source
         self.programs = ProgramCache(ctx, on_release=self._forget_vaos)
         self._meshes: dict[_MeshKey, _GpuMesh] = {}
         self._vaos: dict[tuple[int, _MeshKey], moderngl.VertexArray] = {}
-        self._targets: dict[tuple[int, int, PixelType, int], _Offscreen] = {}
+        self._targets: dict[tuple[int, int, PixelType, int], Offscreen] = {}
 
     # ------------------------------------------------------------ drawing
 
@@ -165,8 +174,8 @@ class Renderer:
                      clamp: bool = True, term: TermView | None = None) -> np.ndarray:
         """Draw offscreen and read back (height, width, 3), top row first:
         uint8 for "u8", float32 (unclamped if clamp=False) for "f32"."""
-        target = self._target(width, height, dtype, samples)
-        self.draw(scene, target.draw_fbo, clamp=clamp, term=term)
+        target = self.offscreen(width, height, dtype, samples)
+        self.draw(scene, target.framebuffer, clamp=clamp, term=term)
         pixels = target.read()
         self._trim_targets()
         return pixels
@@ -181,9 +190,14 @@ class Renderer:
 
     def _vao(self, compiled: CompiledProgram, obj: SceneObject,
              flat: bool) -> tuple[moderngl.VertexArray, int]:
-        key = (*meshes.mesh_key(obj), flat)
+        given = self.mesh_source(obj, flat) if self.mesh_source is not None else None
+        key = ("source", id(given), 0, 0, flat) if given is not None \
+            else (*meshes.mesh_key(obj), flat)
         mesh = self._meshes.pop(key, None)
-        if mesh is None and obj.mesh == "file":  # a mesh from a file (app.mesh_files)
+        if mesh is None and given is not None:
+            mesh = self._upload_data(given, flat)
+            mesh.source = given
+        elif mesh is None and obj.mesh == "file":  # a mesh from a file (app.mesh_files)
             mesh = self._upload_data(meshes.object_mesh(obj), flat)
         elif mesh is None:
             kind, resolution, slices, stacks = meshes.mesh_key(obj)
@@ -213,19 +227,23 @@ class Renderer:
 
     def _upload_data(self, data: meshes.MeshData, flat: bool) -> _GpuMesh:
         if flat:
-            # Each triangle its own three vertices carrying the face normal.
-            data = data.unwelded()
+            # Each triangle its own three vertices carrying the face normal
+            # (a degenerate one's is 0/0: NaN, as app.measure.check wants to see).
+            with np.errstate(invalid="ignore", divide="ignore"):
+                data = data.unwelded()
         interleaved = np.hstack([data.positions, data.normals]).astype("f4")
         vbo = self.ctx.buffer(interleaved.tobytes())
         ibo = self.ctx.buffer(data.triangles.astype("u4").tobytes())
         return _GpuMesh(vbo, ibo, len(data.triangles))
 
-    def _target(self, width: int, height: int, dtype: PixelType, samples: int) -> _Offscreen:
+    def offscreen(self, width: int, height: int, dtype: PixelType = "u8",
+                  samples: int = 0) -> Offscreen:
+        """A cached offscreen target of this size and type (kept for the next
+        frame, the caches' budget permitting; see MAX_TARGETS)."""
         key = (width, height, dtype, samples)
         target = self._targets.pop(key, None)
         if target is None:
-            _forget_released_binding(self.ctx)
-            target = _Offscreen(self.ctx, width, height, dtype, samples)
+            target = Offscreen(self.ctx, width, height, dtype=dtype, samples=samples)
         self._targets[key] = target  # last: the most recently used
         return target
 
@@ -279,66 +297,6 @@ class Renderer:
         self._vaos.clear()
         self._meshes.clear()
         self._targets.clear()
-
-
-def _forget_released_binding(ctx: moderngl.Context) -> None:
-    """moderngl binds the framebuffer last used back after creating a new one;
-    if whoever used it has released it since (not through _Offscreen.release,
-    which unbinds first), that dead name is GL_INVALID_OPERATION. Bind the
-    default framebuffer instead: name 0 always exists."""
-    bound = ctx.fbo
-    if bound is not None and isinstance(bound.mglo, moderngl.InvalidObject):
-        ctx.detect_framebuffer(0).use()
-
-
-class _Offscreen:
-    """A colour + depth framebuffer, multisampled when asked, with a resolve."""
-
-    def __init__(self, ctx: moderngl.Context, width: int, height: int,
-                 dtype: PixelType, samples: int) -> None:
-        self.ctx = ctx
-        gl_dtype = "f1" if dtype == "u8" else "f4"
-        self.dtype = dtype
-        self.resolve_fbo = ctx.framebuffer(
-            color_attachments=[ctx.renderbuffer((width, height), 4, dtype=gl_dtype)],
-            depth_attachment=ctx.depth_renderbuffer((width, height)),
-        )
-        if samples > 1:
-            self.draw_fbo = ctx.framebuffer(
-                color_attachments=[ctx.renderbuffer((width, height), 4, samples=samples,
-                                                    dtype=gl_dtype)],
-                depth_attachment=ctx.depth_renderbuffer((width, height), samples=samples),
-            )
-        else:
-            self.draw_fbo = self.resolve_fbo
-        self.width, self.height = width, height
-        texel = 4 if dtype == "u8" else 16
-        # Colour + depth (24/8) of the resolve, and again per sample if multisampled.
-        self.nbytes = width * height * (texel + 4) * (1 + (samples if samples > 1 else 0))
-
-    def read(self) -> np.ndarray:
-        if self.draw_fbo is not self.resolve_fbo:
-            self.ctx.copy_framebuffer(self.resolve_fbo, self.draw_fbo)
-        gl_dtype = "f1" if self.dtype == "u8" else "f4"
-        raw = self.resolve_fbo.read(components=3, dtype=gl_dtype)
-        img = np.frombuffer(raw, dtype=np.uint8 if self.dtype == "u8" else np.float32)
-        # GL's rows run bottom to top; images run top to bottom.
-        return img.reshape(self.height, self.width, 3)[::-1].copy()
-
-    def release(self) -> None:
-        fbos = {id(self.draw_fbo): self.draw_fbo, id(self.resolve_fbo): self.resolve_fbo}
-        bound = self.ctx.fbo
-        if bound is not None and any(bound.glo == fbo.glo for fbo in fbos.values()):
-            # moderngl remembers the framebuffer last used and binds it back
-            # after creating the next one; a deleted name there is
-            # GL_INVALID_OPERATION (the "new Renderer after releasing one"
-            # bug). Bind the default framebuffer first: name 0 always exists.
-            self.ctx.detect_framebuffer(0).use()
-        for fbo in fbos.values():
-            for attachment in (*fbo.color_attachments, fbo.depth_attachment):
-                if attachment is not None:
-                    attachment.release()
-            fbo.release()
 
 
 # ---------------------------------------------------------------- uniforms
@@ -447,8 +405,6 @@ class _LightUniforms:
 def _upload_term_view(prog: moderngl.Program, term: TermView, scene: Scene) -> None:
     # The table itself, not a copy in GLSL: the GPU's false colour and
     # app.termviews' CPU one cannot drift apart.
-    from app.termviews import COOLWARM
-
     write_uniform(prog, "u_coolwarm", COOLWARM)
     write_uniform(prog, "u_marker", term.marker)
     flat = prog.get("u_term_flat", None)

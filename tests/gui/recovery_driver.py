@@ -145,7 +145,7 @@ def shader_steps(ctx: Ctx, lab: Lab, out: Path, results: dict[str, Any]) -> None
     results["log_text"] = lab.shader_log.text
     results["broken_status"] = lab.state.status
     # Draw again (as any edit would): with the programs kept from before.
-    lab.viewport._drawn_key = None
+    lab.viewport.invalidate()
     settle(ctx, 3)
     kept = view_pixels(ctx, lab).astype(int)
     results["kept_picture"] = bool(np.array_equal(kept, before))
