@@ -129,16 +129,16 @@ def test_no_uniform_is_formed_for_an_unused_feature(
         renderer: Renderer, monkeypatch: pytest.MonkeyPatch) -> None:
     """Per-frame CPU work follows the scene: a matte scene with no emission,
     no spot and no attenuation forms none of their values."""
-    import app.render.renderer as module
+    from app.render.uniforms import UniformWriter
 
     written: list[str] = []
-    real = module.write_uniform
+    real = UniformWriter.write
 
-    def spy(prog: moderngl.Program, name: str, value: object) -> None:
+    def spy(self: UniformWriter, name: str, value: object) -> None:
         written.append(name)
-        real(prog, name, value)
+        real(self, name, value)
 
-    monkeypatch.setattr(module, "write_uniform", spy)
+    monkeypatch.setattr(UniformWriter, "write", spy)
     matte = Scene(shading=Shading(frequency=Frequency.PHONG),
                   lights=(Light(), Light(type=LightType.POINT, position=(1.0, 1.0, 2.0))),
                   objects=(SceneObject(material=Material(ks=(0.0, 0.0, 0.0))),))

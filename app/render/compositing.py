@@ -9,15 +9,15 @@ from __future__ import annotations
 import moderngl
 
 from app.render.source import assemble
+from app.render.uniforms import UniformWriter
 
 
 class Compositor:
     def __init__(self, ctx: moderngl.Context) -> None:
         self.ctx = ctx
-        self.program = ctx.program(
-            vertex_shader=assemble("composite.vert", {}).text,
-            fragment_shader=assemble("composite.frag", {}).text,
-        )
+        vertex, fragment = assemble("composite.vert", {}).text, assemble("composite.frag", {}).text
+        self.program = ctx.program(vertex_shader=vertex, fragment_shader=fragment)
+        self.uniforms = UniformWriter(self.program, (vertex, fragment))
         # No attributes: the vertex shader makes its triangle from gl_VertexID.
         self._vao = ctx.vertex_array(self.program, [])
 
@@ -31,12 +31,11 @@ class Compositor:
         framebuffer.clear(0.0, 0.0, 0.0, 1.0, depth=1.0)
         a.use(0)
         b.use(1)
-        self.program["u_a"] = 0
-        self.program["u_b"] = 1
-        for name, value in (("u_split", float(split_px)), ("u_gain", float(gain)),
-                            ("u_difference", int(difference))):
-            if name in self.program:
-                self.program[name] = value
+        self.uniforms.write_int("u_a", 0)
+        self.uniforms.write_int("u_b", 1)
+        self.uniforms.write("u_split", float(split_px))
+        self.uniforms.write("u_gain", float(gain))
+        self.uniforms.write_int("u_difference", int(difference))
         self._vao.render(moderngl.TRIANGLES, vertices=3)
 
     def release(self) -> None:

@@ -18,6 +18,7 @@ import numpy as np
 from app import meshes
 from app.render import wide_lines
 from app.render.source import assemble
+from app.render.uniforms import UniformWriter
 from app.scene import Light, LightType, Scene
 from app.transforms import projection_matrix, view_direction, view_matrix
 
@@ -33,10 +34,9 @@ LINE_PX = 2.0  # the narrowest a glyph's line is drawn (at 1x UI scale)
 class LightGlyphs:
     def __init__(self, ctx: moderngl.Context) -> None:
         self.ctx = ctx
-        self.program = ctx.program(
-            vertex_shader=assemble("overlay.vert", {}).text,
-            fragment_shader=assemble("overlay.frag", {}).text,
-        )
+        vertex, fragment = assemble("overlay.vert", {}).text, assemble("overlay.frag", {}).text
+        self.program = ctx.program(vertex_shader=vertex, fragment_shader=fragment)
+        self.uniforms = UniformWriter(self.program, (vertex, fragment))
         sphere = meshes.build_mesh("sphere", 12)
         data = np.hstack([sphere.positions, sphere.normals]).astype("f4")
         self._sphere_vbo = ctx.buffer(data.tobytes())
@@ -60,8 +60,8 @@ class LightGlyphs:
         cam = scene.camera
         view_proj = projection_matrix(cam, width / max(height, 1)) @ view_matrix(cam)
         self._view_proj, self._size = view_proj, (width, height)
-        self._write("u_view_proj", view_proj.T)
-        self._write("u_view_dir", view_direction(cam))
+        self.uniforms.write("u_view_proj", view_proj.T)
+        self.uniforms.write("u_view_dir", view_direction(cam))
         for index, light in enumerate(scene.lights):
             if not light.enabled or light.type is LightType.AMBIENT:
                 continue
@@ -80,8 +80,8 @@ class LightGlyphs:
                      color: tuple[float, float, float]) -> None:
         model = np.diag([radius, radius, radius, 1.0])
         model[:3, 3] = center
-        self._write("u_model", model.T)
-        self._write("u_color", color)
+        self.uniforms.write("u_model", model.T)
+        self.uniforms.write("u_color", color)
         self._sphere.render(moderngl.TRIANGLES)
 
     def _draw_lines(self, segments: np.ndarray, color: tuple[float, float, float],
@@ -97,16 +97,11 @@ class LightGlyphs:
             self._lines_vbo.orphan(len(raw))
         self._lines_vbo.write(raw)
         # The corners are in NDC already.
-        self._write("u_view_proj", np.eye(4))
-        self._write("u_model", np.eye(4))
-        self._write("u_color", color)
+        self.uniforms.write("u_view_proj", np.eye(4))
+        self.uniforms.write("u_model", np.eye(4))
+        self.uniforms.write("u_color", color)
         self._lines.render(moderngl.TRIANGLES, vertices=len(corners))
-        self._write("u_view_proj", self._view_proj.T)
-
-    def _write(self, name: str, value: object) -> None:
-        uniform = self.program.get(name, None)
-        if uniform is not None:
-            uniform.write(np.ascontiguousarray(value, dtype="f4").tobytes())
+        self.uniforms.write("u_view_proj", self._view_proj.T)
 
     def release(self) -> None:
         for obj in (self._sphere, self._lines, self._sphere_vbo, self._sphere_ibo,

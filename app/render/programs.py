@@ -18,12 +18,13 @@ import re
 import time
 from collections import OrderedDict
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import moderngl
 
 from app.render.source import ShaderSource, ShaderSourceError, Substitution, assemble
+from app.render.uniforms import UniformWriter
 from app.scene import Frequency
 from app.variants import Variant
 
@@ -50,6 +51,11 @@ class CompiledProgram:
     vertex: ShaderSource
     fragment: ShaderSource
     compile_seconds: float
+    # Strict by name: the uniforms the assembled source declares.
+    uniforms: UniformWriter = field(init=False)
+
+    def __post_init__(self) -> None:
+        self.uniforms = UniformWriter(self.program, (self.vertex.text, self.fragment.text))
 
 
 class ProgramCache:

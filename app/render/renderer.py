@@ -26,6 +26,7 @@ from app.colourmaps import COOLWARM
 from app.render.blending import GL_CONSTANT_COLOR, GL_ONE_MINUS_CONSTANT_COLOR, set_blend_color
 from app.render.programs import CompiledProgram, ProgramCache
 from app.render.targets import Offscreen, PixelType
+from app.render.uniforms import UniformWriter
 from app.scene import (
     Camera,
     FlatNormal,
@@ -128,7 +129,7 @@ class Renderer:
         variant = used if self.specialise else replace(Variant.baseline(used.frequency),
                                                        output=used.output)
         compiled = self.programs.get(variant)
-        prog = compiled.program
+        prog = compiled.uniforms
         framebuffer.use()
         ctx.enable_only(moderngl.DEPTH_TEST)
         ctx.depth_func = "<"
@@ -139,13 +140,13 @@ class Renderer:
         framebuffer.clear(*scene.background, 1.0, depth=1.0)
 
         width, height = framebuffer.size
-        write_matrix(prog, "u_view_proj", _view_proj(scene.camera, width / height))
+        prog.write_matrix("u_view_proj", _view_proj(scene.camera, width / height))
         if variant.all_features:
             write_options(prog, used)
         if used.local_viewer:
-            write_uniform(prog, "u_eye", scene.camera.eye)
+            prog.write("u_eye", scene.camera.eye)
         else:
-            write_uniform(prog, "u_view_dir", _view_direction(scene.camera))
+            prog.write("u_view_dir", _view_direction(scene.camera))
         lights = _LightUniforms(used, scene.active_lights())
         lights.upload_geometry(prog)
         if term is not None and used.output is not Output.TOTAL:
@@ -302,32 +303,11 @@ class Renderer:
 # ---------------------------------------------------------------- uniforms
 
 
-def write_uniform(prog: moderngl.Program, name: str, value: object) -> None:
-    """Write a uniform the compiled program kept; the compiler drops unused ones."""
-    uniform = prog.get(name, None)
-    if uniform is None:
-        return
-    data = np.ascontiguousarray(value, dtype="f4").tobytes()
-    if uniform.array_length > 1:
-        # The baseline's arrays have MAX_LIGHTS slots and a scene fills the
-        # first few; the shader reads no further than the light count.
-        size = uniform.array_length * uniform.dimension * 4
-        data = data[:size].ljust(size, b"\0")
-    uniform.write(data)
-
-
-def write_options(prog: moderngl.Program, used: Variant) -> None:
+def write_options(prog: UniformWriter, used: Variant) -> None:
     """The baseline's run-time options: each #define a specialised build
     would compile in, written to the int uniform of the same name."""
     for name, value in used.runtime_options().items():
-        uniform = prog.get(f"u_{name.lower()}", None)
-        if uniform is not None:
-            uniform.value = value
-
-
-def write_matrix(prog: moderngl.Program, name: str, m: np.ndarray) -> None:
-    # numpy stores rows together, GL columns: the transpose has GL's layout.
-    write_uniform(prog, name, np.asarray(m).T)
+        prog.write_int(f"u_{name.lower()}", value)
 
 
 def _draw_transmissive(ctx: moderngl.Context, framebuffer: moderngl.Framebuffer,
@@ -378,63 +358,61 @@ class _LightUniforms:
             for suffix, colour, factor in terms
         ]
 
-    def upload_geometry(self, prog: moderngl.Program) -> None:
+    def upload_geometry(self, prog: UniformWriter) -> None:
         """Positions, directions, cones: the same for every object."""
         for prefix, group in self.groups.items():
             if not group:
                 continue
             if prefix == "dir":
-                write_uniform(prog, "u_dir_L", [_unit(light.direction, -1.0) for light in group])
+                prog.write("u_dir_L", [_unit(light.direction, -1.0) for light in group])
                 continue
-            write_uniform(prog, f"u_{prefix}_position", [light.position for light in group])
+            prog.write(f"u_{prefix}_position", [light.position for light in group])
             if self.variant.attenuation:
-                write_uniform(prog, f"u_{prefix}_attenuation",
+                prog.write(f"u_{prefix}_attenuation",
                               [light.attenuation for light in group])
             if prefix == "spot":
-                write_uniform(prog, "u_spot_axis", [_unit(light.direction, 1.0) for light in group])
-                write_uniform(prog, "u_spot_cos_cutoff",
+                prog.write("u_spot_axis", [_unit(light.direction, 1.0) for light in group])
+                prog.write("u_spot_cos_cutoff",
                               [math.cos(math.radians(light.spot_cutoff)) for light in group])
-                write_uniform(prog, "u_spot_exponent", [light.spot_exponent for light in group])
+                prog.write("u_spot_exponent", [light.spot_exponent for light in group])
 
-    def upload_products(self, prog: moderngl.Program, m: Material) -> None:
+    def upload_products(self, prog: UniformWriter, m: Material) -> None:
         """ka La, kd Ld, ks Ls for one object's material: the terms used only."""
         for name, colours, factor in self.colours:
-            write_uniform(prog, name, colours * factor(m))
+            prog.write(name, colours * factor(m))
 
 
-def _upload_term_view(prog: moderngl.Program, term: TermView, scene: Scene) -> None:
+def _upload_term_view(prog: UniformWriter, term: TermView, scene: Scene) -> None:
     # The table itself, not a copy in GLSL: the GPU's false colour and
     # app.termviews' CPU one cannot drift apart.
-    write_uniform(prog, "u_coolwarm", COOLWARM)
-    write_uniform(prog, "u_marker", term.marker)
-    flat = prog.get("u_term_flat", None)
-    if flat is not None:
-        # 0: the interpolated normal; 1: the face's; 2: the provoking vertex's (GL_FLAT).
-        is_flat = scene.shading.frequency is Frequency.FLAT
-        flat.value = (0 if not is_flat else 2 if scene.shading.flat_normal is FlatNormal.VERTEX
-                      else 1)
-    write_uniform(prog, "u_term_eye", scene.camera.eye)
+    prog.write("u_coolwarm", COOLWARM)
+    prog.write("u_marker", term.marker)
+    # 0: the interpolated normal; 1: the face's; 2: the provoking vertex's (GL_FLAT).
+    is_flat = scene.shading.frequency is Frequency.FLAT
+    prog.write_int("u_term_flat", 0 if not is_flat else 2
+                   if scene.shading.flat_normal is FlatNormal.VERTEX else 1)
+    prog.write("u_term_eye", scene.camera.eye)
     light = term.light
     if light is None or light.type is LightType.AMBIENT:
-        write_uniform(prog, "u_term_light", (0.0, 0.0, 1.0, 0.0))
+        prog.write("u_term_light", (0.0, 0.0, 1.0, 0.0))
     elif light.type is LightType.DIRECTIONAL:
-        write_uniform(prog, "u_term_light", (*_unit(light.direction, -1.0), 0.0))
+        prog.write("u_term_light", (*_unit(light.direction, -1.0), 0.0))
     else:
-        write_uniform(prog, "u_term_light", (*light.position, 1.0))
+        prog.write("u_term_light", (*light.position, 1.0))
 
 
-def _upload_object(prog: moderngl.Program, obj: SceneObject, used: Variant,
+def _upload_object(prog: UniformWriter, obj: SceneObject, used: Variant,
                    lights: _LightUniforms, ia: Vec3 | None) -> None:
     model, normals = _object_matrices(obj.transform)
-    write_matrix(prog, "u_model", model)
-    write_matrix(prog, "u_normal_matrix", normals)
+    prog.write_matrix("u_model", model)
+    prog.write_matrix("u_normal_matrix", normals)
     m = obj.material
     if ia is not None:
-        write_uniform(prog, "u_ambient_term", np.multiply(m.ka, ia))
+        prog.write("u_ambient_term", np.multiply(m.ka, ia))
     if used.emission:
-        write_uniform(prog, "u_ke", m.emission)
+        prog.write("u_ke", m.emission)
     if used.term_specular:
-        write_uniform(prog, "u_shininess", m.shininess)
+        prog.write("u_shininess", m.shininess)
     lights.upload_products(prog, m)
 
 

@@ -13,6 +13,7 @@ import numpy as np
 
 from app.render import wide_lines
 from app.render.source import assemble
+from app.render.uniforms import UniformWriter
 from app.scene import Scene
 from app.transforms import projection_matrix, view_direction, view_matrix
 
@@ -24,10 +25,9 @@ _STRIDE = 6 * 4
 class OverlayLines:
     def __init__(self, ctx: moderngl.Context) -> None:
         self.ctx = ctx
-        self.program = ctx.program(
-            vertex_shader=assemble("overlay.vert", {}).text,
-            fragment_shader=assemble("overlay.frag", {}).text,
-        )
+        vertex, fragment = assemble("overlay.vert", {}).text, assemble("overlay.frag", {}).text
+        self.program = ctx.program(vertex_shader=vertex, fragment_shader=fragment)
+        self.uniforms = UniformWriter(self.program, (vertex, fragment))
         self._vbo = ctx.buffer(reserve=_STRIDE * 2 * 4096, dynamic=True)
         self._vao = ctx.vertex_array(
             self.program, [(self._vbo, "3f 3f", "in_position", "in_normal")])
@@ -47,9 +47,9 @@ class OverlayLines:
         cam = scene.camera
         view_proj = projection_matrix(cam, width / max(height, 1)) @ view_matrix(cam)
         # The quads' corners come in NDC: identity matrices.
-        self._write("u_view_proj", np.eye(4))
-        self._write("u_view_dir", view_direction(cam))
-        self._write("u_model", np.eye(4))
+        self.uniforms.write("u_view_proj", np.eye(4))
+        self.uniforms.write("u_view_dir", view_direction(cam))
+        self.uniforms.write("u_model", np.eye(4))
         for segments, colour in groups:
             points = wide_lines.quads(segments, view_proj, (width, height), line_px)
             if len(points) == 0:
@@ -58,13 +58,8 @@ class OverlayLines:
             if len(data) > self._vbo.size:
                 self._vbo.orphan(len(data))
             self._vbo.write(data)
-            self._write("u_color", colour)
+            self.uniforms.write("u_color", colour)
             self._vao.render(moderngl.TRIANGLES, vertices=len(points))
-
-    def _write(self, name: str, value: object) -> None:
-        uniform = self.program.get(name, None)
-        if uniform is not None:
-            uniform.write(np.ascontiguousarray(value, dtype="f4").tobytes())
 
     def release(self) -> None:
         for obj in (self._vao, self._vbo, self.program):

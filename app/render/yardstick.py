@@ -7,7 +7,7 @@ import moderngl
 import numpy as np
 
 from app import meshes
-from app.render.renderer import write_matrix, write_uniform
+from app.render.uniforms import UniformWriter
 from app.resources import bench_path
 from app.scene import LightType, Scene
 from app.transforms import (
@@ -26,10 +26,9 @@ class Yardstick:
         if len(scene.objects) != 1 or light.type is not LightType.DIRECTIONAL:
             raise ValueError("the yardstick draws one object under one directional light")
         root = bench_path()
-        self.prog = ctx.program(
-            vertex_shader=(root / "yardstick.vert").read_text(),
-            fragment_shader=(root / fragment).read_text(),
-        )
+        sources = ((root / "yardstick.vert").read_text(), (root / fragment).read_text())
+        self.prog = ctx.program(vertex_shader=sources[0], fragment_shader=sources[1])
+        self.uniforms = UniformWriter(self.prog, sources)
         mesh = meshes.object_mesh(obj)
         self.vbo = ctx.buffer(np.hstack([mesh.positions, mesh.normals]).astype("f4").tobytes())
         self.ibo = ctx.buffer(mesh.triangles.astype("u4").tobytes())
@@ -47,10 +46,13 @@ class Yardstick:
             "u_shininess": m.shininess,
         }
         for name, value in values.items():
-            write_uniform(self.prog, name, value)
+            # flat_fill.frag, the rasteriser's floor, declares none of the
+            # lighting's uniforms: write those its fragment shader declares.
+            if name in self.uniforms.declared:
+                self.uniforms.write(name, value)
         model = model_matrix(obj.transform)
-        write_matrix(self.prog, "u_model", model)
-        write_matrix(self.prog, "u_normal_matrix", normal_matrix(model))
+        self.uniforms.write_matrix("u_model", model)
+        self.uniforms.write_matrix("u_normal_matrix", normal_matrix(model))
 
     def draw(self, framebuffer: moderngl.Framebuffer) -> None:
         ctx = self.prog.ctx
@@ -59,5 +61,5 @@ class Yardstick:
         framebuffer.clear(0.0, 0.0, 0.0, 1.0, depth=1.0)
         w, h = framebuffer.size
         cam = self.scene.camera
-        write_matrix(self.prog, "u_view_proj", projection_matrix(cam, w / h) @ view_matrix(cam))
+        self.uniforms.write_matrix("u_view_proj", projection_matrix(cam, w / h) @ view_matrix(cam))
         self.vao.render(moderngl.TRIANGLES)
