@@ -8,14 +8,19 @@ testable without a GL context.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-from enum import IntEnum
+from collections.abc import Mapping
+from dataclasses import dataclass, field, fields
+from enum import Enum, IntEnum
+from typing import Any
 
 from app.scene import Frequency, LightType, Scene, Sides, SpecularModel
 
-_SHADING = {Frequency.FLAT: 0, Frequency.GOURAUD: 1, Frequency.PHONG: 2}
-_SPECULAR = {SpecularModel.PHONG: 0, SpecularModel.BLINN: 1}
-_SIDES = {Sides.ONE: 0, Sides.TWO: 1, Sides.ABS: 2}
+# The enum codes, written once: the shader's SHADING_FLAT, SPECULAR_BLINN,
+# SIDES_ABS... are generated from these (app/render/features.py).
+SHADING_CODES: Mapping[Frequency, int] = {Frequency.FLAT: 0, Frequency.GOURAUD: 1,
+                                          Frequency.PHONG: 2}
+SPECULAR_CODES: Mapping[SpecularModel, int] = {SpecularModel.PHONG: 0, SpecularModel.BLINN: 1}
+SIDES_CODES: Mapping[Sides, int] = {Sides.ONE: 0, Sides.TWO: 1, Sides.ABS: 2}
 
 
 class Output(IntEnum):
@@ -30,23 +35,56 @@ class Output(IntEnum):
     OVEREXPOSURE = 4
 
 
+def option(define: str, *, codes: Mapping[Any, int] | None = None,
+           runtime: bool = True) -> dict[str, Any]:
+    """The metadata of a Variant field that is a shader option: compiled in as
+    `#define <define> <value>` (through `codes` for an enum), and in the
+    all-features baseline read from the uniform `u_<define in lower case>`
+    when `runtime`."""
+    return {"define": define, "codes": codes, "runtime": runtime}
+
+
+def enum_codes() -> dict[str, int]:
+    """Every enum option's codes by the shader's name for them, SHADING_FLAT,
+    SPECULAR_BLINN, SIDES_ABS, OUTPUT_N_DOT_L...: the one source the GLSL's
+    constants are generated from."""
+    codes: dict[str, int] = {f"OUTPUT_{o.name}": int(o) for o in Output}
+    for f in fields(Variant):
+        table = f.metadata.get("codes")
+        if table is not None:
+            codes.update({f"{f.metadata['define']}_{key.name}": code
+                          for key, code in table.items()})
+    return codes
+
+
+def _encode(value: object, codes: Mapping[Any, int] | None) -> int:
+    if codes is not None:
+        return codes[value]
+    assert isinstance(value, (bool, int)) and not isinstance(value, Enum)
+    return int(value)
+
+
 @dataclass(frozen=True)
 class Variant:
-    frequency: Frequency
-    specular: SpecularModel
-    sides: Sides
-    local_viewer: bool
-    num_directional: int
-    num_point: int
-    num_spot: int
-    attenuation: bool  # some point or spot light is attenuated
-    light_ambient: bool  # some light carries its own GL_AMBIENT colour
-    emission: bool  # some object emits
-    term_ambient: bool
-    term_diffuse: bool
-    term_specular: bool
-    term_emission: bool
-    clamp: bool
+    # Each field with `option(...)` is a #define of shaders/lighting.glsl:
+    # `defines()` and `runtime_options()` are generated from these.
+    frequency: Frequency = field(metadata=option("SHADING", codes=SHADING_CODES, runtime=False))
+    specular: SpecularModel = field(metadata=option("SPECULAR", codes=SPECULAR_CODES))
+    sides: Sides = field(metadata=option("SIDES", codes=SIDES_CODES))
+    local_viewer: bool = field(metadata=option("LOCAL_VIEWER"))
+    num_directional: int = field(metadata=option("NUM_DIRECTIONAL"))
+    num_point: int = field(metadata=option("NUM_POINT"))
+    num_spot: int = field(metadata=option("NUM_SPOT"))
+    # Some point or spot light is attenuated; some light carries its own
+    # GL_AMBIENT colour; some object emits.
+    attenuation: bool = field(metadata=option("ATTENUATION"))
+    light_ambient: bool = field(metadata=option("LIGHT_AMBIENT"))
+    emission: bool = field(metadata=option("EMISSION"))
+    term_ambient: bool = field(metadata=option("TERM_AMBIENT"))
+    term_diffuse: bool = field(metadata=option("TERM_DIFFUSE"))
+    term_specular: bool = field(metadata=option("TERM_SPECULAR"))
+    term_emission: bool = field(metadata=option("TERM_EMISSION"))
+    clamp: bool = field(metadata=option("CLAMP"))
     # The all-features baseline: every option but the shading frequency read
     # from uniforms at run time (see `baseline` and docs/variants.md).
     all_features: bool = False
@@ -70,31 +108,19 @@ class Variant:
     def defines(self) -> dict[str, int]:
         """The #defines a program is compiled with. The baseline sets only the
         shading frequency; everything else it reads from `runtime_options`."""
+        compiled = {f.metadata["define"]: _encode(getattr(self, f.name), f.metadata["codes"])
+                    for f in fields(self) if "define" in f.metadata and not f.metadata["runtime"]}
+        compiled["OUTPUT"] = int(self.output)
         if self.all_features:
-            return {"SHADING": _SHADING[self.frequency], "OUTPUT": int(self.output), "UBER": 1}
-        return {"SHADING": _SHADING[self.frequency], "OUTPUT": int(self.output),
-                **self.runtime_options()}
+            return {**compiled, "UBER": 1}
+        return {**compiled, **self.runtime_options()}
 
     def runtime_options(self) -> dict[str, int]:
         """Every option except the shading frequency, by #define name: a
         specialised build compiles them in, the baseline reads each one from
         the uniform `u_<name in lower case>`."""
-        return {
-            "SPECULAR": _SPECULAR[self.specular],
-            "SIDES": _SIDES[self.sides],
-            "LOCAL_VIEWER": int(self.local_viewer),
-            "NUM_DIRECTIONAL": self.num_directional,
-            "NUM_POINT": self.num_point,
-            "NUM_SPOT": self.num_spot,
-            "ATTENUATION": int(self.attenuation),
-            "LIGHT_AMBIENT": int(self.light_ambient),
-            "EMISSION": int(self.emission),
-            "TERM_AMBIENT": int(self.term_ambient),
-            "TERM_DIFFUSE": int(self.term_diffuse),
-            "TERM_SPECULAR": int(self.term_specular),
-            "TERM_EMISSION": int(self.term_emission),
-            "CLAMP": int(self.clamp),
-        }
+        return {f.metadata["define"]: _encode(getattr(self, f.name), f.metadata["codes"])
+                for f in fields(self) if f.metadata.get("runtime")}
 
     def label(self) -> str:
         """A short human-readable name, for the Stats panel and the bench."""

@@ -3,19 +3,21 @@
 //
 // Options: Python (app/variants.py) overrides these #defines per scene, so a
 // scene compiles only the code it uses. The values here are the defaults.
+// FROM_PYTHON: a constant only Python sets (app/render/features.py): the enum
+// codes, MAX_LIGHTS and the numerical floors, each with one home there.
 
-#define SHADING_FLAT 0
-#define SHADING_GOURAUD 1
-#define SHADING_PHONG 2
+#define SHADING_FLAT FROM_PYTHON
+#define SHADING_GOURAUD FROM_PYTHON
+#define SHADING_PHONG FROM_PYTHON
 #define SHADING SHADING_PHONG
 
-#define SPECULAR_PHONG 0
-#define SPECULAR_BLINN 1
+#define SPECULAR_PHONG FROM_PYTHON
+#define SPECULAR_BLINN FROM_PYTHON
 #define SPECULAR SPECULAR_BLINN
 
-#define SIDES_ONE 0
-#define SIDES_TWO 1
-#define SIDES_ABS 2
+#define SIDES_ONE FROM_PYTHON
+#define SIDES_TWO FROM_PYTHON
+#define SIDES_ABS FROM_PYTHON
 #define SIDES SIDES_ONE
 
 #define LOCAL_VIEWER 0
@@ -34,11 +36,11 @@
 // What the fragment stage writes: the lit colour, or a teaching view of one
 // part of the equation (the GUI's term views, app.termviews for the CPU side).
 // Like SHADING it is compile-time even in the baseline: a view, not a value.
-#define OUTPUT_TOTAL 0
-#define OUTPUT_N_DOT_L 1
-#define OUTPUT_R_DOT_V 2
-#define OUTPUT_N_DOT_H 3
-#define OUTPUT_OVEREXPOSURE 4
+#define OUTPUT_TOTAL FROM_PYTHON
+#define OUTPUT_N_DOT_L FROM_PYTHON
+#define OUTPUT_R_DOT_V FROM_PYTHON
+#define OUTPUT_N_DOT_H FROM_PYTHON
+#define OUTPUT_OVEREXPOSURE FROM_PYTHON
 #define OUTPUT OUTPUT_TOTAL
 
 // The all-features baseline (docs/variants.md): every option above except
@@ -48,7 +50,8 @@
 // fallback for a driver that cannot afford one program per scene. Shading
 // frequency stays compile-time: `flat` and `smooth` are qualifiers, not values.
 #define UBER 0
-#define MAX_LIGHTS 8  // app.scene.MAX_LIGHTS
+#define MAX_LIGHTS FROM_PYTHON  // app.scene.MAX_LIGHTS
+#define ATTENUATION_MIN_DENOMINATOR FROM_PYTHON  // app.floors
 
 // ---------------------------------------------------------------- features
 //
@@ -244,7 +247,7 @@ float attenuation(vec3 k, float d) {
     // factor stays <= 1e24, and 1e24 times the largest light (1e12) times 8
     // lights is still far below float32's 3.4e38.
     float denominator = k.x + d * (k.y + d * k.z);
-    return 1.0 / max(denominator, 1e-24);
+    return 1.0 / max(denominator, ATTENUATION_MIN_DENOMINATOR);
 }
 #endif
 

@@ -9,9 +9,10 @@ from pathlib import Path
 import moderngl
 import pytest
 
+from app.render.features import constants
 from app.render.source import ShaderSource, ShaderSourceError, assemble
 from app.resources import shaders_path
-from app.scene import Frequency, Light, LightType, Scene, SceneObject, Shading
+from app.scene import MAX_LIGHTS, Frequency, Light, LightType, Scene, SceneObject, Shading
 from app.variants import Variant, variant_for
 
 VERTEX = "#version 330 core\nvoid main() { gl_Position = vec4(0.0); }\n"
@@ -68,6 +69,26 @@ def test_an_option_the_source_does_not_declare_is_an_error(tmp_path: Path) -> No
     assert "#define LIGHTS 3" in assemble("main.frag", {"LIGHTS": 3}, root=root).text
     with pytest.raises(ShaderSourceError, match="LIHGTS"):
         assemble("main.frag", {"LIHGTS": 3}, root=root)
+
+
+def test_float_options_are_glsl_float_literals(
+        gl_context: moderngl.Context, tmp_path: Path) -> None:
+    root = write(tmp_path, {"main.frag": "#version 330 core\n#define FLOOR 1.0\n"
+                            "out vec4 f;\nvoid main() { f = vec4(FLOOR); }\n"})
+    for value in (1e-24, 0.5, 3.0):
+        src = assemble("main.frag", {"FLOOR": value}, root=root)
+        assert f"#define FLOOR {value!r}\n" in src.text
+        gl_context.program(vertex_shader=VERTEX, fragment_shader=src.text).release()
+
+
+def test_a_constant_only_python_sets_must_be_known(tmp_path: Path) -> None:
+    root = write(tmp_path, {"main.frag": "#version 330 core\n"
+                            "#define MAX_LIGHTS FROM_PYTHON  // app.scene's\n"
+                            "#define NOT_A_CONSTANT FROM_PYTHON\n"})
+    with pytest.raises(ShaderSourceError, match=r"main.frag:3: NOT_A_CONSTANT is set from Python"):
+        assemble("main.frag", {}, root=root)
+    root = write(tmp_path, {"main.frag": "#version 330 core\n#define MAX_LIGHTS FROM_PYTHON\n"})
+    assert f"#define MAX_LIGHTS {MAX_LIGHTS}\n" in assemble("main.frag", {}, root=root).text
 
 
 def test_version_must_come_first(tmp_path: Path) -> None:
@@ -238,7 +259,9 @@ def test_every_line_handed_over_sits_at_its_own_file_and_line(stage: str,
             number, file = (int(x) for x in line.split()[1:3])
             continue
         original = originals[src.files[file]][number - 1]
-        if original.startswith("#define ") and original.split()[1] in variant.defines():
+        # Options and Python's constants (app.render.features) have their value written in.
+        if original.startswith("#define ") and original.split()[1] in {
+                **variant.defines(), **constants()}:
             assert line.split()[:2] == original.split()[:2]
         else:
             assert line == original, f"{src.files[file]}:{number}"

@@ -16,6 +16,7 @@ import pytest
 from app import cli, meshes, reference
 from app.measure import catalogue as cat
 from app.measure import check
+from app.render.features import constants
 from app.render.renderer import Renderer
 from tests.conftest import ROOT
 
@@ -211,8 +212,8 @@ def test_reference_guards() -> None:
 
 def test_glsl_has_the_same_guards() -> None:
     """The two codes keep the guards in step: same functions, same constants."""
-    att = _glsl_function("attenuation")
-    floor = re.search(r"max\(\s*\w+\s*,\s*([0-9.e+-]+)\s*\)", att)
-    assert floor and float(floor.group(1)) == reference.ATTENUATION_MIN_DENOMINATOR
+    # The floor is Python's, injected: the generated code's, not a literal.
+    assert "max(denominator, ATTENUATION_MIN_DENOMINATOR)" in _glsl_function("attenuation")
+    assert constants()["ATTENUATION_MIN_DENOMINATOR"] == reference.ATTENUATION_MIN_DENOMINATOR
     assert "min(x, 1.0)" in _glsl_function("pow_guarded")
     assert "cos_cutoff >= 1.0" in _glsl_function("spot_warn")

@@ -7,6 +7,10 @@ import re
 
 import pytest
 
+from app import reference
+from app.floors import ATTENUATION_MIN_DENOMINATOR
+from app.render import features
+from app.render.source import assemble
 from app.resources import shaders_path
 from app.scene import (
     MAX_LIGHTS,
@@ -22,7 +26,7 @@ from app.scene import (
     SpecularModel,
     Terms,
 )
-from app.variants import Variant, variant_for
+from app.variants import SIDES_CODES, SPECULAR_CODES, Output, Variant, enum_codes, variant_for
 
 SHINY = Material(ks=(1.0, 1.0, 1.0), shininess=30.0)
 SUN = Light(direction=(-1.0, -1.0, -1.0))
@@ -147,16 +151,41 @@ def test_one_baseline_per_frequency_whatever_the_scene() -> None:
     assert "all-features" in Variant.baseline(Frequency.FLAT).label()
 
 
-def test_the_library_declares_every_option_and_the_same_max_lights() -> None:
+def test_the_library_declares_every_option() -> None:
     text = (shaders_path() / "lighting.glsl").read_text(encoding="utf-8")
     declared = set(re.findall(r"^#define\s+([A-Z_]+)\s", text, flags=re.MULTILINE))
     v = variant_for(scene(SUN))
     assert set(v.defines()) | {"UBER"} <= declared
-    m = re.search(r"^#define MAX_LIGHTS (\d+)", text, flags=re.MULTILINE)
-    assert m is not None and int(m.group(1)) == MAX_LIGHTS
     # Every run-time option of the baseline has its uniform, named after the define.
     for name in v.runtime_options():
         assert re.search(rf"\bu_{name.lower()}\b", text), name
+
+
+def test_python_sets_max_lights_the_floor_and_the_enum_codes() -> None:
+    """The generated code carries app's values; the GLSL file types none of them."""
+    text = assemble("mesh.frag", Variant.baseline(Frequency.PHONG).defines()).text
+    assert f"#define MAX_LIGHTS {MAX_LIGHTS}\n" in text
+    assert f"#define ATTENUATION_MIN_DENOMINATOR {ATTENUATION_MIN_DENOMINATOR!r}\n" in text
+    assert float(re.search(r"#define ATTENUATION_MIN_DENOMINATOR (\S+)", text)[1]) \
+        == ATTENUATION_MIN_DENOMINATOR == reference.ATTENUATION_MIN_DENOMINATOR
+    assert f"#define SPECULAR_BLINN {SPECULAR_CODES[SpecularModel.BLINN]}\n" in text
+    assert f"#define SIDES_ABS {SIDES_CODES[Sides.ABS]}\n" in text
+    assert f"#define OUTPUT_OVEREXPOSURE {int(Output.OVEREXPOSURE)}\n" in text
+    library = (shaders_path() / "lighting.glsl").read_text(encoding="utf-8")
+    code = re.sub(r"//[^\n]*", "", library)
+    for name in features.constants():
+        assert re.search(rf"^#define {name} FROM_PYTHON\s*$", code, flags=re.MULTILINE), name
+    assert "1e-24" not in code and not re.search(r"\[\s*8\s*\]", code)
+
+
+def test_options_and_codes_come_from_the_variant_fields() -> None:
+    """Each option field is one #define: none is forgotten, none is typed twice."""
+    v = variant_for(scene(SUN, BULB, sides=Sides.ABS))
+    options = [f for f in dataclasses.fields(Variant) if "define" in f.metadata]
+    assert list(v.defines()) == ["SHADING", "OUTPUT", *v.runtime_options()]
+    assert len(v.runtime_options()) == len(options) - 1  # all but SHADING
+    assert v.runtime_options()["SIDES"] == SIDES_CODES[Sides.ABS] == enum_codes()["SIDES_ABS"]
+    assert v.runtime_options()["NUM_POINT"] == 1
 
 
 @pytest.mark.parametrize("count, expected", [(1, (1, 0, 0)), (2, (1, 1, 0)), (4, (2, 1, 1)),

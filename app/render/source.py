@@ -28,10 +28,11 @@ under its own `#line` numbering, so a compile error names that file's lines.
 from __future__ import annotations
 
 import re
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from app.render.features import PLACEHOLDER, constants, glsl_literal
 from app.resources import shaders_path
 
 _INCLUDE = re.compile(r'^\s*#\s*include\s+"([^"]+)"\s*$')
@@ -75,11 +76,15 @@ class ShaderSource:
         return _LOG_LOCATION.sub(name, log)
 
 
-def assemble(stage: str, defines: dict[str, int], root: Path | None = None,
+def assemble(stage: str, defines: Mapping[str, int | float], root: Path | None = None,
              substitute: Substitution | None = None) -> ShaderSource:
+    """`defines`: the variant's options, each overriding the source's own
+    `#define`; ints, or floats (written as GLSL float literals). Python's
+    constants (app.render.features) fill in every `#define X FROM_PYTHON`."""
     root = root or shaders_path()
     files: list[str] = []
     unused = set(defines)
+    defines = {**constants(), **defines}
     pre = _Preprocessor()
     pre.substitute = substitute
     lines = _expand(root, stage, files, defines, unused, pre, stack=())
@@ -98,7 +103,7 @@ def _expand(
     root: Path,
     name: str,
     files: list[str],
-    defines: dict[str, int],
+    defines: Mapping[str, int | float],
     unused: set[str],
     pre: _Preprocessor,
     stack: tuple[str, ...],
@@ -152,7 +157,11 @@ def _expand(
         if define and define.group(2) in defines:
             key = define.group(2)
             unused.discard(key)
-            line = f"{define.group(1)}{key} {int(defines[key])}"
+            line = f"{define.group(1)}{key} {glsl_literal(defines[key])}"
+        elif define and _strip_comment(define.group(3) or "").strip() == PLACEHOLDER:
+            raise ShaderSourceError(
+                f"{where}: {define.group(2)} is set from Python (app/render/features.py), "
+                "which has no value for it")
         if directive:  # after the override: #if sees the variant's value
             redone = _DIRECTIVE.match(line)
             assert redone is not None
