@@ -57,7 +57,7 @@ from app.gui.recovery import Recovery, RecoveryPrompt, leftovers
 from app.gui.state import SHOT_SIZES, AppState
 from app.gui.viewport import Viewport
 from app.images import ImageWriteError, save_png
-from app.render.context import GL_REQUIRED, NoOpenGLError
+from app.render.context import GL_REQUIRED, NoOpenGLError, window_context
 from app.scene import Scene
 
 TITLE = "Lighting Lab"
@@ -442,7 +442,7 @@ class Lab:
 
 def attach_context() -> moderngl.Context:
     """moderngl on the window's context; below OpenGL 3.3, one line saying so."""
-    ctx = moderngl.create_context()
+    ctx = window_context()
     if ctx.version_code < GL_REQUIRED:
         info = ctx.info
         raise NoOpenGLError(

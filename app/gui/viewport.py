@@ -358,15 +358,11 @@ class Viewport:
         # GL's rows run bottom to top: flip the texture coordinates.
         imgui.image(imgui.ImTextureRef(texture.glo), imgui.ImVec2(width, height),
                     imgui.ImVec2(0, 1), imgui.ImVec2(1, 0))
-        self._labels(state, origin.x, origin.y, width, height)
+        # Text and marks over the image (ImGui's draw list, not the texture).
+        view_labels.draw(state, origin.x, origin.y, width, height)
         if self._instrument_gestures(state, origin.x, origin.y, width):
             return
         self._gestures(state, origin.x, origin.y, width, height)
-
-    def _labels(self, state: AppState, ox: float, oy: float, width: int, height: int) -> None:
-        """Text and marks over the image (ImGui's draw list, not the texture):
-        app.gui.view_labels."""
-        view_labels.draw(state, ox, oy, width, height)
 
     def _instrument_gestures(self, state: AppState, ox: float, oy: float, width: int) -> bool:
         """Ctrl+click (or Ctrl+drag) probes a pixel; dragging the split line

@@ -36,3 +36,8 @@ def headless_context() -> moderngl.Context:
         ) from None
     _SHARED.append(ctx)
     return ctx
+
+
+def window_context() -> moderngl.Context:
+    """moderngl on the context current in this thread (the GUI's window)."""
+    return moderngl.create_context()
