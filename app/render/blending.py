@@ -26,7 +26,7 @@ def _gl_blend_color() -> Callable[[float, float, float, float], None]:
             continue
         fn.argtypes = [ctypes.c_float] * 4
         fn.restype = None
-        return fn  # type: ignore[no-any-return]
+        return fn
     raise RuntimeError("glBlendColor not found in libOpenGL or libGL (apt-get install libopengl0)")
 
 

@@ -27,7 +27,9 @@ def headless_context() -> moderngl.Context:
     if _SHARED:
         return _SHARED[0]
     try:
-        ctx = moderngl.create_standalone_context(backend="egl", require=GL_REQUIRED)
+        # (moderngl's stub types `backend` as a dict: it is the string glcontext takes.)
+        ctx = moderngl.create_standalone_context(
+            backend="egl", require=GL_REQUIRED)  # type: ignore[arg-type]
     except Exception as e:  # glcontext raises bare Exceptions for a missing libEGL
         raise NoOpenGLError(
             "no headless OpenGL 3.3 through EGL "

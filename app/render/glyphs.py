@@ -56,10 +56,10 @@ class LightGlyphs:
         (the viewport scales it with the UI scale)."""
         framebuffer.use()
         self.ctx.enable_only(moderngl.DEPTH_TEST)
-        width, height = framebuffer.size
+        fb_width, fb_height = framebuffer.size
         cam = scene.camera
-        view_proj = projection_matrix(cam, width / max(height, 1)) @ view_matrix(cam)
-        self._view_proj, self._size = view_proj, (width, height)
+        view_proj = projection_matrix(cam, fb_width / max(fb_height, 1)) @ view_matrix(cam)
+        self._view_proj, self._size = view_proj, (fb_width, fb_height)
         self.uniforms.write("u_view_proj", view_proj.T)
         self.uniforms.write("u_view_dir", view_direction(cam))
         for index, light in enumerate(scene.lights):

@@ -423,7 +423,8 @@ def _upload_object(prog: UniformWriter, obj: SceneObject, used: Variant,
 
 @functools.lru_cache(maxsize=16)
 def _view_proj(camera: Camera, aspect: float) -> np.ndarray:
-    return projection_matrix(camera, aspect) @ view_matrix(camera)
+    view_proj: np.ndarray = projection_matrix(camera, aspect) @ view_matrix(camera)
+    return view_proj
 
 
 @functools.lru_cache(maxsize=16)
