@@ -155,8 +155,9 @@ def test_the_seam_replaces_only_the_named_functions() -> None:
     plain = assemble("mesh.frag", defines)
     swapped = assemble("mesh.frag", defines, substitute=Substitution(ex.names, text, "s.glsl"))
     assert "s.glsl" in swapped.files and "s.glsl" not in plain.files
-    assert "1.0 / max(denominator, 1e-24)" in plain.text  # the lab's attenuation ...
-    assert "1.0 / max(denominator, 1e-24)" not in swapped.text  # ... gone
+    lab_attenuation = "1.0 / max(denominator, ATTENUATION_MIN_DENOMINATOR)"
+    assert lab_attenuation in plain.text  # the lab's attenuation ...
+    assert lab_attenuation not in swapped.text  # ... gone
     assert "return 1.0 / (k.x + k.y * d + k.z * d * d);" in swapped.text
     for name in ("diffuse", "specular_blinn", "shade", "light_terms"):  # the rest kept
         assert swapped.text.count(f" {name}(vec3") == plain.text.count(f" {name}(vec3")

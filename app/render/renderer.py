@@ -383,22 +383,28 @@ class _LightUniforms:
 
 
 def _upload_term_view(prog: UniformWriter, term: TermView, scene: Scene) -> None:
-    # The table itself, not a copy in GLSL: the GPU's false colour and
-    # app.termviews' CPU one cannot drift apart.
-    prog.write("u_coolwarm", COOLWARM)
-    prog.write("u_marker", term.marker)
+    # Which of these a program declares depends on its frequency and view
+    # (mesh.frag's #if): the overexposure view of a Gouraud scene has only
+    # the marker.
     # 0: the interpolated normal; 1: the face's; 2: the provoking vertex's (GL_FLAT).
     is_flat = scene.shading.frequency is Frequency.FLAT
-    prog.write_int("u_term_flat", 0 if not is_flat else 2
-                   if scene.shading.flat_normal is FlatNormal.VERTEX else 1)
-    prog.write("u_term_eye", scene.camera.eye)
     light = term.light
     if light is None or light.type is LightType.AMBIENT:
-        prog.write("u_term_light", (0.0, 0.0, 1.0, 0.0))
+        term_light: tuple[float, ...] = (0.0, 0.0, 1.0, 0.0)
     elif light.type is LightType.DIRECTIONAL:
-        prog.write("u_term_light", (*_unit(light.direction, -1.0), 0.0))
+        term_light = (*_unit(light.direction, -1.0), 0.0)
     else:
-        prog.write("u_term_light", (*light.position, 1.0))
+        term_light = (*light.position, 1.0)
+    prog.write_declared({
+        # The table itself, not a copy in GLSL: the GPU's false colour and
+        # app.termviews' CPU one cannot drift apart.
+        "u_coolwarm": COOLWARM,
+        "u_marker": term.marker,
+        "u_term_flat": 0 if not is_flat else 2
+        if scene.shading.flat_normal is FlatNormal.VERTEX else 1,
+        "u_term_eye": scene.camera.eye,
+        "u_term_light": term_light,
+    })
 
 
 def _upload_object(prog: UniformWriter, obj: SceneObject, used: Variant,

@@ -4,15 +4,17 @@ Strict by name: a uniform the program's source does not declare is a
 `KeyError` (a typo, or a renamed uniform, fails at once instead of drawing
 with a stale value). A uniform the source declares but the compiler dropped
 (unused in this variant, or under an `#if` that is off) is skipped: that is
-the GLSL compiler's business, not a mistake. A caller that draws one set of
-values through programs that legitimately declare different uniforms (the
-benchmark's yardsticks) asks `declared` first, by name.
+the GLSL compiler's business, not a mistake. The assembler leaves inactive
+`#if` branches out of the source, so a variant without a feature does not
+declare its uniforms at all: a caller that draws one set of values through
+programs that legitimately declare different parts of it (the term views,
+the benchmark's yardsticks) says so with `write_declared`.
 """
 
 from __future__ import annotations
 
 import re
-from collections.abc import Iterable
+from collections.abc import Iterable, Mapping
 
 import moderngl
 import numpy as np
@@ -66,6 +68,20 @@ class UniformWriter:
         uniform = self._active(name)
         if uniform is not None:
             uniform.value = int(value)
+
+    def write_declared(self, values: Mapping[str, object]) -> None:
+        """The deliberate "if present": write each of `values` that this
+        program's source declares (ints through `write_int`), for a set of
+        values that programs legitimately declare in part (which of the term
+        views' uniforms exist depends on the frequency and the view; the
+        yardsticks' floor declares none of the lighting's)."""
+        for name, value in values.items():
+            if name not in self.declared:
+                continue
+            if isinstance(value, int):
+                self.write_int(name, value)
+            else:
+                self.write(name, value)
 
     def write_matrix(self, name: str, m: np.ndarray) -> None:
         # numpy stores rows together, GL columns: the transpose has GL's layout.

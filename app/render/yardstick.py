@@ -45,11 +45,9 @@ class Yardstick:
             "u_ks_light": np.multiply(m.ks, light.specular_rgb()),
             "u_shininess": m.shininess,
         }
-        for name, value in values.items():
-            # flat_fill.frag, the rasteriser's floor, declares none of the
-            # lighting's uniforms: write those its fragment shader declares.
-            if name in self.uniforms.declared:
-                self.uniforms.write(name, value)
+        # flat_fill.frag, the rasteriser's floor, declares none of the
+        # lighting's uniforms: write those its fragment shader declares.
+        self.uniforms.write_declared(values)
         model = model_matrix(obj.transform)
         self.uniforms.write_matrix("u_model", model)
         self.uniforms.write_matrix("u_normal_matrix", normal_matrix(model))
