@@ -26,7 +26,8 @@ _NAME = re.compile(r"^\s*(\w+)\s*(?:\[[^\]]*\])?\s*$")
 
 
 def declared_uniforms(sources: Iterable[str]) -> frozenset[str]:
-    """The uniform names the GLSL texts declare, whatever `#if` they sit under."""
+    """The uniform names the GLSL texts declare (an assembled text has no
+    inactive `#if` branch left; a raw file's are counted too)."""
     names: set[str] = set()
     for text in sources:
         for match in _UNIFORM.finditer(_COMMENT.sub("", text)):
