@@ -58,7 +58,7 @@ from app.gui.recovery import Recovery, RecoveryPrompt, leftovers
 from app.gui.state import SHOT_SIZES, AppState
 from app.gui.viewport import Viewport
 from app.images import ImageWriteError, save_png
-from app.render.context import GL_REQUIRED, NoOpenGLError
+from app.render.context import GL_REQUIRED, NoOpenGLError, window_context
 from app.scene import Scene
 
 TITLE = "Lighting Lab"
@@ -371,7 +371,7 @@ class Lab:
                                  f"{self.shader_log.headline()}")
             return False
         # Draw again with the new programs (the scene itself did not change).
-        self.viewport._drawn_key = None
+        self.viewport.invalidate()
         count = len(self.viewport.renderer.programs)
         self.state.status = f"Shaders reloaded: {count} program{'s' * (count != 1)} recompiled"
         return True
@@ -448,7 +448,7 @@ class Lab:
 
 def attach_context() -> moderngl.Context:
     """moderngl on the window's context; below OpenGL 3.3, one line saying so."""
-    ctx = moderngl.create_context()
+    ctx = window_context()
     if ctx.version_code < GL_REQUIRED:
         info = ctx.info
         raise NoOpenGLError(
