@@ -68,10 +68,11 @@ def specular(model: SpecularModel, n: ArrayLike, l: ArrayLike, v: ArrayLike,  # 
     return chosen(n, l, v, shininess)
 
 
-# attenuation's denominator is floored here (both codes): with kc = 0 and d = 0
-# it is 0, and 1/0 = inf times a zero colour channel is NaN. The factor stays
-# <= 1e24, so 8 lights of 1e12 (colour 1e6 x intensity 1e6) stay finite in float32.
-ATTENUATION_MIN_DENOMINATOR = 1e-24
+# attenuation's denominator is floored (both codes, one value in app/floors.py):
+# with kc = 0 and d = 0 it is 0, and 1/0 = inf times a zero colour channel is
+# NaN. The factor stays <= 1e24, so 8 lights of 1e12 (colour 1e6 x intensity
+# 1e6) stay finite in float32.
+ATTENUATION_MIN_DENOMINATOR = floors.ATTENUATION_MIN_DENOMINATOR
 
 
 def attenuation(k: ArrayLike, d: ArrayLike) -> FloatArray:

@@ -106,7 +106,8 @@ def scene_tolerance(scene: Scene, min_distance: float) -> float:
         att = 1.0
         if light.type is not LightType.DIRECTIONAL:
             kc, kl, kq = light.attenuation
-            att = 1.0 / max(kc + min_distance * (kl + min_distance * kq), 1e-24)
+            att = 1.0 / max(kc + min_distance * (kl + min_distance * kq),
+                            floors.ATTENUATION_MIN_DENOMINATOR)
         worst = 0.0  # over the objects: a pixel shows one of them
         for obj in scene.objects:
             m = obj.material
