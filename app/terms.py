@@ -10,6 +10,7 @@ from __future__ import annotations
 import numpy as np
 import numpy.typing as npt
 
+from app import floors
 from app.arrays import FloatArray
 from app.scene import Scene, SpecularModel
 from app.transforms import view_direction

@@ -25,6 +25,7 @@ from typing import Protocol
 import numpy as np
 import numpy.typing as npt
 
+from app import floors
 from app.meshes import MeshData, build_mesh, repair
 from app.scene import (
     MAX_LIGHTS,
