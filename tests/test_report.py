@@ -165,7 +165,7 @@ def test_all_features_shader_draws_the_same_image(quick: tuple[rp.Report, Path])
 def test_exact_reference_cache_is_reference_render(gl_context: moderngl.Context) -> None:
     w, h = 96, 72
     scene = rp.sweep_scene("sphere", 16, Frequency.PHONG, SpecularModel.BLINN, 200.0)
-    geometry = rp._ExactGeometry(scene, w, h, supersample=True)
+    geometry = rp.ExactGeometry(scene, w, h, supersample=True)
     cached = geometry.shade(scene)
     direct = reference.render(scene, w, h, geometry="exact")
     np.testing.assert_array_equal(cached.colour, direct.color)
@@ -184,7 +184,7 @@ def test_long_double_check_sees_a_small_error() -> None:
     """The check is not vacuous: a 1e-9 error in the reference shows."""
     w, h = 64, 64
     scene = rp.sweep_scene("sphere", 16, Frequency.PHONG, SpecularModel.PHONG, 5000.0)
-    ref = rp._ExactGeometry(scene, w, h, supersample=False).shade(scene)
+    ref = rp.ExactGeometry(scene, w, h, supersample=False).shade(scene)
     clean = rp.check_reference(scene, ref, pixels=4096)
     assert clean.max_abs < 1e-11
     ref.colour[ref.covered] += 1e-9
