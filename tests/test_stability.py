@@ -102,18 +102,18 @@ def test_the_unguarded_attenuation_is_caught(
 
 def test_sweep_expectations_reject_wrong_behaviour() -> None:
     n = cat.SHININESS
-    assert cat._shrinks(n, [9, 9, 9, 9, 9, 5, 6, 1]) is not None  # grows once
-    assert cat._shrinks(n, [9, 9, 9, 9, 9, 5, 2, 0]) is not None  # vanished
-    assert cat._shrinks(n, [9, 9, 9, 9, 9, 5, 2, 2]) is not None  # stopped shrinking
+    assert cat.shrinks(n, [9, 9, 9, 9, 9, 5, 6, 1]) is not None  # grows once
+    assert cat.shrinks(n, [9, 9, 9, 9, 9, 5, 2, 0]) is not None  # vanished
+    assert cat.shrinks(n, [9, 9, 9, 9, 9, 5, 2, 2]) is not None  # stopped shrinking
     s = cat.TERMINATOR
-    assert cat._continuous_rising(s, [0.0, 0.0, 0.0, 0.5, 0.5, 1.0, 1.0]) is not None  # jump
-    assert cat._continuous_rising(s, [0.0, 0.0, 0.0, 0.0, 0.1, 0.05, 1.0]) is not None  # falls
+    assert cat.continuous_rising(s, [0.0, 0.0, 0.0, 0.5, 0.5, 1.0, 1.0]) is not None  # jump
+    assert cat.continuous_rising(s, [0.0, 0.0, 0.0, 0.0, 0.1, 0.05, 1.0]) is not None  # falls
     d = cat.DISTANCES
-    assert cat._converges(d, [1e-1, 1e-2, 1e-2, 1e-3, 1e-4, 1e-5]) is not None  # stalls
-    assert cat._converges(d, [1e-1, 1e-2, 1e-3, 1e-4, 1e-4, 1e-4]) is not None  # floor too high
+    assert cat.converges(d, [1e-1, 1e-2, 1e-2, 1e-3, 1e-4, 1e-5]) is not None  # stalls
+    assert cat.converges(d, [1e-1, 1e-2, 1e-3, 1e-4, 1e-4, 1e-4]) is not None  # floor too high
     h = cat.HEIGHTS
-    assert cat._shrinks_to_nothing(h, [10, 5, 6, 1, 0]) is not None
-    assert cat._shrinks_to_nothing(h, [10, 5, 2, 1, 1]) is not None
+    assert cat.shrinks_to_nothing(h, [10, 5, 6, 1, 0]) is not None
+    assert cat.shrinks_to_nothing(h, [10, 5, 2, 1, 1]) is not None
 
 
 def test_tolerance_grows_with_the_exponent() -> None:
@@ -126,7 +126,7 @@ def test_tolerance_grows_with_the_exponent() -> None:
 
 
 def test_broken_normals_are_repaired_with_notes() -> None:
-    broken = cat._broken_normals()
+    broken = cat.broken_normals()
     fixed, notes = meshes.repair(broken)
     assert len(notes) == 2 and all(note.startswith("mesh: ") for note in notes)
     length = np.linalg.norm(fixed.normals, axis=1)
@@ -140,7 +140,7 @@ def test_broken_normals_are_repaired_with_notes() -> None:
 
 
 def test_degenerate_triangles_are_dropped() -> None:
-    mesh = cat._with_degenerate_triangles()
+    mesh = cat.with_degenerate_triangles()
     fixed, notes = meshes.repair(mesh)
     assert len(fixed.triangles) == len(mesh.triangles) - 80
     assert "dropped 80 degenerate" in notes[0]
