@@ -243,9 +243,16 @@ def _cmd_show(args: argparse.Namespace) -> int:
 
 
 def _cmd_bench(args: argparse.Namespace) -> int:
-    from app.measure.bench import run_bench
+    from app.measure.bench import GuiBench, run_bench
 
-    return run_bench(rounds=args.rounds, as_json=args.json, quick=args.quick)
+    gui: GuiBench | None = None
+    try:  # the GUI's figures need imgui-bundle; without it the headless ones stand
+        from app.gui import bench as gui_bench
+    except ImportError:
+        pass
+    else:
+        gui = GuiBench(gui_bench.measure, gui_bench.format_clicks)
+    return run_bench(rounds=args.rounds, as_json=args.json, quick=args.quick, gui=gui)
 
 
 def _cmd_soak(args: argparse.Namespace) -> int:

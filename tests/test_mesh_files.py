@@ -22,8 +22,8 @@ from PIL import Image
 from scipy.spatial import cKDTree
 
 from app import mesh_files, presets, reference
+from app.frame_error import frame_error
 from app.images import load_scene_from_png
-from app.measure.frame_error import frame_error
 from app.meshes import MeshData, MeshInputWarning
 from app.render.renderer import Renderer
 from app.scene import Frequency, Material, Scene, Transform

@@ -21,8 +21,8 @@ import pytest
 
 from app import reference
 from app.cli import _parser
+from app.frame_error import ONE_LEVEL, frame_error
 from app.measure import report as rp
-from app.measure.frame_error import ONE_LEVEL, frame_error
 from app.render.renderer import Renderer
 from app.scene import Frequency, SpecularModel
 

@@ -19,6 +19,7 @@ import subprocess
 import sys
 import time
 from collections.abc import Callable
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -27,6 +28,7 @@ import moderngl
 from app.measure.timing import interleaved_minimum
 from app.render.context import headless_context
 from app.render.renderer import Renderer
+from app.render.targets import Offscreen
 from app.render.yardstick import Yardstick
 from app.scene import (
     Frequency,
@@ -97,10 +99,8 @@ def variant_figures(ctx: moderngl.Context, rounds: int, frames: int) -> dict[str
     the same interleaved rounds, and the first compile of every program."""
     specialised = Renderer(ctx)
     baseline = Renderer(ctx, specialise=False)
-    fbo = ctx.framebuffer(
-        color_attachments=[ctx.renderbuffer(BENCH_SIZE, 4)],
-        depth_attachment=ctx.depth_renderbuffer(BENCH_SIZE),
-    )
+    target = Offscreen(ctx, *BENCH_SIZE)
+    fbo = target.framebuffer
     scenes = {
         f"{frequency.value} {count}": variant_scene(frequency, count)
         for frequency in (Frequency.PHONG, Frequency.GOURAUD, Frequency.FLAT)
@@ -125,6 +125,7 @@ def variant_figures(ctx: moderngl.Context, rounds: int, frames: int) -> dict[str
         row.update(_compile_ms(compiles[name]))
     specialised.release()
     baseline.release()
+    target.release()
     return {
         "size": f"{BENCH_SIZE[0]}x{BENCH_SIZE[1]}",
         "rounds": rounds,
@@ -223,10 +224,8 @@ def _disk_cache_off() -> bool:
 def core_figures(ctx: moderngl.Context, rounds: int, frames: int) -> dict[str, Any]:
     renderer = Renderer(ctx)
     width, height = BENCH_SIZE
-    fbo = ctx.framebuffer(
-        color_attachments=[ctx.renderbuffer(BENCH_SIZE, 4)],
-        depth_attachment=ctx.depth_renderbuffer(BENCH_SIZE),
-    )
+    target = Offscreen(ctx, width, height)
+    fbo = target.framebuffer
     phong = bench_scene(Frequency.PHONG)
     gouraud = bench_scene(Frequency.GOURAUD)
     yardstick = Yardstick(ctx, phong, "yardstick_phong.frag")
@@ -238,6 +237,11 @@ def core_figures(ctx: moderngl.Context, rounds: int, frames: int) -> dict[str, A
         "flat_fill": lambda: floor.draw(fbo),
     }
     best = interleaved_minimum(ctx, candidates, rounds, frames)
+    renderer.release()
+    for stick in (yardstick, floor):
+        for resource in (stick.vao, stick.prog, stick.vbo, stick.ibo):
+            resource.release()
+    target.release()
     return {
         "size": f"{width}x{height}",
         "rounds": rounds,
@@ -272,8 +276,19 @@ def render_command_seconds(repeats: int = 3, env: dict[str, str] | None = None) 
     return best
 
 
-def run_bench(rounds: int = 15, as_json: bool = False, quick: bool = False) -> int:
-    """All figures; `quick` takes fewer rounds and frames (noisier, ~4x faster)."""
+@dataclass(frozen=True)
+class GuiBench:
+    """The whole app's figures (app.gui.bench), handed in by the CLI: measure
+    sits below the GUI and does not import it."""
+
+    measure: Callable[[], dict[str, Any]]  # fps, cold start, click to frame
+    format_clicks: Callable[[dict[str, Any]], list[str]]
+
+
+def run_bench(rounds: int = 15, as_json: bool = False, quick: bool = False,
+              gui: GuiBench | None = None) -> int:
+    """All figures; `quick` takes fewer rounds and frames (noisier, ~4x faster);
+    the GUI's with `gui` (and a display, or Xvfb)."""
     user_env = dict(os.environ)
     # A first compile must compile: Mesa's on-disk shader cache would hand
     # back a program compiled by an earlier run. Read when the context is made.
@@ -295,11 +310,11 @@ def run_bench(rounds: int = 15, as_json: bool = False, quick: bool = False) -> i
     from app.animate import bench_figures  # `lightlab animate` at 1280x720
 
     results["animate"] = bench_figures(ctx, frames=20 if quick else 50)
-    results.update(_gui_figures())
+    results.update(_gui_figures(gui))
     if as_json:
         print(json.dumps(results, indent=2))
     else:
-        print(format_results(results))
+        print(format_results(results, gui.format_clicks if gui else None))
     return 0
 
 
@@ -317,18 +332,17 @@ def _soak_figures(ctx: moderngl.Context, quick: bool) -> dict[str, Any]:
             "rss_peak_mb": round(r.rss_peak_mb), "rss_trend_mb": round(r.rss_trend_mb, 1)}
 
 
-def _gui_figures() -> dict[str, Any]:
-    try:
-        from app.gui.bench import measure
-    except ImportError:
+def _gui_figures(gui: GuiBench | None) -> dict[str, Any]:
+    if gui is None:
         return {}
     try:
-        return {"gui": measure()}
+        return {"gui": gui.measure()}
     except Exception as e:  # no display: the headless figures still stand
         return {"gui": {"skipped": str(e).splitlines()[0] if str(e) else type(e).__name__}}
 
 
-def format_results(r: dict[str, Any]) -> str:
+def format_results(r: dict[str, Any],
+                   format_clicks: Callable[[dict[str, Any]], list[str]] | None = None) -> str:
     core = r["core"]
     lines = [
         f"Lighting Lab bench on {r['renderer']}",
@@ -356,7 +370,7 @@ def format_results(r: dict[str, Any]) -> str:
                      f"{a['render_and_encode_fps']:.1f} frames/s with the H.264 encode")
     gui = r.get("gui")
     if gui and "fps" in gui:
-        lines.extend(format_gui(gui))
+        lines.extend(format_gui(gui, format_clicks))
     if "grading" in r:  # lightlab grade: one file, its child process included
         times = ", ".join(f"{k} {v:.2f} s" for k, v in r["grading"]["one_file_s"].items())
         lines.append(f"lightlab grade, one file (child process, every scene): {times}")
@@ -368,10 +382,9 @@ def format_results(r: dict[str, Any]) -> str:
     return "\n".join(lines)
 
 
-def format_gui(g: dict[str, Any]) -> list[str]:
+def format_gui(g: dict[str, Any],
+               format_clicks: Callable[[dict[str, Any]], list[str]] | None = None) -> list[str]:
     """The whole app's figures: frames per second with the GUI, cold start."""
-    from app.gui.bench import format_clicks
-
     w, h = g["size"]
     fps, cold = g["fps"], g["cold_start_s"]
     return [
@@ -382,7 +395,8 @@ def format_gui(g: dict[str, Any]) -> list[str]:
         f"  nothing changing            {g['fps_cached_scene']:6.1f} fps  (GUI alone, view reused)",
         f"  cold start to first frame   {cold:6.2f} s    (target <= 1.5 s: "
         f"{'met' if cold <= 1.5 else 'MISSED'})",
-        *(format_clicks(g["click_to_frame"]) if "click_to_frame" in g else []),
+        *(format_clicks(g["click_to_frame"])
+          if format_clicks is not None and "click_to_frame" in g else []),
     ]
 
 
@@ -430,7 +444,8 @@ def _verdict(met: bool) -> str:
     return "met)" if met else "MISSED)"
 
 
-__all__ = ["bench_scene", "core_figures", "run_bench", "variant_figures", "variant_scene"]
+__all__ = ["GuiBench", "bench_scene", "core_figures", "run_bench", "variant_figures",
+           "variant_scene"]
 
 
 def _discard(_: object) -> None:

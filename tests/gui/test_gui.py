@@ -202,7 +202,7 @@ def test_measure_gives_the_frames_error_against_the_reference(
 ) -> None:
     """The Stats panel's numbers equal frame_error of the same scene's frame,
     computed here from a separate render, and the heat map matches."""
-    from app.measure.frame_error import frame_error
+    from app.frame_error import frame_error
 
     data = step(run, "measure")
     assert data["shown_heatmap"] and data["status"].startswith("Measured:")

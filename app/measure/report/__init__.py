@@ -4,7 +4,7 @@ A sweep over shading frequency x mesh resolution x specular exponent x
 specular model x image size x MSAA. At each point: the GPU time per frame
 (timer queries, after warm-up) and the error of the frame against the float64
 reference, per pixel, on the float32 target and on the 8-bit output, interior
-and silhouette pixels apart (app.measure.frame_error says how they are split).
+and silhouette pixels apart (app.frame_error says how they are split).
 
 The reference is the exact geometry (the analytic sphere) lit per pixel: the
 continuum limit every mesh and every shading frequency converges to, so the

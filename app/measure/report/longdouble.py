@@ -9,7 +9,7 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
-from app.measure.frame_error import (
+from app.frame_error import (
     erode,
 )
 from app.measure.report.references import (

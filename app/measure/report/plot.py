@@ -8,7 +8,7 @@ from pathlib import Path
 
 from app import files
 from app.files import FileWriter
-from app.measure.frame_error import (
+from app.frame_error import (
     ONE_LEVEL,
 )
 from app.measure.report.rows import Report

@@ -10,7 +10,7 @@ import numpy as np
 
 from app import reference
 from app.arrays import BoolArray, FloatArray
-from app.measure.frame_error import (
+from app.frame_error import (
     dilate,
 )
 from app.meshes import build_mesh

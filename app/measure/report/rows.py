@@ -8,7 +8,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from app.measure.frame_error import (
+from app.frame_error import (
     RegionError,
     as_unit_float,
     covered,

@@ -9,7 +9,7 @@ from pathlib import Path
 import moderngl
 
 from app import files
-from app.measure.frame_error import (
+from app.frame_error import (
     RegionError,
 )
 from app.measure.report.longdouble import (

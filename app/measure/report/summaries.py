@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import statistics
 
-from app.measure.frame_error import ONE_LEVEL
+from app.frame_error import ONE_LEVEL
 from app.measure.report.rows import Report, Row
 
 
