@@ -252,13 +252,18 @@ def _cmd_bench(args: argparse.Namespace) -> int:
         pass
     else:
         gui = GuiBench(gui_bench.measure, gui_bench.format_clicks)
-    return run_bench(rounds=args.rounds, as_json=args.json, quick=args.quick, gui=gui)
+    from app.gui.soak_driver import ScriptedSession
+
+    return run_bench(rounds=args.rounds, as_json=args.json, quick=args.quick, gui=gui,
+                     soak_session=ScriptedSession)
 
 
 def _cmd_soak(args: argparse.Namespace) -> int:
+    from app.gui.soak_driver import ScriptedSession
     from app.measure.soak import run_command
 
-    return run_command(frames=max(args.frames, 1), seed=args.seed, as_json=args.json)
+    return run_command(ScriptedSession(), frames=max(args.frames, 1), seed=args.seed,
+                       as_json=args.json)
 
 
 def _cmd_check(args: argparse.Namespace) -> int:

@@ -1,5 +1,5 @@
 """A shorter soak than `lightlab soak` (10,000 frames): the same script, the
-same checks (app/measure/soak.py)."""
+same checks (app/measure/soak.py, the script in app/gui/soak_driver.py)."""
 
 from __future__ import annotations
 
@@ -8,6 +8,7 @@ import random
 import moderngl
 import pytest
 
+from app.gui import soak_driver
 from app.gui.state import AppState, load_preset, preset_names
 from app.measure import soak
 
@@ -17,7 +18,8 @@ FRAMES = 500
 @pytest.fixture(scope="module")
 def result(gl_context: moderngl.Context) -> soak.SoakResult:
     assert gl_context.error == "GL_NO_ERROR"
-    return soak.run_soak(gl_context, frames=FRAMES, seed=1, warmup=FRAMES // 2)
+    return soak.run_soak(gl_context, soak_driver.ScriptedSession(), frames=FRAMES, seed=1,
+                         warmup=FRAMES // 2)
 
 
 def test_no_gl_error_and_no_nan(result: soak.SoakResult) -> None:
@@ -55,16 +57,17 @@ def test_replay_detects_a_difference() -> None:
     """The comparison is not vacuous: one op left out changes the outcome."""
     rng = random.Random(3)
     names = preset_names()
-    state = AppState.from_scene(load_preset(soak.START_PRESET), preset_name=soak.START_PRESET)
+    start = soak_driver.START_PRESET
+    state = AppState.from_scene(load_preset(start), preset_name=start)
     ops = []
     for _ in range(200):
-        op = soak.next_op(rng, state, names)
-        soak.apply(state, op)
+        op = soak_driver.next_op(rng, state, names)
+        soak_driver.apply(state, op)
         ops.append(op)
-    assert soak.same_state(state, soak.replay(ops))
+    assert soak_driver.same_state(state, soak_driver.replay(ops))
     edits = [i for i, op in enumerate(ops) if op[0] == "shininess"]
     shortened = ops[:edits[-1]] + ops[edits[-1] + 1:]
-    assert not soak.same_state(state, soak.replay(shortened))
+    assert not soak_driver.same_state(state, soak_driver.replay(shortened))
 
 
 def test_lightlab_soak_command(capsys: pytest.CaptureFixture[str], gl_context: moderngl.Context,

@@ -21,7 +21,7 @@ import time
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import moderngl
 
@@ -42,6 +42,9 @@ from app.scene import (
     Transform,
 )
 from app.variants import variant_for
+
+if TYPE_CHECKING:
+    from app.measure.soak import Session
 
 BENCH_SIZE = (1280, 720)
 VARIANT_LIGHT_COUNTS = (1, 2, 4, 8)
@@ -286,9 +289,11 @@ class GuiBench:
 
 
 def run_bench(rounds: int = 15, as_json: bool = False, quick: bool = False,
-              gui: GuiBench | None = None) -> int:
+              gui: GuiBench | None = None,
+              soak_session: Callable[[], Session] | None = None) -> int:
     """All figures; `quick` takes fewer rounds and frames (noisier, ~4x faster);
-    the GUI's with `gui` (and a display, or Xvfb)."""
+    the GUI's with `gui` (and a display, or Xvfb), the soak's with
+    `soak_session` (app.gui.soak_driver.ScriptedSession)."""
     user_env = dict(os.environ)
     # A first compile must compile: Mesa's on-disk shader cache would hand
     # back a program compiled by an earlier run. Read when the context is made.
@@ -303,7 +308,8 @@ def run_bench(rounds: int = 15, as_json: bool = False, quick: bool = False,
         "render_command_s": render_command_seconds(env=user_env),
         "render_command_target_s": 1.0,
     }
-    results["soak"] = _soak_figures(ctx, quick)
+    if soak_session is not None:
+        results["soak"] = _soak_figures(ctx, soak_session(), quick)
     from app.grading.timing import grading_figures  # `lightlab grade`: one file's time
 
     results["grading"] = grading_figures(repeats=1 if quick else 2)
@@ -318,12 +324,12 @@ def run_bench(rounds: int = 15, as_json: bool = False, quick: bool = False,
     return 0
 
 
-def _soak_figures(ctx: moderngl.Context, quick: bool) -> dict[str, Any]:
+def _soak_figures(ctx: moderngl.Context, session: Session, quick: bool) -> dict[str, Any]:
     """`lightlab soak` (app/measure/soak.py) on the bench's context: 10,000
     frames (1,000 with --quick), its verdict and the numbers it judged."""
     from app.measure.soak import FRAMES, run_soak
 
-    r = run_soak(ctx, frames=FRAMES // 10 if quick else FRAMES)
+    r = run_soak(ctx, session, frames=FRAMES // 10 if quick else FRAMES)
     return {"frames": r.frames, "seconds": round(r.seconds, 1), "ok": r.ok,
             "gl_errors": len(r.gl_errors), "nan_frames": len(r.nan_frames),
             "replay_equal": r.replay_equal, "heap_growth_mb": round(r.growth_mb, 2),

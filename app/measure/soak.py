@@ -1,9 +1,10 @@
 """The soak: a long scripted session through the GUI's own state machinery.
 
-A seeded script plays a classroom session against `AppState` (the object the
-GUI's panels edit) without a window: slider drags (one undo step per drag,
-as in the GUI), lights added, removed and switched off, shading frequency
-changes, preset switches, undo and redo, screenshots. Every frame the real
+A seeded script (a Session: app.gui.soak_driver.ScriptedSession, handed in by
+the CLI) plays a classroom session against `AppState` (the object the GUI's
+panels edit) without a window: slider drags (one undo step per drag, as in the
+GUI), lights added, removed and switched off, shading frequency changes, preset
+switches, undo and redo, screenshots. Every frame the real
 Renderer draws the scene into an offscreen view on an EGL context, as the
 GUI's viewport does, and checks:
 
@@ -40,37 +41,42 @@ import tempfile
 import time
 import tracemalloc
 from collections import Counter
-from dataclasses import asdict, dataclass, field, replace
+from dataclasses import asdict, dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Any, Protocol
 
 import moderngl
 import numpy as np
 
 from app import presets
-from app.gui import camera_control, documents
-from app.gui.state import AppState, load_preset, preset_names
 from app.images import save_png
 from app.render.renderer import Renderer
-from app.scene import Frequency, Light, LightType, Scene
+from app.render.targets import Offscreen
+from app.scene import Scene
 
 FRAMES = 10_000
 GROWTH_LIMIT_MB = 5.0
 VIEW = (256, 192)  # the offscreen "3D view" drawn every frame
-SHOT_SIZES = ((256, 192), (256, 192), (256, 192), (1920, 1080), (3840, 2160))
 NAN_EVERY = 25  # frames between unclamped float checks
 VALID_EVERY = 50  # frames between loader round trips of the scene
-START_PRESET = "phong-full"
-# Lights the script adds up to (presets may bring more). Each distinct shader
-# variant ever compiled leaves Mesa about 0.04 MB that it keeps (measured:
-# 144 distinct variants compiled and released, +34 MB, the same 144 again,
-# +0.0 MB); a random walk to 8 lights of 4 types reaches thousands of variants
-# no class would, so the script stays near a lesson's 1 ... 4.
-MAX_SOAK_LIGHTS = 4
-
-# An op is plain data: (kind, *arguments). `apply` turns it into the same
-# AppState calls the GUI's panels make.
+# A step is plain data: (kind, *arguments), e.g. ("screenshot", width, height).
 Op = tuple[Any, ...]
+
+
+class Session(Protocol):
+    """The scripted session the soak draws (app.gui.soak_driver.ScriptedSession,
+    handed in by the CLI: measure sits below the GUI)."""
+
+    @property
+    def scene(self) -> Scene: ...
+
+    def step(self, rng: random.Random) -> Op:
+        """Pick the next edit and apply it; ("screenshot", w, h) asks for a shot."""
+        ...
+
+    def replay_equal(self) -> bool:
+        """The recorded edits, replayed on a fresh state, give the same state."""
+        ...
 
 
 @dataclass
@@ -116,138 +122,6 @@ class SoakResult:
         d["nan_frames"] = d["nan_frames"][:10]
         d["invalid_scenes"] = d["invalid_scenes"][:3]
         return d
-
-
-# ---------------------------------------------------------------- the script
-
-
-def next_op(rng: random.Random, state: AppState, names: list[str]) -> Op:
-    """What a student does next, given what the scene is now."""
-    scene = state.scene
-    r = rng.random()
-    if r < 0.50:
-        return _slider(rng, scene)
-    if r < 0.58:
-        return ("close",)  # the mouse is released: the next drag is a new undo step
-    if r < 0.63 and len(scene.lights) < MAX_SOAK_LIGHTS:
-        kind = rng.choice([LightType.POINT, LightType.SPOT, LightType.DIRECTIONAL,
-                           LightType.AMBIENT])
-        return ("add_light", kind.value, _vec(rng, -3.0, 3.0))
-    if r < 0.68 and len(scene.lights) > 1:
-        return ("remove_light", rng.randrange(len(scene.lights)))
-    if r < 0.71 and scene.lights:
-        return ("toggle_light", rng.randrange(len(scene.lights)))
-    if r < 0.74:
-        return ("frequency", rng.choice(list(Frequency)).value)
-    if r < 0.76:
-        return ("preset", rng.choice(names))
-    if r < 0.82:
-        return ("undo",)
-    if r < 0.86:
-        return ("redo",)
-    if r < 0.87:
-        return ("screenshot", *rng.choice(SHOT_SIZES))
-    return _slider(rng, scene)
-
-
-def _slider(rng: random.Random, scene: Scene) -> Op:
-    choice = rng.randrange(7)
-    obj = rng.randrange(len(scene.objects))
-    if choice == 0:
-        return ("shininess", obj, 10 ** rng.uniform(0.0, 3.5))
-    if choice == 1:
-        return ("kd", obj, _vec(rng, 0.0, 1.0))
-    if choice == 2:
-        return ("orbit", rng.uniform(-20.0, 20.0), rng.uniform(-10.0, 10.0))
-    if choice == 3:
-        return ("background", _vec(rng, 0.0, 0.3))
-    if not scene.lights:
-        return ("orbit", rng.uniform(-20.0, 20.0), 0.0)
-    light = rng.randrange(len(scene.lights))
-    if choice == 4:
-        return ("intensity", light, rng.uniform(0.0, 3.0))
-    if choice == 5:
-        return ("light_position", light, _vec(rng, -3.0, 3.0))
-    return ("cutoff", light, rng.uniform(5.0, 90.0))
-
-
-def _vec(rng: random.Random, low: float, high: float) -> tuple[float, float, float]:
-    return (rng.uniform(low, high), rng.uniform(low, high), rng.uniform(low, high))
-
-
-def apply(state: AppState, op: Op) -> None:
-    """Carry out one op as the GUI would; screenshots do not touch the state."""
-    kind, args = op[0], op[1:]
-    scene = state.scene
-    if kind == "close":
-        state.history.close()
-    elif kind == "undo":
-        state.undo()
-    elif kind == "redo":
-        state.redo()
-    elif kind == "preset":
-        documents.open_preset(state, args[0])
-    elif kind == "screenshot":
-        return
-    elif kind in ("shininess", "kd"):
-        index, value = args
-        obj = scene.objects[index]
-        material = replace(obj.material, **{kind: value})
-        objects = list(scene.objects)
-        objects[index] = replace(obj, material=material)
-        state.edit(replace(scene, objects=tuple(objects)), key=f"{kind}{index}")
-    elif kind == "orbit":
-        cam = camera_control.orbit(scene.camera, args[0], args[1])
-        state.edit(replace(scene, camera=cam), key="view-orbit")
-    elif kind == "background":
-        state.edit(replace(scene, background=args[0]), key="background")
-    elif kind in ("intensity", "light_position", "cutoff", "toggle_light"):
-        index = args[0]
-        light = scene.lights[index]
-        if kind == "intensity":
-            light = replace(light, intensity=args[1])
-        elif kind == "light_position":
-            light = replace(light, position=args[1])
-        elif kind == "cutoff":
-            light = replace(light, spot_cutoff=args[1])
-        else:
-            light = replace(light, enabled=not light.enabled)
-        lights = list(scene.lights)
-        lights[index] = light
-        key = None if kind == "toggle_light" else f"{kind}{index}"
-        state.edit(replace(scene, lights=tuple(lights)), key=key)
-    elif kind == "add_light":
-        light = Light(type=LightType(args[0]), position=args[1],
-                      direction=_nonzero(args[1]), intensity=0.5)
-        state.edit(replace(scene, lights=(*scene.lights, light)))
-        state.selected_light = len(state.scene.lights) - 1
-    elif kind == "remove_light":
-        lights = list(scene.lights)
-        del lights[args[0]]
-        state.edit(replace(scene, lights=tuple(lights)))
-    elif kind == "frequency":
-        shading = replace(scene.shading, frequency=Frequency(args[0]))
-        state.edit(replace(scene, shading=shading))
-    else:
-        raise ValueError(f"unknown soak op {kind!r}")
-
-
-def _nonzero(v: tuple[float, float, float]) -> tuple[float, float, float]:
-    return v if math.hypot(*v) > 1e-3 else (0.0, 0.0, -1.0)
-
-
-def replay(ops: list[Op], start: str = START_PRESET) -> AppState:
-    state = AppState.from_scene(load_preset(start), preset_name=start)
-    for op in ops:
-        apply(state, op)
-    return state
-
-
-def same_state(a: AppState, b: AppState) -> bool:
-    return (a.scene == b.scene and a.saved_scene == b.saved_scene
-            and a.history.undo_stack == b.history.undo_stack
-            and a.history.redo_stack == b.history.redo_stack
-            and (a.preset_name, a.path, a.dirty) == (b.preset_name, b.path, b.dirty))
 
 
 # ---------------------------------------------------------------- the run
@@ -325,18 +199,16 @@ def _trend(samples: list[tuple[int, float]], frames: int) -> float:
     return slope * frames
 
 
-def run_soak(ctx: moderngl.Context, frames: int = FRAMES, seed: int = 0,
+def run_soak(ctx: moderngl.Context, session: Session, frames: int = FRAMES, seed: int = 0,
              shot_dir: Path | None = None, warmup: int | None = None) -> SoakResult:
     """Play `frames` frames of the scripted session; see the module's docstring."""
     rng = random.Random(seed)
-    names = preset_names()
-    state = AppState.from_scene(load_preset(START_PRESET), preset_name=START_PRESET)
     renderer = Renderer(ctx)
     # The NaN check draws unclamped through the all-features baseline (one
     # program per frequency): a specialised unclamped program per variant
     # would double the programs the session compiles.
     checker = Renderer(ctx, specialise=False)
-    ops: list[Op] = []
+    ops: Counter[str] = Counter()
     result = SoakResult(frames=frames, seconds=0.0, seed=seed)
     # The warm-up: the first tenth of the session (every preset and most
     # variants met once, the allocators at their working size); the growth
@@ -351,28 +223,26 @@ def run_soak(ctx: moderngl.Context, frames: int = FRAMES, seed: int = 0,
     if not tracing:
         tracemalloc.start()
     result.gl_live_start = live_gl_objects()
-    colour = ctx.texture(VIEW, 4)
-    depth = ctx.depth_renderbuffer(VIEW)
-    view = ctx.framebuffer([colour], depth)
+    view = Offscreen(ctx, *VIEW, texture=True)  # as the GUI's view: a texture to show
     result.rss_start_mb = result.rss_peak_mb = rss_mb()
     start = time.perf_counter()
     with tempfile.TemporaryDirectory(dir=shot_dir) as tmp:
         shot = Path(tmp) / "soak-shot.png"
         for frame in range(frames):
-            op = next_op(rng, state, names)
-            ops.append(op)
-            apply(state, op)
+            op = session.step(rng)
+            ops[op[0]] += 1
+            scene = session.scene
             if op[0] == "screenshot":
-                save_png(shot, renderer.render_image(state.scene, op[1], op[2]), state.scene)
-            stats = renderer.draw(state.scene, view)
+                save_png(shot, renderer.render_image(scene, op[1], op[2]), scene)
+            stats = renderer.draw(scene, view.framebuffer)
             variants.add(stats.variant)
             if frame % NAN_EVERY == 0:
-                image = checker.render_image(state.scene, 32, 24, dtype="f32", clamp=False)
+                image = checker.render_image(scene, 32, 24, dtype="f32", clamp=False)
                 if not np.isfinite(image).all():
                     result.nan_frames.append(frame)
             if frame % VALID_EVERY == 0:
                 try:
-                    presets.loads(presets.dumps(state.scene), f"soak frame {frame}")
+                    presets.loads(presets.dumps(scene), f"soak frame {frame}")
                 except presets.PresetError as e:
                     result.invalid_scenes.append(str(e))
             error = ctx.error
@@ -395,11 +265,9 @@ def run_soak(ctx: moderngl.Context, frames: int = FRAMES, seed: int = 0,
     result.gl_objects_end = renderer.gl_objects()
     result.gl_objects_max = dict(maxima)
     result.variants_seen = len(variants)
-    result.ops = dict(Counter(op[0] for op in ops))
-    result.replay_equal = same_state(state, replay(ops))
-    ctx.detect_framebuffer(0).use()  # never leave a released framebuffer bound
-    for obj in (view, colour, depth):
-        obj.release()
+    result.ops = dict(ops)
+    result.replay_equal = session.replay_equal()
+    view.release()
     _release(renderer, checker)
     result.rss_end_mb = rss_mb()
     result.gl_live_end = live_gl_objects()
@@ -431,9 +299,10 @@ def format_result(r: SoakResult) -> str:
     return "\n".join(lines)
 
 
-def run_command(frames: int = FRAMES, seed: int = 0, as_json: bool = False) -> int:
+def run_command(session: Session, frames: int = FRAMES, seed: int = 0,
+                as_json: bool = False) -> int:
     from app.render.context import headless_context
 
-    result = run_soak(headless_context(), frames=frames, seed=seed)
+    result = run_soak(headless_context(), session, frames=frames, seed=seed)
     print(json.dumps(result.as_dict(), indent=2) if as_json else format_result(result))
     return 0 if result.ok else 1
