@@ -9,6 +9,7 @@ its single-sample resolve: part of an MSAA frame's cost, so timing calls it.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from typing import Literal
 
 import moderngl
@@ -73,20 +74,15 @@ class Offscreen:
 
 
 class FrameTimer:
-    """GL_TIME_ELAPSED around a frame: `with timer: draw()`, then
-    `timer.elapsed_ns()` (waits for the GPU; None where the query has no
-    result). One query object serves many frames: moderngl cannot delete one."""
+    """GL_TIME_ELAPSED around a frame: `timer.time(draw)` draws and waits for
+    the GPU to finish it: its nanoseconds, or None where the query has no
+    result. One query object serves many frames: moderngl cannot delete one."""
 
     def __init__(self, ctx: moderngl.Context) -> None:
         self._query = ctx.query(time=True)
 
-    def __enter__(self) -> FrameTimer:
-        self._query.__enter__()
-        return self
-
-    def __exit__(self, *exc: object) -> None:
-        self._query.__exit__(*exc)
-
-    def elapsed_ns(self) -> int | None:
+    def time(self, frame: Callable[[], None]) -> int | None:
+        with self._query:
+            frame()
         ns = int(self._query.elapsed)  # blocks until the GPU has finished the frame
         return None if ns == BAD_QUERY_NS else ns

@@ -71,17 +71,13 @@ def time_interleaved(timer: FrameTimer, frames: dict[TimingKey, Callable[[], Non
     running (app.measure.timing does the same for the bench)."""
     for _ in range(config.warmup):
         for frame in frames.values():
-            with timer:
-                frame()
-            timer.elapsed_ns()  # waits: no warm-up frame overlaps a counted one
+            timer.time(frame)  # waits: no warm-up frame overlaps a counted one
     gpu: dict[TimingKey, list[float]] = {k: [] for k in frames}
     wall: dict[TimingKey, list[float]] = {k: [] for k in frames}
     for _ in progress(range(config.rounds), config.rounds, label):
         for key, frame in frames.items():
             t0 = time.perf_counter()
-            with timer:
-                frame()
-            ns = timer.elapsed_ns()  # blocks until the GPU has finished the frame
+            ns = timer.time(frame)  # waits for the GPU to finish the frame
             wall[key].append((time.perf_counter() - t0) * 1e3)
             if ns is not None:
                 gpu[key].append(ns / 1e6)
