@@ -79,11 +79,13 @@ def _ld(v: Iterable[float] | npt.ArrayLike) -> np.ndarray:
 
 
 def _unit_ld(v: np.ndarray) -> np.ndarray:
-    return v / np.sqrt(np.sum(v * v, axis=-1, keepdims=True))
+    out: np.ndarray = v / np.sqrt(np.sum(v * v, axis=-1, keepdims=True))
+    return out
 
 
 def _dot_ld(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    return np.sum(a * b, axis=-1)
+    out: np.ndarray = np.sum(a * b, axis=-1)
+    return out
 
 
 def _cross_ld(a: np.ndarray, b: np.ndarray) -> np.ndarray:
