@@ -9,7 +9,7 @@ calls it before it creates GL objects and again before it releases its own.
 
 from __future__ import annotations
 
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from typing import Literal
 
@@ -161,6 +161,11 @@ def image_texture(ctx: moderngl.Context, image: np.ndarray) -> moderngl.Texture:
     return texture
 
 
+# A timer query's "no result" (all ones in 32 bits), seen on llvmpipe for the
+# first query of a context; never a real frame time.
+BAD_QUERY_NS = 0xFFFFFFFF
+
+
 class FrameTimer:
     """A GL time-elapsed query. `time()` wraps the GPU work to be timed; the
     result is read later (`elapsed_ms`), so that the reader need not wait for
@@ -175,6 +180,15 @@ class FrameTimer:
         with self._query:
             yield
         self.pending = True
+
+    def measure(self, frame: Callable[[], None]) -> int | None:
+        """Draw `frame` and wait for the GPU to finish it: its nanoseconds, or
+        None where the query has no result (llvmpipe's first query of a
+        context reads all ones)."""
+        with self._query:
+            frame()
+        ns = int(self._query.elapsed)  # blocks until the GPU has finished the frame
+        return None if ns == BAD_QUERY_NS else ns
 
     @property
     def elapsed_ms(self) -> float:
