@@ -24,7 +24,7 @@ import numpy as np
 import pytest
 
 from app import presets
-from app.measure.frame_error import frame_error
+from app.frame_error import frame_error
 from app.render.renderer import Renderer
 from tests.conftest import PRESETS
 
