@@ -13,10 +13,10 @@ should catch it there (PYTHONPATH pointing at the copy):
 
   glsl       shaders/lighting.glsl: the code of every GLSL function, found by
              its signature, so new functions are mutated too;
-  reference  app/reference.py: every function named like a GLSL function
-             (the same equation in float64), plus the functions that sum the
-             terms (ambient, shade_terms, names with light or term in them,
-             and _finish).
+  reference  app/terms.py, app/light_geometry.py and app/shading.py: every
+             function named like a GLSL function (the same equation in
+             float64), plus the functions that sum the terms (ambient,
+             shade_terms, names with light or term in them, and _finish).
 
 The mutation operators: swapped arithmetic (+ -, * /), shifted comparisons
 (< <=, > >=, == !=), max(x, 0) -> abs(x) and back, dropped clamps (max, min,
@@ -47,12 +47,16 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 GLSL = "shaders/lighting.glsl"
-REFERENCE = "app/reference.py"
+# The reference's equation: the term functions (held beside lighting.glsl),
+# the per-light geometry (L, the side flips, attenuation and spot) and the sum
+# over lights.
+REFERENCE = ("app/terms.py", "app/light_geometry.py", "app/shading.py")
 # Fastest and sharpest first: pytest stops at the first failure (-x).
 EDGES = "tests/test_properties.py::test_the_equations_edges_match_the_reference"
 TESTS = {
     "glsl": [EDGES, "tests/test_gpu_vs_reference.py"],
-    "reference": [EDGES, "tests/test_reference.py", "tests/test_gpu_vs_reference.py"],
+    "reference": [EDGES, "tests/test_terms.py", "tests/test_reference.py",
+                  "tests/test_gpu_vs_reference.py"],
 }
 TIMEOUT_S = 300
 IGNORE = shutil.ignore_patterns(".git", ".venv", "__pycache__", "*.pyc", ".pytest_cache",
@@ -230,7 +234,7 @@ def _reference_functions(tree: ast.Module, glsl_names: set[str]) -> list[ast.Fun
     return chosen
 
 
-def reference_mutants(text: str, glsl_text: str) -> Iterator[Mutant]:
+def reference_mutants(text: str, glsl_text: str, path: str) -> Iterator[Mutant]:
     glsl_names = {m.group(1) for line in glsl_text.split("\n")
                   if (m := _SIGNATURE.match(line))}
     tree = ast.parse(text)
@@ -251,7 +255,7 @@ def reference_mutants(text: str, glsl_text: str) -> Iterator[Mutant]:
             if source == original:
                 continue
             new_lines = [*lines[:start], *source.split("\n"), *lines[fn.end_lineno:]]
-            yield Mutant("reference", REFERENCE, f"{fn.name}, line {mutator.line}",
+            yield Mutant("reference", path, f"{fn.name}, line {mutator.line}",
                          mutator.what, "\n".join(new_lines))
 
 
@@ -264,7 +268,8 @@ def all_mutants(tree: Path, targets: list[str]) -> list[Mutant]:
     if "glsl" in targets:
         out += glsl_mutants(glsl)
     if "reference" in targets:
-        out += reference_mutants((tree / REFERENCE).read_text(), glsl)
+        for path in REFERENCE:
+            out += reference_mutants((tree / path).read_text(), glsl, path)
     return out
 
 
@@ -320,7 +325,7 @@ def main(argv: list[str] | None = None) -> int:
                 print(f"#{ids[id(m)]:<4d} {m.target:9s} {m.where:32s} {m.what}")
             print(f"{len(mutants)} mutants")
             return 0
-        originals = {p: (trees[0] / p).read_text() for p in (GLSL, REFERENCE)}
+        originals = {p: (trees[0] / p).read_text() for p in (GLSL, *REFERENCE)}
         for target in targets:  # the unmutated tree must pass, or nothing is measured
             status, failed = run_tests(trees[0], TESTS[target])
             if status != "survived":

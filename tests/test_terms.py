@@ -38,3 +38,15 @@ def test_terms_has_lighting_glsl_functions_in_its_order() -> None:
 
 def test_terms_stays_small() -> None:
     assert len(Path(terms.__file__).read_text().splitlines()) <= 150
+
+
+def test_safe_normalize_gives_zero_for_zero_and_units_otherwise() -> None:
+    """The guard's contract (docs/lighting-model.md): a zero-length vector, as
+    H = L + V is with the light straight behind the viewer, normalises to the
+    zero vector, so it adds nothing, not a direction made up from nothing."""
+    import numpy as np
+
+    out = terms.safe_normalize(np.array([[0.0, 0.0, 0.0], [3e-100, 0.0, 4e-100],
+                                         [0.0, -2.0, 0.0]]))
+    assert out[0].tolist() == [0.0, 0.0, 0.0]
+    assert np.allclose(out[1], [0.6, 0.0, 0.8]) and np.allclose(out[2], [0.0, -1.0, 0.0])
