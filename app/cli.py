@@ -30,7 +30,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     # A reader that went away (`| head -1`) ends the output, not the work:
     # what is left to print goes nowhere, as with cat or grep.
     out, err = sys.stdout, sys.stderr
-    sys.stdout, sys.stderr = _ClosedPipeSafe(out), _ClosedPipeSafe(err)  # type: ignore[assignment]
+    sys.stdout, sys.stderr = _ClosedPipeSafe(out), _ClosedPipeSafe(err)
     from app.mesh_files import one_line_warnings
 
     one_line_warnings()

@@ -50,7 +50,7 @@ and `BatchError` (a FileWriteError: exit status 2 on the CLI) says what was
 written: "...; written before it stopped: o/a.png, o/b.png; nothing else
 changed". A failing rename at the end is reported the same way.
 
-Reading:
+Reading (the readers live in app.reading, re-exported here):
 
 - `read_limited(path, max_bytes) -> bytes`: refuses FIFOs, devices and folders
   and files over `max_bytes` by their size before reading a byte;
@@ -91,6 +91,13 @@ import numpy as np
 from app.messages import has_control as has_control
 from app.messages import printable as printable
 
+# Re-exported: the readers' home is app.reading (app.pngfile reads through it
+# without importing this module); callers keep using files.read_limited & co.
+from app.reading import FileReadError as FileReadError
+from app.reading import file_size as file_size
+from app.reading import open_regular as open_regular
+from app.reading import read_limited as read_limited
+
 Writer = Callable[[BinaryIO], object]
 # write_file's shape, and Plan.write_file's: for functions that can write either way.
 FileWriter = Callable[[Path, "bytes | str"], None]
@@ -118,14 +125,6 @@ class BatchError(FileWriteError):
     """A batch stopped midway; the message lists what was written."""
 
 
-class FileReadError(OSError):
-    """Why a file was not read, in one line: "PATH: reason"."""
-
-    def __init__(self, path: Path, reason: str) -> None:
-        self.path, self.reason = path, reason
-        super().__init__(f"{printable(path)}: {reason}")
-
-
 def _where(path: Path) -> str:
     return printable(path)
 
@@ -146,7 +145,7 @@ def written_by_lab(path: Path, first_line: bytes | None = None) -> bool:
     from app import pngfile
 
     try:
-        with _open_regular(path) as f:
+        with open_regular(path) as f:
             head = f.read(FIRST_LINE_BYTES)
     except (OSError, FileReadError):
         return False
@@ -448,53 +447,6 @@ class Plan:
 
 
 # ---------------------------------------------------------------- reading
-
-
-def _open_regular(path: Path) -> BinaryIO:
-    """Open for reading, refusing FIFOs, devices and folders without blocking."""
-    try:
-        fd = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0))
-    except FileNotFoundError:
-        raise FileReadError(path, "no such file") from None
-    except IsADirectoryError:
-        raise FileReadError(path, "is a folder, not a file") from None
-    except OSError as e:
-        raise FileReadError(path, f"cannot be read ({e.strerror})") from None
-    st = os.fstat(fd)
-    if not stat.S_ISREG(st.st_mode):
-        os.close(fd)
-        what = "a folder" if stat.S_ISDIR(st.st_mode) else "not a regular file"
-        raise FileReadError(path, f"is {what}; not reading it")
-    return os.fdopen(fd, "rb")
-
-
-def file_size(path: Path) -> int:
-    with _open_regular(path) as f:
-        return os.fstat(f.fileno()).st_size
-
-
-def read_limited(path: Path, max_bytes: int) -> bytes:
-    """The whole file, if it is a regular file of at most `max_bytes` bytes
-    (checked by its size before reading, and again while reading)."""
-    with _open_regular(path) as f:
-        size = os.fstat(f.fileno()).st_size
-        if size > max_bytes:
-            raise FileReadError(path, f"is {size} bytes; at most {_bytes(max_bytes)}")
-        try:
-            data = f.read(max_bytes + 1)
-        except OSError as e:
-            raise FileReadError(path, f"cannot be read ({e.strerror})") from None
-    if len(data) > max_bytes:  # it grew while being read
-        raise FileReadError(path, f"is over {_bytes(max_bytes)}")
-    return data
-
-
-def _bytes(n: int) -> str:
-    if n >= 1 << 20 and n % (1 << 20) == 0:
-        return f"{n >> 20} MiB"
-    if n >= 1 << 10 and n % (1 << 10) == 0:
-        return f"{n >> 10} KiB"
-    return f"{n} bytes"
 
 
 def set_aside(path: Path, reason: str = "bad") -> Path:

@@ -55,7 +55,8 @@ class Bounds:
 
     @property
     def centre(self) -> np.ndarray:
-        return (self.low + self.high) / 2.0
+        centre: np.ndarray = (self.low + self.high) / 2.0
+        return centre
 
 
 def object_bounds(scene: Scene) -> list[Bounds]:

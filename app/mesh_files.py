@@ -320,8 +320,8 @@ def _smooth(positions: np.ndarray, triangles: np.ndarray,
     face is cut into triangles, so a cube's corner normal is its diagonal).
     """
     import trimesh
-    from scipy.sparse import coo_matrix  # type: ignore[import-untyped]
-    from scipy.sparse.csgraph import connected_components  # type: ignore[import-untyped]
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import connected_components
 
     welding = trimesh.Trimesh(positions, triangles, process=False)
     welding.merge_vertices(merge_tex=True, merge_norm=True)
@@ -390,8 +390,8 @@ def consistent_winding(points: np.ndarray, faces: np.ndarray) -> tuple[np.ndarra
     million faces. A closed piece whose signed volume is then negative is
     inside out, and turned round as a whole.
     """
-    from scipy.sparse import coo_matrix  # type: ignore[import-untyped]
-    from scipy.sparse.csgraph import (  # type: ignore[import-untyped]
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import (
         breadth_first_order,
         connected_components,
     )
@@ -465,4 +465,4 @@ def one_line_warnings() -> None:
     def show(message: Warning | str, category: type[Warning], *_: Any, **__: Any) -> str:
         return f"lightlab: warning: {message}\n"
 
-    warnings.formatwarning = show  # type: ignore[assignment]
+    warnings.formatwarning = show

@@ -18,7 +18,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import BinaryIO
 
-from app.files import FileReadError, _open_regular, printable
+from app.messages import printable
+from app.reading import FileReadError, open_regular
 
 SIGNATURE = b"\x89PNG\r\n\x1a\n"
 SCENE_CHUNK = "lightlab-scene"
@@ -43,7 +44,7 @@ class PngInfo:
 
 def read(path: Path, keyword: str = SCENE_CHUNK) -> PngInfo:
     try:
-        with _open_regular(path) as f:
+        with open_regular(path) as f:
             size = os.fstat(f.fileno()).st_size
             return _read(f, size, keyword.encode("latin-1"), printable(path))
     except FileReadError as e:

@@ -378,7 +378,8 @@ def _assign(data: Any, parts: list[str | int], value: Any, source: str, path: st
 
 def to_dict(scene: Scene) -> dict[str, Any]:
     """Every field, defaults filled in; None (an unset GL colour) is left out."""
-    return _plain(scene)
+    plain: dict[str, Any] = _plain(scene)
+    return plain
 
 
 def dumps(scene: Scene) -> str:

@@ -81,7 +81,8 @@ def pixel_rays(cam: Camera, width: int, height: int) -> tuple[np.ndarray, np.nda
     def unproject(z: float) -> np.ndarray:
         clip = np.stack([nx, ny, z * ones, ones], axis=-1)
         world = clip @ inv.T
-        return world[..., :3] / world[..., 3:4]
+        points: np.ndarray = world[..., :3] / world[..., 3:4]
+        return points
 
     near = unproject(-1.0)
     far = unproject(1.0)

@@ -558,4 +558,5 @@ def run_with_test(lab: Lab, test: Callable[..., None], size: tuple[int, int] = (
     params = runner_params(lab, size)
     testing.run(test_function=watched, runner_params=params,
                 add_ons_params=immapp.AddOnsParams(with_implot=True),
-                run_speed=speed or testing.TestRunSpeed.fast)
+                run_speed=(speed if isinstance(speed, testing.TestRunSpeed)
+                           else testing.TestRunSpeed.fast))

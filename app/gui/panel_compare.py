@@ -71,8 +71,9 @@ def _colour_key() -> None:
     height = imgui.get_text_line_height()
     step = width / (len(COOLWARM) - 1)
     for i in range(len(COOLWARM) - 1):
-        left = imgui.get_color_u32(imgui.ImVec4(*COOLWARM[i], 1.0))
-        right = imgui.get_color_u32(imgui.ImVec4(*COOLWARM[i + 1], 1.0))
+        (r0, g0, b0), (r1, g1, b1) = COOLWARM[i], COOLWARM[i + 1]
+        left = imgui.get_color_u32(imgui.ImVec4(float(r0), float(g0), float(b0), 1.0))
+        right = imgui.get_color_u32(imgui.ImVec4(float(r1), float(g1), float(b1), 1.0))
         draw.add_rect_filled_multi_color(imgui.ImVec2(origin.x + i * step, origin.y),
                                          imgui.ImVec2(origin.x + (i + 1) * step,
                                                       origin.y + height),

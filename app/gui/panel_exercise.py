@@ -493,7 +493,8 @@ def split_rgb(student: np.ndarray, expected: np.ndarray, split: float) -> np.nda
     w = student.shape[1]
     cut = round(split * w)
     out = np.concatenate([student[:, :cut], expected[:, cut:]], axis=1)
-    return np.rint(255.0 * np.clip(np.nan_to_num(out, nan=1.0), 0.0, 1.0)).astype(np.uint8)
+    rgb: np.ndarray = np.rint(255.0 * np.clip(np.nan_to_num(out, nan=1.0), 0.0, 1.0))
+    return rgb.astype(np.uint8)
 
 
 def difference_rgb(student: np.ndarray, expected: np.ndarray, covered: np.ndarray,

@@ -4,6 +4,7 @@ transmission, and the classic library."""
 from __future__ import annotations
 
 from dataclasses import replace
+from typing import Any
 
 from imgui_bundle import hello_imgui, imgui
 
@@ -52,7 +53,8 @@ def draw(state: AppState) -> None:
         changed, value = widgets.colour(label, getattr(m, name), "Material", name)
         tooltips.tip(f"material.{name}")
         if changed:
-            m = replace(m, **{name: value})
+            change: dict[str, Any] = {name: value}  # name is one of the colours
+            m = replace(m, **change)
             widgets.edit_material(state, index, name, m)
     _shininess(state, index, m)
     if any(m.transmission):

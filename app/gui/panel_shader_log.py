@@ -46,7 +46,8 @@ def draw(log: ShaderLog) -> None:
         return
     imgui.set_next_window_size(imgui.ImVec2(hello_imgui.em_size(44), hello_imgui.em_size(16)),
                                imgui.Cond_.first_use_ever)
-    expanded, log.open = imgui.begin(WINDOW, log.open)
+    expanded, still_open = imgui.begin(WINDOW, log.open)
+    log.open = bool(still_open)
     if expanded:
         imgui.text_wrapped("The shaders did not compile; the last good programs are still "
                            "drawing. Fix the file and press F5 again.")

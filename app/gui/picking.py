@@ -20,7 +20,9 @@ HANDLE_RADIUS_PIXELS = 14.0
 
 
 def _view_proj(scene: Scene, width: int, height: int) -> np.ndarray:
-    return projection_matrix(scene.camera, width / max(height, 1)) @ view_matrix(scene.camera)
+    vp: np.ndarray = (projection_matrix(scene.camera, width / max(height, 1))
+                      @ view_matrix(scene.camera))
+    return vp
 
 
 def pixel_ray(scene: Scene, width: int, height: int, x: float,
@@ -31,7 +33,8 @@ def pixel_ray(scene: Scene, width: int, height: int, x: float,
 
     def unproject(z: float) -> np.ndarray:
         p = inv @ np.array([nx, ny, z, 1.0])
-        return p[:3] / p[3]
+        point: np.ndarray = p[:3] / p[3]
+        return point
 
     near, far = unproject(-1.0), unproject(1.0)
     d = far - near

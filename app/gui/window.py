@@ -25,8 +25,9 @@ class GlfwWindow:
     def on_drop(self, callback: Callable[[list[Path]], None]) -> None:
         def dropped(_window: Any, paths: list[str]) -> None:
             callback([Path(p) for p in paths])
+        # pyglfw passes the paths as one list; its stub's (window, count, str) is C's form.
         self._drop_callback = dropped
-        glfw.set_drop_callback(self.handle, dropped)
+        glfw.set_drop_callback(self.handle, self._drop_callback)
 
     @property
     def fullscreen(self) -> bool:
@@ -36,13 +37,14 @@ class GlfwWindow:
     def toggle_fullscreen(self) -> None:
         if self.fullscreen:
             x, y, w, h = self._windowed or (100, 100, 1280, 720)
-            glfw.set_window_monitor(self.handle, None, x, y, w, h, 0)
+            # No monitor means windowed again (GLFW's API); the stub does not allow None.
+            glfw.set_window_monitor(self.handle, None, x, y, w, h, 0)  # type: ignore[arg-type]
             return
         x, y = glfw.get_window_pos(self.handle)
         w, h = glfw.get_window_size(self.handle)
         self._windowed = (x, y, w, h)
         monitor = glfw.get_primary_monitor()
-        if not monitor:
+        if not bool(monitor):  # a NULL ctypes pointer when there is no monitor
             return
         mode = glfw.get_video_mode(monitor)
         glfw.set_window_monitor(self.handle, monitor, 0, 0, mode.size.width, mode.size.height,
