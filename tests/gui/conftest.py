@@ -9,11 +9,17 @@ from __future__ import annotations
 
 import os
 import shutil
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
 import pytest
 
 from app.gui.xvfb import private_display
+from tests.gui.runner import run_driver
+
+if TYPE_CHECKING:
+    from app.gui.state import AppState
 
 
 @pytest.fixture(scope="session")
@@ -41,3 +47,30 @@ def user_presets_folder(tmp_path_factory: pytest.TempPathFactory) -> Iterator[No
         os.environ.pop(ENV, None)
     else:
         os.environ[ENV] = before
+
+
+# driver.py's one run of the lab, shared by test_gui.py and test_gui_instruments.py.
+LAB_DRIVER = Path(__file__).with_name("driver.py")
+LAB_RUN_TIMEOUT_S = 120
+
+
+@pytest.fixture(scope="session")
+def lab_run(display: str, tmp_path_factory: pytest.TempPathFactory) -> dict[str, Any]:
+    out = tmp_path_factory.mktemp("gui")
+    return run_driver(display, LAB_DRIVER, out, results=out / "results.json",
+                      timeout_s=LAB_RUN_TIMEOUT_S)
+
+
+StateFactory = Callable[..., "AppState"]
+
+
+@pytest.fixture
+def new_state() -> StateFactory:
+    """A fresh AppState on a shipped preset (phong-full unless named), as the
+    lab starts on it: `new_state()`, `new_state("course-init")`."""
+    from app.gui.state import AppState, load_preset
+
+    def make(name: str = "phong-full") -> AppState:
+        return AppState.from_scene(load_preset(name), preset_name=name)
+
+    return make

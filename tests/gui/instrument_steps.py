@@ -1,6 +1,6 @@
 """The teaching instruments' steps for tests/gui/driver.py (issue 7): each
 drives one instrument in the real window as a user would and records what
-the GUI showed; tests/gui/instrument_checks.py compares it with the
+the GUI showed; tests/gui/test_gui_instruments.py compares it with the
 reference, app.probe, app.termviews and app.codegen."""
 
 from __future__ import annotations

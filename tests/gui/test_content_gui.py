@@ -3,10 +3,6 @@
 
 from __future__ import annotations
 
-import json
-import os
-import subprocess
-import sys
 from pathlib import Path
 from typing import Any
 
@@ -18,6 +14,7 @@ from PIL import Image
 from app import presets
 from app.images import load_scene_from_png
 from app.render.renderer import Renderer
+from tests.gui.runner import run_driver, step
 
 ROOT = Path(__file__).resolve().parents[2]
 DRIVER = Path(__file__).with_name("content_driver.py")
@@ -26,21 +23,7 @@ DRIVER = Path(__file__).with_name("content_driver.py")
 @pytest.fixture(scope="module")
 def run(display: str, tmp_path_factory: pytest.TempPathFactory) -> dict[str, Any]:
     out = tmp_path_factory.mktemp("content-gui")
-    env = {**os.environ, "DISPLAY": display, "PYTHONPATH": str(ROOT)}
-    proc = subprocess.run([sys.executable, str(DRIVER), str(out)], env=env, cwd=ROOT,
-                          capture_output=True, text=True, timeout=240)
-    results_file = out / "results.json"
-    assert results_file.exists(), f"the lab did not finish:\n{proc.stderr[-3000:]}"
-    results = json.loads(results_file.read_text())
-    results["_out"] = out
-    return results
-
-
-def step(run: dict[str, Any], name: str) -> dict[str, Any]:
-    assert name in run, f"step {name} did not run"
-    assert "exception" not in run[name], run[name]["exception"]
-    assert not run[name]["engine_error"]
-    return dict(run[name])
+    return run_driver(display, DRIVER, out, results=out / "results.json", timeout_s=240)
 
 
 def test_a_dropped_mesh_file_is_added_and_drawn_as_render_draws_it(
@@ -49,7 +32,7 @@ def test_a_dropped_mesh_file_is_added_and_drawn_as_render_draws_it(
     data = step(run, "drop_mesh")
     assert data["added"] == 1 and data["mesh"] == "file"
     assert "Added bunny.obj: 70,000 triangles" in data["status"]
-    out: Path = run["_out"]
+    out = Path(run["_out"])
     view = np.load(out / "mesh-view.npy")
     scene = presets.loads((out / "mesh-scene.toml").read_text())
     expected = renderer.render_image(scene, view.shape[1], view.shape[0])

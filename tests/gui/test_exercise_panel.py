@@ -24,6 +24,8 @@ import numpy as np
 import pytest
 from PIL import Image
 
+from tests.gui.runner import run_driver
+
 ROOT = Path(__file__).resolve().parents[2]
 RUN_TIMEOUT_S = 240
 WINDOW = (1280, 760)
@@ -187,15 +189,10 @@ def run(display: str, tmp_path_factory: pytest.TempPathFactory) -> dict[str, Any
     if shutil.which("import") is None:
         pytest.skip("the screenshots need ImageMagick's import (apt-get install imagemagick)")
     out = tmp_path_factory.mktemp("exercise-gui")
-    env = {**os.environ, "DISPLAY": display, "PYTHONPATH": str(ROOT)}
-    proc = subprocess.run([sys.executable, __file__, str(out)], env=env, cwd=ROOT,
-                          capture_output=True, text=True, timeout=RUN_TIMEOUT_S)
-    results_file = out / "results.json"
-    assert results_file.exists(), f"{proc.stdout[-3000:]}\n{proc.stderr[-3000:]}"
-    results = json.loads(results_file.read_text())
+    results = run_driver(display, Path(__file__), out, results=out / "results.json",
+                         timeout_s=RUN_TIMEOUT_S)
     assert "exception" not in results, results["exception"]
     assert results["_engine_error"] is None, results["_engine_error"]
-    results["_out"] = str(out)
     return results
 
 

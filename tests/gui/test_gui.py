@@ -8,7 +8,6 @@ compare the screenshot with `lightlab render` of the same scene.
 
 from __future__ import annotations
 
-import json
 import os
 import subprocess
 import sys
@@ -16,72 +15,37 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-import pytest
 from PIL import Image
 
 from app import presets
 from app.images import load_scene_from_png
 from app.render.renderer import Renderer
+from tests.gui.runner import ROOT, step
 
-# The teaching instruments' checks share this module's one run of the lab.
-from .instrument_checks import (  # noqa: F401
-    test_code_view_shows_the_fixed_function_c_and_the_variant_glsl,
-    test_ctrl_click_probes_the_pixel_and_matches_the_reference,
-    test_energy_budget_panel_warns_where_kd_plus_ks_exceeds_one,
-    test_normals_show_and_hide,
-    test_split_view_halves_are_the_two_settings,
-    test_term_views_match_termviews_on_the_cpu,
-    test_the_plots_are_marked_at_the_probed_values,
-)
-
-ROOT = Path(__file__).resolve().parents[2]
-DRIVER = Path(__file__).with_name("driver.py")
-RUN_TIMEOUT_S = 120
+# lab_run (tests/gui/conftest.py) is driver.py's one run of the lab; the teaching
+# instruments' checks (test_gui_instruments.py) read the same run.
 
 
-@pytest.fixture(scope="session")
-def run(display: str, tmp_path_factory: pytest.TempPathFactory) -> dict[str, Any]:
-    out = tmp_path_factory.mktemp("gui")
-    env = {**os.environ, "DISPLAY": display, "PYTHONPATH": str(ROOT)}
-    proc = subprocess.run([sys.executable, str(DRIVER), str(out)], env=env, cwd=ROOT,
-                          capture_output=True, text=True, timeout=RUN_TIMEOUT_S)
-    results_file = out / "results.json"
-    assert results_file.exists(), (
-        f"the lab did not finish:\n{proc.stdout[-3000:]}\n{proc.stderr[-3000:]}")
-    results = json.loads(results_file.read_text())
-    results["_out"] = str(out)
-    results["_log"] = proc.stdout[-4000:] + proc.stderr[-4000:]
-    return results
+def test_the_run_ended_cleanly(lab_run: dict[str, Any]) -> None:
+    assert lab_run["_engine"]["error"] is None, lab_run["_engine"]["error"]
 
 
-def step(run: dict[str, Any], name: str) -> dict[str, Any]:
-    assert name in run, f"step {name} did not run (an earlier step failed):\n{run['_log']}"
-    data = run[name]
-    assert "exception" not in data, data["exception"]
-    assert not data["engine_error"], f"the test engine failed in {name}:\n{run['_log']}"
-    return data
-
-
-def test_the_run_ended_cleanly(run: dict[str, Any]) -> None:
-    assert run["_engine"]["error"] is None, run["_engine"]["error"]
-
-
-def test_load_preset_from_the_picker(run: dict[str, Any]) -> None:
-    data = step(run, "load_preset")
+def test_load_preset_from_the_picker(lab_run: dict[str, Any]) -> None:
+    data = step(lab_run, "load_preset")
     assert data["loaded"] == "specular-falloff" and data["equal_to_file"]
     assert data["back"] == "phong-full" and data["back_equal"]
 
 
-def test_shininess_drag_shrinks_the_highlight(run: dict[str, Any]) -> None:
-    data = step(run, "shininess")
+def test_shininess_drag_shrinks_the_highlight(lab_run: dict[str, Any]) -> None:
+    data = step(lab_run, "shininess")
     assert data["shininess_after"] > data["shininess_before"]
     assert data["highlight_before"] > 50, "no highlight to start with"
     assert data["highlight_after"] < data["highlight_before"] * 0.7
     assert data["after_undo"] == data["shininess_before"], "Ctrl+Z undoes the whole drag"
 
 
-def test_light_type_shows_only_its_controls(run: dict[str, Any]) -> None:
-    seen = step(run, "light_type")["controls"]
+def test_light_type_shows_only_its_controls(lab_run: dict[str, Any]) -> None:
+    seen = step(lab_run, "light_type")["controls"]
     assert seen["point"]["Position"] and seen["point"]["kc"]
     assert not seen["point"]["Cutoff"] and not seen["point"]["Direction"]
     assert seen["spot"]["type_now"] == "spot"
@@ -90,11 +54,11 @@ def test_light_type_shows_only_its_controls(run: dict[str, Any]) -> None:
     assert not seen["directional"]["Position"] and not seen["directional"]["kc"]
     assert not seen["directional"]["Cutoff"]
     assert seen["ambient"]["Intensity"] and not seen["ambient"]["Direction"]
-    assert run["light_type"]["after_undo"] == "point"
+    assert lab_run["light_type"]["after_undo"] == "point"
 
 
-def test_screenshot_equals_lightlab_render(run: dict[str, Any], tmp_path: Path) -> None:
-    data = step(run, "screenshot")
+def test_screenshot_equals_lightlab_render(lab_run: dict[str, Any], tmp_path: Path) -> None:
+    data = step(lab_run, "screenshot")
     assert data["path"], data["status"]
     shot = Path(data["path"])
     assert shot.parent.name == "screenshots" and shot.name.startswith("lightlab-")
@@ -113,48 +77,48 @@ def test_screenshot_equals_lightlab_render(run: dict[str, Any], tmp_path: Path) 
     assert 0.0 < differs < 0.05, f"{differs:.3%} of pixels differ between view and screenshot"
 
 
-def test_screenshot_button_at_full_hd(run: dict[str, Any]) -> None:
-    data = step(run, "screenshot")
+def test_screenshot_button_at_full_hd(lab_run: dict[str, Any]) -> None:
+    data = step(lab_run, "screenshot")
     assert data["full_hd_path"], "the button wrote no new file"
     big = Path(data["full_hd_path"])
     assert Image.open(big).size == (1920, 1080)
     assert sorted([Path(data["path"]).name, big.name])[-1] == big.name, "names sort by time"
 
 
-def test_unwritable_screenshot_folder_is_reported(run: dict[str, Any]) -> None:
-    data = step(run, "screenshot")
+def test_unwritable_screenshot_folder_is_reported(lab_run: dict[str, Any]) -> None:
+    data = step(lab_run, "screenshot")
     assert data["unwritable_status"].startswith("Screenshot not saved:")
     assert data["unwritable_kept_scene"]
 
 
-def test_screenshot_reopens_to_the_same_scene(run: dict[str, Any]) -> None:
-    shot = Path(step(run, "screenshot")["path"])
-    scene = presets.load(run["screenshot"]["scene"])
+def test_screenshot_reopens_to_the_same_scene(lab_run: dict[str, Any]) -> None:
+    shot = Path(step(lab_run, "screenshot")["path"])
+    scene = presets.load(lab_run["screenshot"]["scene"])
     assert load_scene_from_png(shot) == scene
-    data = step(run, "reopen")
+    data = step(lab_run, "reopen")
     assert data["restored"], data["status"]
     assert data["bad_kept_scene"] and data["bad_status"].startswith("Not opened:")
 
 
-def test_save_as_never_overwrites_silently(run: dict[str, Any]) -> None:
-    data = step(run, "save_as_asks")
+def test_save_as_never_overwrites_silently(lab_run: dict[str, Any]) -> None:
+    data = step(lab_run, "save_as_asks")
     assert data["asked"] and data["kept"]
 
 
-def test_tab_hides_the_panels(run: dict[str, Any]) -> None:
-    data = step(run, "presentation")
+def test_tab_hides_the_panels(lab_run: dict[str, Any]) -> None:
+    data = step(lab_run, "presentation")
     assert data["presenting"] and data["back"]
     assert data["view_width_presenting"] > data["view_width_with_panels"]
 
 
-def test_f11_toggles_full_screen(run: dict[str, Any]) -> None:
-    data = step(run, "presentation")
+def test_f11_toggles_full_screen(lab_run: dict[str, Any]) -> None:
+    data = step(lab_run, "presentation")
     assert data["full_screen"] and data["windowed_again"]
     assert data["display_full"][0] > data["display_after"][0]
 
 
-def test_mouse_orbits_zooms_and_picks_in_the_view(run: dict[str, Any]) -> None:
-    data = step(run, "mouse_in_view")
+def test_mouse_orbits_zooms_and_picks_in_the_view(lab_run: dict[str, Any]) -> None:
+    data = step(lab_run, "mouse_in_view")
     assert data["eye_moved"] and data["distance_kept"]
     assert data["selection_after_drag"] == 0, "an orbit drag must not change the selection"
     assert data["undo_restored"]
@@ -163,34 +127,34 @@ def test_mouse_orbits_zooms_and_picks_in_the_view(run: dict[str, Any]) -> None:
     assert data["light_dragged"] and data["camera_kept_while_dragging_light"]
 
 
-def test_closing_with_unsaved_edits_asks(run: dict[str, Any]) -> None:
-    data = step(run, "exit_asks")
+def test_closing_with_unsaved_edits_asks(lab_run: dict[str, Any]) -> None:
+    data = step(lab_run, "exit_asks")
     assert not data["exit_allowed_at_once"] and data["asked"] and data["still_running"]
     assert data["saved_then_quit"], "Save As... in the question saves, then quits"
 
 
-def test_dropping_a_lab_png_opens_it(run: dict[str, Any]) -> None:
-    data = step(run, "drop")
+def test_dropping_a_lab_png_opens_it(lab_run: dict[str, Any]) -> None:
+    data = step(lab_run, "drop")
     assert data["registered"], "no glfw drop callback"
     assert data["restored"], data["status"]
 
 
-def test_orbit_animation_moves_the_light_and_stops_idling(run: dict[str, Any]) -> None:
-    data = step(run, "animation")
+def test_orbit_animation_moves_the_light_and_stops_idling(lab_run: dict[str, Any]) -> None:
+    data = step(lab_run, "animation")
     assert data["moved"] and data["radius_kept"] and data["height_kept"]
     assert data["idling_while_animating"] is False and data["idling_after"] is True
 
 
-def test_motion_resolution_and_the_still_frame(run: dict[str, Any], renderer: Renderer) -> None:
+def test_motion_resolution_and_the_still_frame(lab_run: dict[str, Any], renderer: Renderer) -> None:
     """While the light orbits the view may draw smaller (it does when the frame
     is over budget, as on this software rasteriser); once still, it is the full
     frame again: equal to lightlab render of the same scene."""
-    motion = step(run, "animation")["motion"]
+    motion = step(lab_run, "animation")["motion"]
     if motion["reduced"]:
         assert motion["shown_size"][0] < motion["view_size"][0]
         assert 0.29 < motion["scale"] < 1.0
     assert motion["reduced_after"] is False
-    data = step(run, "animation")
+    data = step(lab_run, "animation")
     view = np.load(data["still_view"]).astype(int)
     scene = presets.load(data["still_scene"])
     expected = renderer.render_image(scene, view.shape[1], view.shape[0]).astype(int)
@@ -198,13 +162,13 @@ def test_motion_resolution_and_the_still_frame(run: dict[str, Any], renderer: Re
 
 
 def test_measure_gives_the_frames_error_against_the_reference(
-    run: dict[str, Any], renderer: Renderer
+    lab_run: dict[str, Any], renderer: Renderer
 ) -> None:
     """The Stats panel's numbers equal frame_error of the same scene's frame,
     computed here from a separate render, and the heat map matches."""
     from app.measure.frame_error import frame_error
 
-    data = step(run, "measure")
+    data = step(lab_run, "measure")
     assert data["shown_heatmap"] and data["status"].startswith("Measured:")
     scene = presets.load(data["scene"])
     w, h = data["size"]

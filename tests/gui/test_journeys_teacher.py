@@ -24,6 +24,7 @@ from app import presets
 from app.gui import picking
 from app.render.renderer import Renderer
 from app.scene import LightType, Material, Scene
+from tests.gui.runner import run_driver
 
 ROOT = Path(__file__).resolve().parents[2]
 DRIVER = Path(__file__).with_name("journeys_driver.py")
@@ -37,18 +38,12 @@ GLYPH_CONTRAST = 60  # levels a glyph's pixel differs from the scene behind it
 @pytest.fixture(scope="module")
 def run(display: str, tmp_path_factory: pytest.TempPathFactory) -> dict[str, Any]:
     out = tmp_path_factory.mktemp("journeys")
-    env = {**os.environ, "DISPLAY": display, "PYTHONPATH": str(ROOT)}
-    proc = subprocess.run([sys.executable, str(DRIVER), str(out)], env=env, cwd=ROOT,
-                          capture_output=True, text=True, timeout=RUN_TIMEOUT_S)
-    results_file = out / "results.json"
-    assert results_file.exists(), f"the lab did not finish:\n{proc.stdout[-3000:]}\n" \
-                                  f"{proc.stderr[-3000:]}"
-    results = json.loads(results_file.read_text())
+    results = run_driver(display, DRIVER, out, results=out / "results.json",
+                         timeout_s=RUN_TIMEOUT_S)
     assert results["_engine"]["error"] is None, results["_engine"]["error"]
     for name in ("lights", "press", "zoom"):
         assert name in results and "exception" not in results[name], results.get(name)
-        assert not results[name]["engine_error"], proc.stdout[-3000:]
-    results["_out"] = str(out)
+        assert not results[name]["engine_error"], results["_log"]
     return results
 
 

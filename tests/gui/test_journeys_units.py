@@ -14,14 +14,11 @@ from app.file_kinds import not_a_scene
 from app.gui import camera_control, warmup
 from app.gui.documents import open_path, save_to
 from app.gui.history import History
-from app.gui.state import STATUS_SECONDS, AppState, load_preset
+from app.gui.state import STATUS_SECONDS, load_preset
 from app.scene import Frequency, LightType, Projection
 from app.user_presets import ENV, folder, listing
 from app.variants import variant_for
-
-
-def _state(name: str = "course-init") -> AppState:
-    return AppState.from_scene(load_preset(name), preset_name=name)
+from tests.gui.conftest import StateFactory
 
 
 def test_the_press_frame_and_the_threshold_move_nothing() -> None:
@@ -45,8 +42,9 @@ def test_orthographic_zoom_changes_the_height_and_perspective_the_distance() -> 
     assert camera_control.zoom(persp, 1).ortho_height == persp.ortho_height
 
 
-def test_a_burst_of_notches_is_one_undo_step_and_quitting_does_not_ask() -> None:
-    state = _state()
+def test_a_burst_of_notches_is_one_undo_step_and_quitting_does_not_ask(
+        new_state: StateFactory) -> None:
+    state = new_state("course-init")
     start = state.scene
     t = 100.0
     for _ in range(10):
@@ -67,15 +65,16 @@ def test_a_burst_of_notches_is_one_undo_step_and_quitting_does_not_ask() -> None
     assert len(h.undo_stack) == 2
 
 
-def test_titles_say_edited_from_the_preset_until_saved_under_a_name(tmp_path: Path) -> None:
-    state = _state()
+def test_titles_say_edited_from_the_preset_until_saved_under_a_name(
+        new_state: StateFactory, tmp_path: Path) -> None:
+    state = new_state("course-init")
     assert state.document_label() == f"course-init: {state.scene.title}"
     state.edit(replace(state.scene, background=(0.1, 0.1, 0.1)))
     assert state.document_label() == "edited from course-init"
     assert save_to(state, tmp_path / "lecture.toml")
     assert state.document_label() == "lecture.toml"
     # A restored autosave is an edit of the scene the lab opened on.
-    state = _state("phong-full")
+    state = new_state("phong-full")
     state.edit(load_preset("teapot-brass"))
     state.mark_restored("'The Utah teapot in brass' from 2026-12-15 04:00")
     assert state.document_label() == (
@@ -85,8 +84,8 @@ def test_titles_say_edited_from_the_preset_until_saved_under_a_name(tmp_path: Pa
     assert state.document_label().startswith("phong-full: ")
 
 
-def test_status_lines_expire() -> None:
-    state = _state()
+def test_status_lines_expire(new_state: StateFactory) -> None:
+    state = new_state("course-init")
     state.status = "Saved /tmp/x.toml"
     assert state.status_line() == "Saved /tmp/x.toml"
     assert state.status_line(state.status_at + STATUS_SECONDS + 0.1) == state.document_label(
@@ -109,10 +108,10 @@ def test_the_user_presets_folder(monkeypatch: pytest.MonkeyPatch, tmp_path: Path
     assert [p.name for p in listing()] == ["a.toml", "b.toml"]
 
 
-def test_a_file_that_is_no_scene_says_what_it_is(tmp_path: Path) -> None:
+def test_a_file_that_is_no_scene_says_what_it_is(new_state: StateFactory, tmp_path: Path) -> None:
     jpeg = tmp_path / "photo.dat"
     jpeg.write_bytes(b"\xff\xd8\xff\xe0" + bytes(20))
-    state = _state()
+    state = new_state("course-init")
     before = state.scene
     assert not open_path(state, jpeg)
     assert state.scene == before

@@ -4,14 +4,12 @@ closes, and a marker for a light outside the view."""
 
 from __future__ import annotations
 
-import json
-import os
-import subprocess
-import sys
 from pathlib import Path
 from typing import Any
 
 import pytest
+
+from tests.gui.runner import run_driver, step
 
 ROOT = Path(__file__).resolve().parents[2]
 DRIVER = Path(__file__).with_name("look_driver.py")
@@ -20,20 +18,7 @@ DRIVER = Path(__file__).with_name("look_driver.py")
 @pytest.fixture(scope="module")
 def look(display: str, tmp_path_factory: pytest.TempPathFactory) -> dict[str, Any]:
     out = tmp_path_factory.mktemp("look")
-    env = {**os.environ, "DISPLAY": display, "PYTHONPATH": str(ROOT)}
-    proc = subprocess.run([sys.executable, str(DRIVER), str(out)], env=env, cwd=ROOT,
-                          capture_output=True, text=True, timeout=120)
-    results = out / "look.json"
-    assert results.exists(), f"the lab did not finish:\n{proc.stdout[-3000:]}{proc.stderr[-3000:]}"
-    return dict(json.loads(results.read_text()))
-
-
-def step(look: dict[str, Any], name: str) -> dict[str, Any]:
-    assert name in look, f"step {name} did not run: {look.get('_engine')}"
-    data = look[name]
-    assert "exception" not in data, data["exception"]
-    assert not data["engine_error"], look["_engine"]
-    return dict(data)
+    return run_driver(display, DRIVER, out, results=out / "look.json", timeout_s=120)
 
 
 def test_every_string_drawn_has_its_glyphs_at_1x_and_2x(look: dict[str, Any]) -> None:

@@ -5,7 +5,6 @@ removes the session's own file. The same run checks F5 (reload shaders)."""
 
 from __future__ import annotations
 
-import json
 import os
 import re
 import select
@@ -21,6 +20,8 @@ import pytest
 from app import presets
 from app.gui import recovery
 from app.scene import Scene
+from tests.gui.conftest import StateFactory
+from tests.gui.runner import run_driver
 
 ROOT = Path(__file__).resolve().parents[2]
 DRIVER = Path(__file__).with_name("recovery_driver.py")
@@ -84,14 +85,11 @@ def restored(crashed: dict[str, Any], display: str) -> dict[str, Any]:
     os.utime(older, (then, then))
     out = crashed["out"] / "restore"
     out.mkdir()
-    proc = subprocess.run([sys.executable, str(DRIVER), "restore", str(out), str(state_dir)],
-                          env=_env(display, state_dir), cwd=ROOT, capture_output=True,
-                          text=True, timeout=TIMEOUT_S)
-    results_file = out / "results.json"
-    assert results_file.exists(), f"{proc.stdout[-3000:]}\n{proc.stderr[-3000:]}"
-    results = json.loads(results_file.read_text())
+    results = run_driver(display, DRIVER, "restore", out, state_dir,
+                         results=out / "results.json", timeout_s=TIMEOUT_S,
+                         env={recovery.ENV_DIR: str(state_dir)})
     assert "exception" not in results, results["exception"]
-    assert not results["engine_error"] and results["engine"] is None, proc.stderr[-3000:]
+    assert not results["engine_error"] and results["engine"] is None, results["_log"]
     results["older"] = older
     return results
 
@@ -146,12 +144,6 @@ class _Clock:
         return self.now
 
 
-def _state() -> Any:
-    from app.gui.state import AppState, load_preset
-
-    return AppState.from_scene(load_preset("phong-full"), preset_name="phong-full")
-
-
 def test_the_state_folder(monkeypatch: pytest.MonkeyPatch, tmp_path: Path) -> None:
     monkeypatch.delenv(recovery.ENV_DIR, raising=False)
     monkeypatch.setenv("XDG_STATE_HOME", str(tmp_path / "xdg"))
@@ -163,12 +155,12 @@ def test_the_state_folder(monkeypatch: pytest.MonkeyPatch, tmp_path: Path) -> No
     assert recovery.state_dir() == tmp_path / "tests"
 
 
-def test_autosave_only_when_dirty_changed_and_due(tmp_path: Path) -> None:
+def test_autosave_only_when_dirty_changed_and_due(new_state: StateFactory, tmp_path: Path) -> None:
     from dataclasses import replace
 
     clock = _Clock()
     rec = recovery.Recovery(tmp_path, interval_s=5.0, pid=123, clock=clock)
-    state = _state()
+    state = new_state()
     clock.now = 10.0
     assert not rec.tick(state) and not rec.path.exists(), "clean: nothing to save"
     state.edit(replace(state.scene, background=(0.3, 0.2, 0.1)))
@@ -190,7 +182,7 @@ def test_autosave_only_when_dirty_changed_and_due(tmp_path: Path) -> None:
     assert not rec.path.exists()
 
 
-def test_a_failed_autosave_is_said_once_and_keeps_going(tmp_path: Path,
+def test_a_failed_autosave_is_said_once_and_keeps_going(new_state: StateFactory, tmp_path: Path,
                                                          monkeypatch: pytest.MonkeyPatch) -> None:
     from dataclasses import replace
 
@@ -201,7 +193,7 @@ def test_a_failed_autosave_is_said_once_and_keeps_going(tmp_path: Path,
 
     clock = _Clock()
     rec = recovery.Recovery(tmp_path, interval_s=1.0, pid=5, clock=clock)
-    state = _state()
+    state = new_state()
     state.edit(replace(state.scene, background=(0.3, 0.2, 0.1)))
     monkeypatch.setattr(files.os, "fsync", full)
     clock.now = 2.0

@@ -14,14 +14,11 @@ from app import presets
 from app.gui import camera_control, documents, picking, screenshots
 from app.gui.bench import with_lights
 from app.gui.panel_lights import ATTENUATION_TABLE
-from app.gui.state import AppState, load_preset, preset_names
+from app.gui.state import load_preset, preset_names
 from app.limits import range_of
 from app.materials import BY_NAME, LIBRARY, energy_excess
 from app.scene import Camera, Light, LightType, Material, Scene
-
-
-def _state() -> AppState:
-    return AppState.from_scene(load_preset("phong-full"), preset_name="phong-full")
+from tests.gui.conftest import StateFactory
 
 
 def _with_shininess(scene: Scene, n: float) -> Scene:
@@ -30,8 +27,8 @@ def _with_shininess(scene: Scene, n: float) -> Scene:
                                    *scene.objects[1:]))
 
 
-def test_one_drag_is_one_undo_step() -> None:
-    state = _state()
+def test_one_drag_is_one_undo_step(new_state: StateFactory) -> None:
+    state = new_state()
     start = state.scene
     for n in (70.0, 80.0, 90.0):
         state.edit(_with_shininess(state.scene, n), key="shininess")
@@ -46,8 +43,8 @@ def test_one_drag_is_one_undo_step() -> None:
     assert state.scene.objects[0].material.shininess == 90.0
 
 
-def test_opening_a_preset_is_undoable() -> None:
-    state = _state()
+def test_opening_a_preset_is_undoable(new_state: StateFactory) -> None:
+    state = new_state()
     edited = _with_shininess(state.scene, 3.0)
     state.edit(edited)
     assert documents.open_preset(state, "sides-two")
@@ -56,8 +53,8 @@ def test_opening_a_preset_is_undoable() -> None:
     assert state.scene == edited
 
 
-def test_a_bad_file_keeps_the_scene(tmp_path: Path) -> None:
-    state = _state()
+def test_a_bad_file_keeps_the_scene(new_state: StateFactory, tmp_path: Path) -> None:
+    state = new_state()
     before = state.scene
     bad = tmp_path / "bad.toml"
     bad.write_text("[shading]\nfrequency = 'sometimes'\n")
@@ -71,8 +68,8 @@ def test_a_bad_file_keeps_the_scene(tmp_path: Path) -> None:
     assert state.scene == before
 
 
-def test_save_round_trips_and_clears_dirty(tmp_path: Path) -> None:
-    state = _state()
+def test_save_round_trips_and_clears_dirty(new_state: StateFactory, tmp_path: Path) -> None:
+    state = new_state()
     state.edit(_with_shininess(state.scene, 123.0))
     target = tmp_path / "mine.toml"
     assert documents.save_to(state, target)
@@ -81,14 +78,14 @@ def test_save_round_trips_and_clears_dirty(tmp_path: Path) -> None:
     assert documents.can_save_in_place(state)
 
 
-def test_built_in_presets_are_never_saved_over() -> None:
-    state = _state()
+def test_built_in_presets_are_never_saved_over(new_state: StateFactory) -> None:
+    state = new_state()
     state.path = presets.find("phong-full")
     assert not documents.can_save_in_place(state)
 
 
-def test_unwritable_folder_is_a_status_not_a_crash(tmp_path: Path) -> None:
-    state = _state()
+def test_unwritable_folder_is_a_status_not_a_crash(new_state: StateFactory, tmp_path: Path) -> None:
+    state = new_state()
     blocker = tmp_path / "file"
     blocker.write_text("")
     assert not documents.save_to(state, blocker / "sub" / "x.toml")

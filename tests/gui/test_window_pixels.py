@@ -13,10 +13,6 @@ steps, so the looks of the panels and glyphs cannot move these checks.
 
 from __future__ import annotations
 
-import json
-import os
-import subprocess
-import sys
 from pathlib import Path
 from typing import Any
 
@@ -27,6 +23,7 @@ from app import presets
 from app.measure.frame_error import frame_error
 from app.render.renderer import Renderer
 from tests.conftest import PRESETS
+from tests.gui.runner import run_driver, step
 
 ROOT = Path(__file__).resolve().parents[2]
 DRIVER = Path(__file__).with_name("window_driver.py")
@@ -37,28 +34,14 @@ POINTER = (16, 24)  # the X pointer's box, from its hot spot (Xvfb's default arr
 @pytest.fixture(scope="module")
 def run(display: str, tmp_path_factory: pytest.TempPathFactory) -> dict[str, Any]:
     out = tmp_path_factory.mktemp("window")
-    env = {**os.environ, "DISPLAY": display, "PYTHONPATH": str(ROOT)}
-    proc = subprocess.run([sys.executable, str(DRIVER), str(out)], env=env, cwd=ROOT,
-                          capture_output=True, text=True, timeout=RUN_TIMEOUT_S)
-    results_file = out / "results.json"
-    assert results_file.exists(), (
-        f"the lab did not finish:\n{proc.stdout[-3000:]}\n{proc.stderr[-3000:]}")
-    results: dict[str, Any] = json.loads(results_file.read_text())
-    results["_log"] = proc.stdout[-4000:] + proc.stderr[-4000:]
+    results = run_driver(display, DRIVER, out, results=out / "results.json",
+                         timeout_s=RUN_TIMEOUT_S)
     assert results["_engine"]["error"] is None, results["_log"]
     return results
 
 
-def _step(run: dict[str, Any], name: str) -> dict[str, Any]:
-    assert name in run, f"step {name} did not run (an earlier step failed):\n{run['_log']}"
-    data = run[name]
-    assert "exception" not in data, data["exception"]
-    assert not data["engine_error"], f"the test engine failed in {name}:\n{run['_log']}"
-    return data
-
-
 def _shot(run: dict[str, Any], step: str, name: str) -> dict[str, Any]:
-    shot = dict(_step(run, step)["shots"][name])
+    shot = dict(step(run, step)["shots"][name])
     shot["image"] = np.load(shot["pixels"]).astype(int)
     shot["scene_"] = presets.load(Path(shot["scene"]))
     return shot
@@ -113,7 +96,7 @@ def test_the_window_shows_the_view_as_rendered_headless(run: dict[str, Any],
 
 def test_the_window_shows_the_heat_map_of_the_frame(run: dict[str, Any],
                                                     renderer: Renderer) -> None:
-    data = _step(run, "window_view")
+    data = step(run, "window_view")
     assert data["heatmap_shown"]
     shot = _shot(run, "window_view", "heatmap")
     _, _, w, h = shot["rect"]

@@ -1,7 +1,7 @@
 """Checks of the teaching instruments' steps (tests/gui/instrument_steps.py):
 what the real window showed against app.probe, the float64 reference,
-app.teaching's curves, app.termviews and app.codegen. Imported by
-tests/gui/test_gui.py, so they share its one run of the lab."""
+app.teaching's curves, app.termviews and app.codegen. They read the run
+test_gui.py reads: the `lab_run` fixture (tests/gui/conftest.py)."""
 
 from __future__ import annotations
 
@@ -20,14 +20,7 @@ from app.render.renderer import Renderer
 from app.render.source import assemble
 from app.scene import SpecularModel
 from app.variants import variant_for
-
-
-def _step(run: dict[str, Any], name: str) -> dict[str, Any]:
-    assert name in run, f"step {name} did not run (an earlier step failed):\n{run['_log']}"
-    data = run[name]
-    assert "exception" not in data, data["exception"]
-    assert not data["engine_error"], f"the test engine failed in {name}:\n{run['_log']}"
-    return data
+from tests.gui.runner import step
 
 
 def _interior(object_id: np.ndarray) -> np.ndarray:
@@ -41,8 +34,8 @@ def _interior(object_id: np.ndarray) -> np.ndarray:
     return inner
 
 
-def test_ctrl_click_probes_the_pixel_and_matches_the_reference(run: dict[str, Any]) -> None:
-    data = _step(run, "probe")
+def test_ctrl_click_probes_the_pixel_and_matches_the_reference(lab_run: dict[str, Any]) -> None:
+    data = step(lab_run, "probe")
     assert data["pixel"] == data["asked"], "Ctrl+click probes the pixel under the mouse"
     assert data["camera_kept"] and data["selection_kept"], "a probe click is not an orbit"
     scene = presets.load(data["scene"])
@@ -122,9 +115,9 @@ def _probe_panel_problems(text: str, scene: Any, w: int, h: int, x: int, y: int)
     return problems
 
 
-def test_the_plots_are_marked_at_the_probed_values(run: dict[str, Any]) -> None:
-    probe = _step(run, "probe")
-    data = _step(run, "plots")
+def test_the_plots_are_marked_at_the_probed_values(lab_run: dict[str, Any]) -> None:
+    probe = step(lab_run, "probe")
+    data = step(lab_run, "plots")
     marks = data["marks"]
     n = data["n_before"]
     assert data["model_before"] == "phong"
@@ -147,9 +140,9 @@ def test_the_plots_are_marked_at_the_probed_values(run: dict[str, Any]) -> None:
     assert data["undone"]
 
 
-def test_split_view_halves_are_the_two_settings(run: dict[str, Any],
+def test_split_view_halves_are_the_two_settings(lab_run: dict[str, Any],
                                                 renderer: Renderer) -> None:
-    data = _step(run, "split")
+    data = step(lab_run, "split")
     assert data["mode"] == SplitMode.GOURAUD_PHONG.value and data["camera_kept"]
     assert 0.30 < data["split_x"] < 0.37, "the line was dragged to a third of the view"
     scene = presets.load(data["scene"])
@@ -169,9 +162,9 @@ def test_split_view_halves_are_the_two_settings(run: dict[str, Any],
     assert (difference > 0).any()
 
 
-def test_term_views_match_termviews_on_the_cpu(run: dict[str, Any],
+def test_term_views_match_termviews_on_the_cpu(lab_run: dict[str, Any],
                                                renderer: Renderer) -> None:
-    data = _step(run, "termview")
+    data = step(lab_run, "termview")
     scene = presets.load(data["scene"])
     files = data["files"]
     gpu = {k: np.load(v).astype(np.float64) for k, v in files.items()}
@@ -196,14 +189,14 @@ def test_term_views_match_termviews_on_the_cpu(run: dict[str, Any],
     assert np.abs(gpu["overexposure"].astype(int)[keep] - lit[keep]).max() <= 1
 
 
-def test_normals_show_and_hide(run: dict[str, Any]) -> None:
-    data = _step(run, "normals")
+def test_normals_show_and_hide(lab_run: dict[str, Any]) -> None:
+    data = step(lab_run, "normals")
     assert data["shown"] and data["changed_pixels"] > 500 and data["back"]
 
 
 def test_code_view_shows_the_fixed_function_c_and_the_variant_glsl(
-        run: dict[str, Any]) -> None:
-    data = _step(run, "code_view")
+        lab_run: dict[str, Any]) -> None:
+    data = step(lab_run, "code_view")
     scene = presets.load(data["scene"])
     expected_c = fixed_function_c(scene)
     assert data["c"] == expected_c
@@ -220,8 +213,8 @@ def test_code_view_shows_the_fixed_function_c_and_the_variant_glsl(
     assert fixed_function_c(other) not in data["c_shown"]
 
 
-def test_energy_budget_panel_warns_where_kd_plus_ks_exceeds_one(run: dict[str, Any]) -> None:
-    shown = _step(run, "energy")["shown"]
+def test_energy_budget_panel_warns_where_kd_plus_ks_exceeds_one(lab_run: dict[str, Any]) -> None:
+    shown = step(lab_run, "energy")["shown"]
     for name, case in shown.items():
         text = _section(case["text"], "Energy budget")
         assert f"of object {case['object']}" in text, name
