@@ -16,6 +16,7 @@ import numpy as np
 
 from app.render.renderer import Renderer
 from app.scene import Material, Scene
+from tests.helpers import interior
 
 # Each object's id colour in the id pass is (ID_STEP * (i + 1), 0, 0) / 255.
 ID_STEP = 40
@@ -44,19 +45,6 @@ def object_ids(id_image: np.ndarray) -> np.ndarray:
     """(H, W) int: 0 for the background, i + 1 where object i is drawn."""
     ids = np.rint(id_image[..., 0].astype(np.float64) / ID_STEP).astype(np.int64)
     return np.where(id_image.max(axis=-1) == 0, 0, ids)
-
-
-def interior_mask(lab_ids: np.ndarray, ff_ids: np.ndarray) -> np.ndarray:
-    """Pixels whose 3x3 neighbourhood is one and the same object in both id maps."""
-    padded_lab = np.pad(lab_ids, 1)
-    padded_ff = np.pad(ff_ids, 1)
-    height, width = lab_ids.shape
-    mask = lab_ids > 0
-    for dy in range(3):
-        for dx in range(3):
-            window = (slice(dy, dy + height), slice(dx, dx + width))
-            mask &= (padded_lab[window] == lab_ids) & (padded_ff[window] == lab_ids)
-    return mask
 
 
 def describe_worst(diff: np.ndarray, lab: np.ndarray, ff: np.ndarray, tolerance: int) -> str:
@@ -88,7 +76,9 @@ def compare(renderer: Renderer, lab_scene: Scene, ff_scene: Scene,
     ff_ids = object_ids(ff_id_image)
     diff = np.abs(lab.astype(np.int16) - ff_image.astype(np.int16))
     covered = (lab_ids > 0) & (ff_ids == lab_ids)
-    return Comparison(lab, diff, interior_mask(lab_ids, ff_ids), covered, lab_ids)
+    # Compared: pixels whose 3x3 neighbourhood is one and the same object in both id maps.
+    inner = interior(lab_ids, ff_ids, neighbourhood=8, background=0)
+    return Comparison(lab, diff, inner, covered, lab_ids)
 
 
 

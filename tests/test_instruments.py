@@ -18,17 +18,9 @@ from app.gui.state import load_preset
 from app.render.renderer import Renderer, TermView
 from app.scene import Frequency, LightType, Sides, SpecularModel
 from app.variants import Output, variant_for
+from tests.helpers import interior
 
 W, H = 120, 90
-
-
-def _interior(object_id: np.ndarray) -> np.ndarray:
-    inner = object_id >= 0
-    for axis in (0, 1):
-        for shift in (1, -1):
-            inner &= np.roll(object_id, shift, axis=axis) == object_id
-    inner[0, :] = inner[-1, :] = inner[:, 0] = inner[:, -1] = False
-    return inner
 
 
 @pytest.mark.parametrize("name", ["phong-full", "warn-spotlight", "rgb-lights", "sides-abs",
@@ -40,12 +32,12 @@ def test_gpu_dot_views_match_termviews(renderer: Renderer, name: str) -> None:
     assert lit, name
     index = lit[-1]
     dots = termviews.dot_images(scene, W, H, index)
-    inner = _interior(dots.object_id)
+    inner = interior(dots.object_id)
     if scene.shading.frequency is Frequency.FLAT:
         # Face by face: on an edge between two faces GPU and reference may
         # give the pixel to different triangles, legitimately.
         image = reference.render(scene, W, H)
-        inner &= _interior(np.where(image.object_id >= 0,
+        inner &= interior(np.where(image.object_id >= 0,
                                     image.object_id * 1_000_000 + image.triangle_id, -1))
     for output, values in ((Output.N_DOT_L, dots.n_dot_l), (Output.R_DOT_V, dots.r_dot_v),
                            (Output.N_DOT_H, dots.n_dot_h)):
@@ -69,7 +61,7 @@ def test_gpu_overexposure_marks_the_references_clipped_pixels(renderer: Renderer
     mask = termviews.overexposure_mask(image)
     gpu = renderer.render_image(scene, W, H, term=TermView(Output.OVEREXPOSURE, None, marker))
     marked = (gpu.astype(int) == (255, 0, 255)).all(axis=-1)
-    inner = _interior(image.object_id)
+    inner = interior(image.object_id)
     assert mask[inner].sum() > 10, name
     assert (marked == mask)[inner].mean() > 0.995, name
     lit = renderer.render_image(scene, W, H).astype(int)

@@ -28,6 +28,7 @@ from app.light_placement import (
 )
 from app.render.renderer import Renderer
 from app.scene import Light, LightType, Material, Scene
+from tests.helpers import lit_share
 
 SIZE = 48
 ASPECT = 16 / 9
@@ -42,7 +43,6 @@ MIN_KEPT = 0.5
 # Below this the light did not light the visible side to begin with (a light
 # behind a one-sided plane, a preset with the diffuse and specular terms off).
 NOT_LIT = 0.05
-LIFT = 6  # u8 levels above the ambient picture that count as lit
 
 
 def _preset(name: str) -> Scene:
@@ -138,9 +138,7 @@ def _mask_scene(scene: Scene, index: int) -> Scene:
 
 
 def _lit_share(renderer: Renderer, scene: Scene, mask: np.ndarray, ambient: np.ndarray) -> float:
-    image = renderer.render_image(scene, SIZE, SIZE).astype(int)
-    lifted = (image - ambient).max(axis=-1) > LIFT
-    return float((lifted & mask).sum() / max(mask.sum(), 1))
+    return lit_share(renderer.render_image(scene, SIZE, SIZE), ambient, mask)
 
 
 def _alone(scene: Scene, index: int, light: Light) -> Scene:

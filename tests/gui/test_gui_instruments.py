@@ -21,17 +21,7 @@ from app.render.source import assemble
 from app.scene import SpecularModel
 from app.variants import variant_for
 from tests.gui.runner import step
-
-
-def _interior(object_id: np.ndarray) -> np.ndarray:
-    """Pixels whose 4 neighbours show the same object: off silhouettes, where
-    a one-pixel difference in coverage between GPU and reference is legitimate."""
-    inner = object_id >= 0
-    for axis in (0, 1):
-        for shift in (1, -1):
-            inner &= np.roll(object_id, shift, axis=axis) == object_id
-    inner[0, :] = inner[-1, :] = inner[:, 0] = inner[:, -1] = False
-    return inner
+from tests.helpers import interior
 
 
 def test_ctrl_click_probes_the_pixel_and_matches_the_reference(lab_run: dict[str, Any]) -> None:
@@ -170,7 +160,7 @@ def test_term_views_match_termviews_on_the_cpu(lab_run: dict[str, Any],
     gpu = {k: np.load(v).astype(np.float64) for k, v in files.items()}
     h, w = gpu["n_dot_l"].shape[:2]
     dots = termviews.dot_images(scene, w, h, data["light"])
-    inner = _interior(dots.object_id)
+    inner = interior(dots.object_id)
     assert inner.sum() > 1000
     for name, values in (("n_dot_l", dots.n_dot_l), ("r_dot_v", dots.r_dot_v)):
         cpu = termviews.signed_false_colour(values)

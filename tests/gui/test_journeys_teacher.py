@@ -25,12 +25,12 @@ from app.gui import picking
 from app.render.renderer import Renderer
 from app.scene import LightType, Material, Scene
 from tests.gui.runner import run_driver
+from tests.helpers import lit_share
 
 ROOT = Path(__file__).resolve().parents[2]
 DRIVER = Path(__file__).with_name("journeys_driver.py")
 POINTER_DRIVER = Path(__file__).with_name("pointer_driver.py")
 RUN_TIMEOUT_S = 150
-LIFT = 6  # u8 levels above the ambient picture that count as lit
 GLYPH_RADIUS_PX = 6
 GLYPH_CONTRAST = 60  # levels a glyph's pixel differs from the scene behind it
 
@@ -65,8 +65,7 @@ def _lit_share(renderer: Renderer, view: np.ndarray, scene: Scene) -> float:
     h, w = view.shape[:2]
     mask = _object_mask(renderer, scene, w, h)
     dark = replace(scene, lights=tuple(replace(light, enabled=False) for light in scene.lights))
-    ambient = renderer.render_image(dark, w, h).astype(int)
-    return float((((view - ambient).max(axis=-1) > LIFT) & mask).sum() / mask.sum())
+    return lit_share(view, renderer.render_image(dark, w, h), mask)
 
 
 def _agreement(renderer: Renderer, view: np.ndarray, scene: Scene) -> float:
