@@ -69,7 +69,7 @@ def instruments(out: Path) -> None:
     from dataclasses import replace
 
     from app.gui.instruments import SplitMode, TermMode
-    from tests.gui.instrument_steps import _ctrl_click, _highlight_pixel
+    from tests.gui.instrument_steps import ctrl_click, highlight_pixel
 
     out = out.resolve()
     out.mkdir(parents=True, exist_ok=True)
@@ -96,15 +96,15 @@ def instruments(out: Path) -> None:
     def test(ctx: Any) -> None:
         ctx.yield_(10)
         state.show_glyphs = False
-        x, y = _highlight_pixel(lab)
-        _ctrl_click(ctx, x, y)
+        x, y = highlight_pixel(lab)
+        ctrl_click(ctx, x, y)
         only(ctx, "Pixel probe")
         testing.capture(ctx, str(out / "gui-probe.png"))
         # The plots on Warn's spotlight, probed in its pool of light.
         load("warn-spotlight")
         state.probe_pixel = None
         ctx.yield_(3)
-        _ctrl_click(ctx, 582, 338)  # beside the highlight
+        ctrl_click(ctx, 582, 338)  # beside the highlight
         only(ctx, "Plots")
         ctx.scroll_to_bottom("//Controls")
         ctx.yield_(3)

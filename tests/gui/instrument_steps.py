@@ -24,7 +24,7 @@ from tests.gui.screen import shown_text
 Ctx = Any
 
 
-def _clean_scene(ctx: Ctx, lab: Lab, name: str = "phong-full") -> None:
+def clean_scene(ctx: Ctx, lab: Lab, name: str = "phong-full") -> None:
     """A known scene and nothing over the view: no glyphs, probe, split or term view."""
     state = lab.state
     state.edit(load_preset(name))
@@ -36,7 +36,7 @@ def _clean_scene(ctx: Ctx, lab: Lab, name: str = "phong-full") -> None:
     ctx.yield_(3)
 
 
-def _highlight_pixel(lab: Lab) -> tuple[int, int]:
+def highlight_pixel(lab: Lab) -> tuple[int, int]:
     """A pixel on object 0 with some specular in it, found with app.probe."""
     w, h = lab.viewport.size if lab.viewport else (1, 1)
     best, best_s = (w // 2, h // 2), -1.0
@@ -51,7 +51,7 @@ def _highlight_pixel(lab: Lab) -> tuple[int, int]:
     return best
 
 
-def _ctrl_click(ctx: Ctx, x: float, y: float) -> None:
+def ctrl_click(ctx: Ctx, x: float, y: float) -> None:
     ctx.mouse_move_to_pos(imgui.ImVec2(x + 0.5, y + 0.5))
     ctx.key_down(imgui.Key.mod_ctrl)
     ctx.mouse_click(0)
@@ -60,16 +60,16 @@ def _ctrl_click(ctx: Ctx, x: float, y: float) -> None:
 
 
 def step_probe(ctx: Ctx, lab: Lab, out: Path) -> dict[str, Any]:
-    _clean_scene(ctx, lab)
+    clean_scene(ctx, lab)
     state = lab.state
     camera_before = state.scene.camera
     selected_before = state.selected_object
-    x, y = _highlight_pixel(lab)
+    x, y = highlight_pixel(lab)
     state.show_vectors = False
     ctx.yield_(3)
     without = view_pixels(ctx, lab)
     state.show_vectors = True
-    _ctrl_click(ctx, x, y)
+    ctrl_click(ctx, x, y)
     ctx.set_ref("//Controls")
     ctx.item_open("Pixel probe")
     ctx.yield_(3)
@@ -126,7 +126,7 @@ def step_plots(ctx: Ctx, lab: Lab, out: Path) -> dict[str, Any]:
 
 
 def step_split(ctx: Ctx, lab: Lab, out: Path) -> dict[str, Any]:
-    _clean_scene(ctx, lab)
+    clean_scene(ctx, lab)
     state = lab.state
     ctx.set_ref("//Controls")
     ctx.item_open("Split and term views")
@@ -158,7 +158,7 @@ def step_split(ctx: Ctx, lab: Lab, out: Path) -> dict[str, Any]:
 
 
 def step_termview(ctx: Ctx, lab: Lab, out: Path) -> dict[str, Any]:
-    _clean_scene(ctx, lab)
+    clean_scene(ctx, lab)
     state = lab.state
     ctx.set_ref("//Controls")
     ctx.item_open("Split and term views")
@@ -181,7 +181,7 @@ def step_termview(ctx: Ctx, lab: Lab, out: Path) -> dict[str, Any]:
 
 
 def step_normals(ctx: Ctx, lab: Lab, out: Path) -> dict[str, Any]:
-    _clean_scene(ctx, lab)
+    clean_scene(ctx, lab)
     ctx.set_ref("//Controls")
     ctx.item_open("View and classroom")
     before = view_pixels(ctx, lab)
@@ -198,7 +198,7 @@ def step_normals(ctx: Ctx, lab: Lab, out: Path) -> dict[str, Any]:
 
 
 def step_code_view(ctx: Ctx, lab: Lab, out: Path) -> dict[str, Any]:
-    _clean_scene(ctx, lab)
+    clean_scene(ctx, lab)
     state = lab.state
     ctx.set_ref("//Controls")
     ctx.item_close("View and classroom")
@@ -235,7 +235,7 @@ def _with_material(ctx: Ctx, lab: Lab, kd: tuple[float, float, float],
 def step_energy(ctx: Ctx, lab: Lab, out: Path) -> dict[str, Any]:
     """The Energy budget panel's text for a chrome-like material (kd + ks > 1
     in every channel), then for one within budget (the control)."""
-    _clean_scene(ctx, lab)
+    clean_scene(ctx, lab)
     ctx.set_ref("//Controls")
     ctx.item_open("Energy budget")
     shown = {}

@@ -19,7 +19,7 @@ from imgui_bundle import imgui
 
 from app import presets
 from app.gui.app import Lab
-from tests.gui.instrument_steps import _clean_scene
+from tests.gui.instrument_steps import clean_scene
 from tests.gui.screen import cursor_at, flipped_blit, view_on_screen, view_rect, window_pixels
 
 Ctx = Any
@@ -61,7 +61,7 @@ def _off_the_panels(ctx: Ctx, lab: Lab) -> None:
 
 def step_window_view(ctx: Ctx, lab: Lab, out: Path) -> dict[str, Any]:
     """The view on screen with the heat map off and on, and with a flipped blit."""
-    _clean_scene(ctx, lab)
+    clean_scene(ctx, lab)
     shots = Shots(out, lab)
     _off_the_panels(ctx, lab)
     shots.keep("view", view_on_screen(ctx, lab))
@@ -82,14 +82,14 @@ def step_window_view(ctx: Ctx, lab: Lab, out: Path) -> dict[str, Any]:
 def step_window_gestures(ctx: Ctx, lab: Lab, out: Path) -> dict[str, Any]:
     """Orbit, zoom, Tab, F11 and the light's animation, each read off the
     screen together with the scene it should show."""
-    _clean_scene(ctx, lab)
+    clean_scene(ctx, lab)
     shots = Shots(out, lab)
     ctx.set_ref("//Controls")
     ctx.item_open("Scene")
     ctx.combo_click("##preset/###specular-falloff")
     _off_the_panels(ctx, lab)
     shots.keep("preset", view_on_screen(ctx, lab), preset=lab.state.preset_name)
-    _clean_scene(ctx, lab)
+    clean_scene(ctx, lab)
     _off_the_panels(ctx, lab)
     shots.keep("before", view_on_screen(ctx, lab))
     x, y, w, h = view_rect(lab)
@@ -132,13 +132,13 @@ def step_window_gestures(ctx: Ctx, lab: Lab, out: Path) -> dict[str, Any]:
 def step_window_plot_marks(ctx: Ctx, lab: Lab, out: Path) -> dict[str, Any]:
     """The Plots panel with and without a probed pixel: its marks are drawn."""
     from app.gui.app import PANEL_WINDOW
-    from tests.gui.instrument_steps import _ctrl_click, _highlight_pixel
+    from tests.gui.instrument_steps import ctrl_click, highlight_pixel
 
-    _clean_scene(ctx, lab)
+    clean_scene(ctx, lab)
     shots = Shots(out, lab)
-    x, y = _highlight_pixel(lab)
+    x, y = highlight_pixel(lab)
     vx, vy, _, _ = view_rect(lab)
-    _ctrl_click(ctx, vx + x, vy + y)
+    ctrl_click(ctx, vx + x, vy + y)
     probe = list(lab.state.probe_pixel or ())
     ctx.set_ref("//Controls")
     # Room for the plots: the sections above them closed, the panel at its end.
