@@ -40,8 +40,8 @@ def run(display: str, tmp_path_factory: pytest.TempPathFactory) -> dict[str, Any
     return results
 
 
-def _shot(run: dict[str, Any], step: str, name: str) -> dict[str, Any]:
-    shot = dict(step(run, step)["shots"][name])
+def _shot(run: dict[str, Any], step_name: str, name: str) -> dict[str, Any]:
+    shot = dict(step(run, step_name)["shots"][name])
     shot["image"] = np.load(shot["pixels"]).astype(int)
     shot["scene_"] = presets.load(Path(shot["scene"]))
     return shot
