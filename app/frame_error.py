@@ -117,8 +117,10 @@ def covered(frame: npt.NDArray[np.generic], background: tuple[float, float, floa
     exactly the background colour; a partly covered MSAA pixel differs too."""
     if frame.dtype == np.uint8:
         bg = np.rint(255.0 * np.clip(np.asarray(background), 0.0, 1.0)).astype(np.uint8)
-        return np.any(frame != bg, axis=-1)
-    return np.any(np.asarray(frame, dtype=np.float64) != np.asarray(background), axis=-1)
+        covered: BoolArray = np.any(frame != bg, axis=-1)
+        return covered
+    covered = np.any(np.asarray(frame, dtype=np.float64) != np.asarray(background), axis=-1)
+    return covered
 
 
 def regions(ref_covered: BoolArray, gpu_covered: BoolArray, margin: int = 1,
@@ -187,6 +189,6 @@ def heatmap(error: FloatArray, shown: BoolArray) -> U8Array:
     cool = _COOL[0] + (_COOL[1] - _COOL[0]) * (t / split)
     warm = _WARM[0] + (_WARM[1] - _WARM[0]) * ((t - split) / (1.0 - split))
     rgb = np.where(error[..., None] > ONE_LEVEL, warm, cool)
-    out = np.rint(np.clip(rgb, 0.0, 255.0)).astype(np.uint8)
+    out: U8Array = np.rint(np.clip(rgb, 0.0, 255.0)).astype(np.uint8)
     out[~shown] = _OUTSIDE
     return out

@@ -7,7 +7,7 @@ from pathlib import Path
 
 from imgui_bundle import imgui
 
-from app import glu_sphere, meshes
+from app import limits, meshes
 from app.gui import widgets
 from app.gui.state import AppState
 from app.limits import control_range
@@ -39,8 +39,8 @@ def _glu_counts(state: AppState, index: int, obj: SceneObject) -> None:
     """A GLU sphere's mesh is gluSphere(slices, stacks): its resolution has no
     effect, so the panel offers the two counts instead."""
     imgui.text_disabled("GLU sphere: gluSphere(q, 1.0, slices, stacks)")
-    for name, low, value in (("slices", glu_sphere.MIN_SLICES, obj.slices),
-                             ("stacks", glu_sphere.MIN_STACKS, obj.stacks)):
+    for name, low, value in (("slices", limits.GLU_MIN_SLICES, obj.slices),
+                             ("stacks", limits.GLU_MIN_STACKS, obj.stacks)):
         high = int(control_range("SceneObject", name)[1])
         low = max(low, int(control_range("SceneObject", name)[0]))
         changed, new = imgui.slider_int(name.capitalize(), value, low, high, "%d",

@@ -12,6 +12,7 @@ soak (app/measure/soak.py: 10,000 scripted frames, GL errors, NaN, memory).
 
 from __future__ import annotations
 
+import functools
 import json
 import math
 import os
@@ -184,14 +185,14 @@ def first_compile_seconds(ctx: moderngl.Context, scenes: dict[str, Scene],
             stats = renderer.draw(scene, fbo)
             ctx.finish()
             first = time.perf_counter() - start
-            _record(best[name], first, _warm_frame(ctx, lambda r=renderer, s=scene: _discard(
-                r.draw(s, fbo))), stats.compile_seconds)
+            _record(best[name], first, _warm_frame(ctx, functools.partial(
+                _draw_discarding, renderer, scene, fbo)), stats.compile_seconds)
         start = time.perf_counter()
         floor = Yardstick(ctx, floor_scene, "flat_fill.frag")
         floor.draw(fbo)
         ctx.finish()
         first = time.perf_counter() - start
-        _record(best["floor"], first, _warm_frame(ctx, lambda y=floor: y.draw(fbo)), 0.0)
+        _record(best["floor"], first, _warm_frame(ctx, functools.partial(floor.draw, fbo)), 0.0)
         for resource in (floor.vao, floor.prog, floor.vbo, floor.ibo):
             resource.release()
     specialised.release()
@@ -217,7 +218,7 @@ def _compile_ms(figures: dict[str, float]) -> dict[str, float]:
 
 
 def _drawer(renderer: Renderer, scene: Scene, fbo: moderngl.Framebuffer) -> Callable[[], None]:
-    return lambda: _discard(renderer.draw(scene, fbo))
+    return functools.partial(_draw_discarding, renderer, scene, fbo)
 
 
 def _disk_cache_off() -> bool:
@@ -234,8 +235,8 @@ def core_figures(ctx: moderngl.Context, rounds: int, frames: int) -> dict[str, A
     yardstick = Yardstick(ctx, phong, "yardstick_phong.frag")
     floor = Yardstick(ctx, phong, "flat_fill.frag")
     candidates: dict[str, Callable[[], None]] = {
-        "lab_phong": lambda: _discard(renderer.draw(phong, fbo)),
-        "lab_gouraud": lambda: _discard(renderer.draw(gouraud, fbo)),
+        "lab_phong": functools.partial(_draw_discarding, renderer, phong, fbo),
+        "lab_gouraud": functools.partial(_draw_discarding, renderer, gouraud, fbo),
         "yardstick_phong": lambda: yardstick.draw(fbo),
         "flat_fill": lambda: floor.draw(fbo),
     }
@@ -454,5 +455,6 @@ __all__ = ["GuiBench", "bench_scene", "core_figures", "run_bench", "variant_figu
            "variant_scene"]
 
 
-def _discard(_: object) -> None:
-    return None
+def _draw_discarding(renderer: Renderer, scene: Scene, fbo: moderngl.Framebuffer) -> None:
+    """A frame to time: the draw, its statistics dropped."""
+    renderer.draw(scene, fbo)

@@ -173,7 +173,8 @@ def _speckles(gpu: np.ndarray, ref: np.ndarray, mask: BoolArray, level: float) -
     median = np.median(stack, axis=0)
     isolated = (np.abs(gpu - median) > level).any(axis=-1)
     wrong = (np.abs(gpu - ref) > level).any(axis=-1)
-    return isolated & wrong & mask
+    speckle: BoolArray = isolated & wrong & mask
+    return speckle
 
 
 def run_sweep(sweep: Sweep, frames: Sequence[Frame]) -> SweepResult:

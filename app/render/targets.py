@@ -23,7 +23,7 @@ def _forget_released_binding(ctx: moderngl.Context,
                              releasing: tuple[moderngl.Framebuffer, ...] = ()) -> None:
     """Bind the default framebuffer (name 0 always exists) where the one
     bound now is dead, or is one of `releasing`, about to die."""
-    bound = ctx.fbo
+    bound: moderngl.Framebuffer | None = ctx.fbo  # None before any bind, whatever the stub says
     if bound is None:
         return
     if isinstance(bound.mglo, moderngl.InvalidObject) or any(

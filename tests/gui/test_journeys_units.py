@@ -137,10 +137,11 @@ def test_every_structural_click_is_warmed_up() -> None:
             assert variant_for(click) in warmed | {variant_for(scene)}, name
 
 
-def test_save_as_of_an_edited_preset_stops_claiming_its_title(tmp_path: Path) -> None:
+def test_save_as_of_an_edited_preset_stops_claiming_its_title(
+        new_state: StateFactory, tmp_path: Path) -> None:
     from app import presets
 
-    state = _state("course-init")
+    state = new_state("course-init")
     preset_title = state.scene.title
     material = replace(state.scene.objects[0].material, shininess=475.0)
     state.edit(replace(state.scene, objects=(replace(state.scene.objects[0],
@@ -157,13 +158,14 @@ def test_save_as_of_an_edited_preset_stops_claiming_its_title(tmp_path: Path) ->
     assert state.scene == saved
 
 
-def test_save_as_keeps_a_title_the_user_gave_and_an_unedited_preset_s(tmp_path: Path) -> None:
+def test_save_as_keeps_a_title_the_user_gave_and_an_unedited_preset_s(
+        new_state: StateFactory, tmp_path: Path) -> None:
     from app import presets
 
-    state = _state("course-init")
+    state = new_state("course-init")
     assert save_to(state, tmp_path / "same")
     assert presets.load(tmp_path / "same.toml").title == state.scene.title
-    state = _state("course-init")
+    state = new_state("course-init")
     state.edit(replace(state.scene, title="Lecture 2: the highlight"))
     assert save_to(state, tmp_path / "mine")
     assert presets.load(tmp_path / "mine.toml").title == "Lecture 2: the highlight"

@@ -29,7 +29,8 @@ from app.measure.report.sweep import (
 from app.measure.report.timing import (
     Timing,
 )
-from app.render.renderer import PixelType, Renderer
+from app.render.renderer import Renderer
+from app.render.targets import PixelType
 
 # The error the plot shows, and that the reference check is held against:
 # the largest interior pixel error on the float32 target, shading and mesh
