@@ -92,7 +92,7 @@ def _probe_panel_problems(text: str, scene: Any, w: int, h: int, x: int, y: int)
     expected = probing.probe(scene, w, h, x, y)
     assert expected is not None
     lp = expected.at_pixel.lights[0]
-    for label, value in (("N.L =", lp.n_dot_l), ("R.V =", lp.r_dot_v)):
+    for label, value in (("N·L =", lp.n_dot_l), ("R·V =", lp.r_dot_v)):
         shown = _numbers(text, label)[:1]
         if not (shown and abs(shown[0] - value) <= 5e-5 + 1e-12):
             problems.append(f"{label} shown {shown}, computed {value:.5f}")
@@ -208,11 +208,16 @@ def test_energy_budget_panel_warns_where_kd_plus_ks_exceeds_one(lab_run: dict[st
     for name, case in shown.items():
         text = _section(case["text"], "Energy budget")
         assert f"of object {case['object']}" in text, name
-        over = [c for c, d, s in zip("RGB", case["kd"], case["ks"], strict=True) if d + s > 1.0]
-        warning = [line for line in text.splitlines() if line.startswith("kd + ks > 1")]
+        # The budget's parts: what is reflected (kd + ks) and what is let
+        # through (transmission, 0 unless the case sets it).
+        t = case.get("transmission", (0.0, 0.0, 0.0))
+        over = [c for c, d, s, u in zip("RGB", case["kd"], case["ks"], t, strict=True)
+                if d + s + u > 1.0]
+        warning = [line for line in text.splitlines()
+                   if line.startswith("kd + ks + transmission > 1")]
         if over:
             assert len(warning) == 1 and warning[0].startswith(
-                f"kd + ks > 1 in {', '.join(over)}:"), (name, warning)
+                f"kd + ks + transmission > 1 in {', '.join(over)}:"), (name, warning)
         else:
             assert warning == [], f"{name}: a warning for a material within budget"
     assert {"over", "red_over", "within"} <= set(shown), "one case of each"
