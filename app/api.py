@@ -7,9 +7,9 @@
     sheet = teapot.sweep("material.shininess=1:1000:7:log").sheet
     teapot.animate("t.mp4", orbit_light=0, seconds=4)
 
-A Scene here wraps the lab's own frozen app.scene.Scene (`.model`): every
+A Scene here wraps the lab's own frozen app.model.scene.Scene (`.model`): every
 change returns a new Scene, and `set` takes the same key paths as `--set`
-(app.presets.apply_override), checked by the same rules, so a mistake is the
+(app.scenefiles.presets.apply_override), checked by the same rules, so a mistake is the
 same one-line PresetError the command line prints. In Jupyter a Scene shows
 itself as its picture (`_repr_png_`).
 """
@@ -27,10 +27,8 @@ import numpy as np
 import tomli_w
 from PIL import Image
 
-from app import presets
-from app import scene as model
-from app.presets import PresetError
-from app.scene import (
+from app.model import scene as model
+from app.model.scene import (
     Camera,
     Frequency,
     Light,
@@ -43,6 +41,8 @@ from app.scene import (
     SpecularModel,
     Transform,
 )
+from app.scenefiles import presets
+from app.scenefiles.presets import PresetError
 
 __all__ = [
     "Camera", "Frequency", "Light", "LightType", "Material", "PresetError", "Projection",
@@ -99,7 +99,7 @@ def build(*objects: SceneObject, lights: Sequence[Light] | None = None,
 
 def mesh_object(path: str | Path, **fields: Any) -> SceneObject:
     """An object drawing a mesh file (OBJ, PLY, STL, OFF, glTF/GLB)."""
-    from app.mesh_files import file_object
+    from app.geometry.mesh_files import file_object
 
     return file_object(path, **fields)
 
@@ -113,7 +113,7 @@ class Sweep:
 
     def save(self, path: str | Path, *, force: bool = False) -> Path:
         """The sheet as a lab PNG (it reopens as the base scene)."""
-        from app.images import save_png
+        from app.scenefiles.images import save_png
 
         save_png(Path(path), self.sheet, self.base.model, replace_foreign=force)
         return Path(path)
@@ -168,7 +168,7 @@ class Scene:
                dtype: str = "u8") -> np.ndarray:
         """(height, width, 3): uint8, or float32 with dtype="f32". The same
         image `lightlab render` writes."""
-        from app.mesh_files import check_files
+        from app.geometry.mesh_files import check_files
 
         check_files(self.model)
         pixels: np.ndarray = _renderer().render_image(self.model, width, height,
@@ -178,8 +178,8 @@ class Scene:
     def reference(self, width: int = 256, height: int = 256) -> Any:
         """The float64 reference renderer's image of the same triangles: its
         `.color` is (h, w, 3) in [0, 1], `.interior()` the pixels away from
-        silhouettes (app.reference.ReferenceImage)."""
-        from app import reference
+        silhouettes (app.reference.render.ReferenceImage)."""
+        from app.reference import render as reference
 
         return reference.render(self.model, width, height)
 
@@ -189,7 +189,7 @@ class Scene:
     def save(self, path: str | Path, width: int = 512, height: int = 512, *,
              samples: int = 0, force: bool = False) -> Path:
         """A lab PNG: it carries the scene, so `lightlab open` restores it."""
-        from app.images import save_png
+        from app.scenefiles.images import save_png
 
         out = Path(path)
         save_png(out, self.render(width, height, samples=samples), self.model,
@@ -206,7 +206,7 @@ class Scene:
     def sweep(self, *varies: str, size: tuple[int, int] = (256, 256),
               samples: int = 0) -> Sweep:
         """One or two `key.path=START:STOP[:N][:log]` ranges: a row or a grid."""
-        from app import sweep
+        from app.content import sweep
 
         sheet, layout, images = sweep.run_sweep(
             self.model, [sweep.parse_vary(v) for v in varies], size,
@@ -219,7 +219,7 @@ class Scene:
                vary: str | Sequence[str] = (), size: tuple[int, int] = (640, 360),
                samples: int = 4) -> Iterator[np.ndarray]:
         """The clip's frames, one (h, w, 3) uint8 array at a time."""
-        from app import animate
+        from app.content import animate
 
         motions = self._motions(orbit_light, orbit_camera, vary)
         count = animate.frame_count(seconds, fps)
@@ -233,7 +233,7 @@ class Scene:
                 vary: str | Sequence[str] = (), size: tuple[int, int] = (640, 360),
                 samples: int = 4) -> Path:
         """Write a .mp4, .webm or .gif clip (atomically); returns its path."""
-        from app import animate
+        from app.content import animate
 
         out = Path(path)
         count = animate.frame_count(seconds, fps)
@@ -245,7 +245,7 @@ class Scene:
 
     def _motions(self, orbit_light: int | Sequence[int], orbit_camera: bool,
                  vary: str | Sequence[str]) -> list[Any]:
-        from app import animate, sweep
+        from app.content import animate, sweep
 
         lights = [orbit_light] if isinstance(orbit_light, int) else list(orbit_light)
         varies = [vary] if isinstance(vary, str) else list(vary)

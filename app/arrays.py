@@ -18,7 +18,7 @@ ArrayLike = npt.ArrayLike
 
 def unit_rows(vectors: npt.ArrayLike) -> FloatArray:
     """Each row divided by its length; a zero row gives NaN, on purpose: mesh
-    code checks for it (app.terms.safe_normalize gives the zero vector instead)."""
+    code checks for it (app.reference.terms.safe_normalize gives the zero vector instead)."""
     v = np.asarray(vectors, dtype=np.float64)
     unit: FloatArray = v / np.linalg.norm(v, axis=-1, keepdims=True)
     return unit

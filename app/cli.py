@@ -11,13 +11,13 @@ from collections.abc import Iterator, Sequence
 from pathlib import Path
 from typing import TextIO
 
-from app import presets
 from app.files import FileWriteError, printable, silence
-from app.gl_limits import OptionError
-from app.presets import PresetError
+from app.model.scene import Scene
 from app.render.context import NoOpenGLError
+from app.render.gl_limits import OptionError
 from app.render.programs import ShaderCompileError
-from app.scene import Scene
+from app.scenefiles import presets
+from app.scenefiles.presets import PresetError
 
 DEFAULT_PRESET = "phong-full"
 EXIT_USER_ERROR = 2
@@ -31,7 +31,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     # what is left to print goes nowhere, as with cat or grep.
     out, err = sys.stdout, sys.stderr
     sys.stdout, sys.stderr = _ClosedPipeSafe(out), _ClosedPipeSafe(err)
-    from app.mesh_files import one_line_warnings
+    from app.geometry.mesh_files import one_line_warnings
 
     one_line_warnings()
     try:
@@ -175,13 +175,13 @@ def _size(text: str) -> tuple[int, int]:
 
 def load_scene(name: str | Path, overrides: Sequence[str] = ()) -> Scene:
     """A scene from a preset name, a .toml file or a lab PNG, with overrides."""
-    from app.images import load_scene_from_png
+    from app.scenefiles.images import load_scene_from_png
 
     path = presets.find(str(name))
     scene = load_scene_from_png(path) if path.suffix.lower() == ".png" else presets.load(path)
     for assignment in overrides:
         scene = presets.apply_override(scene, assignment)
-    from app.mesh_files import check_files
+    from app.geometry.mesh_files import check_files
 
     check_files(scene)  # a broken mesh file fails here, before anything is written
     return scene
@@ -189,11 +189,11 @@ def load_scene(name: str | Path, overrides: Sequence[str] = ()) -> Scene:
 
 def _cmd_render(args: argparse.Namespace) -> int:
     from app.files import Plan
-    from app.gl_limits import check_render
-    from app.images import png_data
     from app.progress import progress
     from app.render.context import headless_context
+    from app.render.gl_limits import check_render
     from app.render.renderer import Renderer
+    from app.scenefiles.images import png_data
 
     paths = presets.expand(args.presets)
     if not paths:

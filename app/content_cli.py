@@ -1,11 +1,11 @@
-"""`lightlab sweep` and `lightlab animate`: the command lines over app.sweep and app.animate."""
+"""`lightlab sweep` and `lightlab animate`: the command lines over app.content.sweep and app.content.animate."""
 
 from __future__ import annotations
 
 import argparse
 from pathlib import Path
 
-from app.presets import PresetError
+from app.scenefiles.presets import PresetError
 
 
 def add_commands(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
@@ -50,8 +50,8 @@ def add_commands(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> No
 
 
 def cmd_sweep(args: argparse.Namespace) -> int:
-    from app import sweep
     from app.cli import load_scene
+    from app.content import sweep
     from app.render.context import headless_context
     from app.render.renderer import Renderer
 
@@ -69,8 +69,8 @@ def cmd_sweep(args: argparse.Namespace) -> int:
 
 
 def cmd_animate(args: argparse.Namespace) -> int:
-    from app import animate, sweep
     from app.cli import load_scene
+    from app.content import animate, sweep
     from app.progress import progress
     from app.render.context import headless_context
     from app.render.renderer import Renderer

@@ -16,14 +16,14 @@ Writing (no other module opens a file for writing):
   replaced unless `force=True` (`--force` on the command line; in the GUI,
   the user's answer to a question). `ForeignFileError` says so in one line.
 - `png_bytes(pixels, texts)`: a PNG encoded in memory (Pillow), for
-  `write_file`; `app.images.save_png` adds the scene chunk.
+  `write_file`; `app.scenefiles.images.save_png` adds the scene chunk.
 
 How the lab recognises its own files (`written_by_lab`):
 
 - a PNG with a text chunk (tEXt, zTXt or iTXt) whose keyword starts with
   `lightlab-`: the scene (`lightlab-scene`) in renders and screenshots,
   `lightlab-file` in the report's plot; read from the chunk list
-  (app.pngfile), never by decoding pixels;
+  (app.disk.pngfile), never by decoding pixels;
 - a text file whose first line contains `MARK` ("Lighting Lab"): the lab's
   TOML (saves, autosaves), Markdown and GLSL begin with a comment naming it
   (`lab_header(...)` makes the comment for each format);
@@ -50,7 +50,7 @@ and `BatchError` (a FileWriteError: exit status 2 on the CLI) says what was
 written: "...; written before it stopped: o/a.png, o/b.png; nothing else
 changed". A failing rename at the end is reported the same way.
 
-Reading (the readers live in app.reading, re-exported here):
+Reading (the readers live in app.disk.reading, re-exported here):
 
 - `read_limited(path, max_bytes) -> bytes`: refuses FIFOs, devices and folders
   and files over `max_bytes` by their size before reading a byte;
@@ -58,7 +58,7 @@ Reading (the readers live in app.reading, re-exported here):
 - `set_aside(path, reason="bad") -> Path`: rename a file the lab could not
   use to `NAME.REASON-YYYYMMDD-HHMMSS` in the same folder (never deleted),
   so a bad autosave or settings file never stops the lab from starting.
-- `printable(text)` (from app.messages): a user's file name, key or value
+- `printable(text)` (from app.disk.messages): a user's file name, key or value
   for a one-line message, control characters escaped (`has_control(text)`
   tells whether any is left).
 - `move_aside(path, target) -> bool`: a rename that never replaces a file;
@@ -88,15 +88,15 @@ from typing import Any, BinaryIO
 import numpy as np
 
 # Re-exported: one import for the writers and readers that quote paths.
-from app.messages import has_control as has_control
-from app.messages import printable as printable
+from app.disk.messages import has_control as has_control
+from app.disk.messages import printable as printable
 
-# Re-exported: the readers' home is app.reading (app.pngfile reads through it
+# Re-exported: the readers' home is app.disk.reading (app.disk.pngfile reads through it
 # without importing this module); callers keep using files.read_limited & co.
-from app.reading import FileReadError as FileReadError
-from app.reading import file_size as file_size
-from app.reading import open_regular as open_regular
-from app.reading import read_limited as read_limited
+from app.disk.reading import FileReadError as FileReadError
+from app.disk.reading import file_size as file_size
+from app.disk.reading import open_regular as open_regular
+from app.disk.reading import read_limited as read_limited
 
 Writer = Callable[[BinaryIO], object]
 # write_file's shape, and Plan.write_file's: for functions that can write either way.
@@ -142,7 +142,7 @@ def lab_header(what: str, style: str = "#") -> str:
 def written_by_lab(path: Path, first_line: bytes | None = None) -> bool:
     """Whether `path` is a file the lab wrote (module docstring). `first_line`
     is the first line of what is about to be written, if known."""
-    from app import pngfile
+    from app.disk import pngfile
 
     try:
         with open_regular(path) as f:

@@ -1,6 +1,6 @@
 #version 330 core
 // The split view: setting A left of the line, setting B right of it; or the
-// difference view, clip(gain |A - B|) as app.termviews.amplified_difference.
+// difference view, clip(gain |A - B|) as app.teaching.termviews.amplified_difference.
 
 uniform sampler2D u_a;
 uniform sampler2D u_b;

@@ -1,7 +1,7 @@
 // The lab's lighting equation, one function per term (docs/lighting-model.md).
-// app/reference.py is the same equation in float64 numpy with the same names.
+// app/reference/render.py is the same equation in float64 numpy with the same names.
 //
-// Options: Python (app/variants.py) overrides these #defines per scene, so a
+// Options: Python (app/model/variants.py) overrides these #defines per scene, so a
 // scene compiles only the code it uses. The values here are the defaults.
 // FROM_PYTHON: a constant only Python sets (app/render/features.py): the enum
 // codes, MAX_LIGHTS and the numerical floors, each with one home there.
@@ -34,7 +34,7 @@
 #define CLAMP 1
 
 // What the fragment stage writes: the lit colour, or a teaching view of one
-// part of the equation (the GUI's term views, app.termviews for the CPU side).
+// part of the equation (the GUI's term views, app.teaching.termviews for the CPU side).
 // Like SHADING it is compile-time even in the baseline: a view, not a value.
 #define OUTPUT_TOTAL FROM_PYTHON
 #define OUTPUT_N_DOT_L FROM_PYTHON
@@ -50,8 +50,8 @@
 // fallback for a driver that cannot afford one program per scene. Shading
 // frequency stays compile-time: `flat` and `smooth` are qualifiers, not values.
 #define UBER 0
-#define MAX_LIGHTS FROM_PYTHON  // app.scene.MAX_LIGHTS
-#define ATTENUATION_MIN_DENOMINATOR FROM_PYTHON  // app.floors
+#define MAX_LIGHTS FROM_PYTHON  // app.model.scene.MAX_LIGHTS
+#define ATTENUATION_MIN_DENOMINATOR FROM_PYTHON  // app.model.floors
 
 // ---------------------------------------------------------------- features
 //

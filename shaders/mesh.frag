@@ -16,7 +16,7 @@ INTERP in vec4 v_back;
 #endif
 #if OUTPUT == OUTPUT_OVEREXPOSURE
 // The vertices' sums before clamping, interpolated as the colour is: where a
-// channel exceeds 1 a vertex that contributes was clamped (app.termviews).
+// channel exceeds 1 a vertex that contributes was clamped (app.teaching.termviews).
 INTERP in vec3 v_sum_front;
 #if HAS_SIDES_TWO
 INTERP in vec3 v_sum_back;
@@ -30,10 +30,10 @@ out vec4 f_color;
 #if SHADING == SHADING_PHONG && OUTPUT != OUTPUT_TOTAL
 // Term views (the GUI's teaching views): one part of the equation in false
 // colour, or the lit colour with the pixels that clipped marked. The CPU
-// versions are app.termviews' dot_images, signed_false_colour and
+// versions are app.teaching.termviews' dot_images, signed_false_colour and
 // overexposure_mask; the tests compare the two.
 uniform vec4 u_term_light;   // xyz: position (w = 1), or unit direction towards the light (w = 0)
-uniform vec3 u_coolwarm[9];  // app.termviews.COOLWARM, uploaded from Python: one table
+uniform vec3 u_coolwarm[9];  // app.teaching.termviews.COOLWARM, uploaded from Python: one table
 uniform vec3 u_marker;       // the overexposure marker's colour
 uniform int u_term_flat;     // flat-shaded: 1 the triangle's own normal, 2 its last vertex's
 flat in vec3 v_provoking_normal;  // the provoking (last) vertex's normal
@@ -47,7 +47,7 @@ vec3 face_normal(vec3 P) {
     return F;
 }
 
-// app.termviews.signed_false_colour: [-1, 1] onto the table, linear between anchors.
+// app.teaching.termviews.signed_false_colour: [-1, 1] onto the table, linear between anchors.
 vec3 signed_false_colour(float v) {
     float s = clamp((v + 1.0) * 0.5, 0.0, 1.0) * 8.0;
     int i = min(int(floor(s)), 7);
@@ -60,7 +60,7 @@ vec3 term_view(vec3 P, vec3 N, vec3 V) {
     vec3 I = shade(P, N, V);
     return any(greaterThan(I, vec3(1.0))) ? u_marker : clamp(I, 0.0, 1.0);
 #else
-    // The chosen light's L, as app.probe.light_vectors forms it.
+    // The chosen light's L, as app.teaching.probe.light_vectors forms it.
     vec3 L = u_term_light.w > 0.5 ? safe_normalize(u_term_light.xyz - P) : u_term_light.xyz;
     // `abs` sides: the light sees the face turned towards it.
     if (USE_SIDES_ABS && dot(N, L) < 0.0) N = -N;

@@ -14,8 +14,8 @@ import dataclasses
 
 import numpy as np
 
+from app.model.scene import Material, Scene
 from app.render.renderer import Renderer
-from app.scene import Material, Scene
 from tests.helpers import interior
 
 # Each object's id colour in the id pass is (ID_STEP * (i + 1), 0, 0) / 255.

@@ -35,8 +35,8 @@ from typing import Any
 
 import numpy as np
 
-from app import meshes
-from app.scene import (
+from app.geometry import meshes
+from app.model.scene import (
     MAX_LIGHTS,
     FlatNormal,
     Frequency,
@@ -48,7 +48,7 @@ from app.scene import (
     Sides,
     SpecularModel,
 )
-from app.transforms import model_matrix, projection_matrix, view_matrix
+from app.model.transforms import model_matrix, projection_matrix, view_matrix
 
 # glMaterial's GL_SHININESS and glLight's GL_SPOT_EXPONENT accept [0, 128] only.
 MAX_GL_EXPONENT = 128.0
@@ -98,7 +98,7 @@ class MesaChange:
 
 
 # (scene, width, height), (scene, width, height, path of a shared library
-# compiled from app.codegen's C, which then sets the GL state instead), or
+# compiled from app.teaching.codegen's C, which then sets the GL state instead), or
 # (Program, width, height): a whole C program draws.
 Job = (tuple[Scene, int, int] | tuple[Scene, int, int, str] | tuple[Program, int, int]
        | tuple[Feedback, int, int] | tuple[Matrices, int, int]
@@ -272,7 +272,7 @@ class _FixedFunction:
         # provoking vertex with its own normal, so that option needs no change.
         unweld = flat and scene.shading.flat_normal is FlatNormal.FACE
         if c_library:
-            # The C code app.codegen wrote sets every piece of GL state itself.
+            # The C code app.teaching.codegen wrote sets every piece of GL state itself.
             return self.render_program(c_library, width, height, scene)
         gl.glClearColor(*scene.background, 1.0)
         gl.glMatrixMode(gl.GL_PROJECTION)

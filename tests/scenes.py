@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import dataclasses
 
-from app.scene import (
+from app.model.scene import (
     Camera,
     Frequency,
     Light,

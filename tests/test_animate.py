@@ -11,8 +11,10 @@ import imageio.v2 as imageio
 import numpy as np
 import pytest
 
-from app import animate, files, presets, sweep
+from app import files
+from app.content import animate, sweep
 from app.render.renderer import Renderer
+from app.scenefiles import presets
 from tests.conftest import ROOT
 
 

@@ -12,9 +12,10 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from app import api, presets
-from app.images import load_scene_from_png
+from app import api
 from app.render.renderer import Renderer
+from app.scenefiles import presets
+from app.scenefiles.images import load_scene_from_png
 from tests.conftest import ROOT
 
 

@@ -10,9 +10,7 @@ import moderngl
 import numpy as np
 import pytest
 
-from app import presets
-from app.render.renderer import Renderer
-from app.scene import (
+from app.model.scene import (
     Frequency,
     Light,
     LightType,
@@ -22,7 +20,9 @@ from app.scene import (
     Shading,
     Sides,
 )
-from app.variants import Variant, variant_for
+from app.model.variants import Variant, variant_for
+from app.render.renderer import Renderer
+from app.scenefiles import presets
 from tests.conftest import PRESETS
 from tests.scenes import ALL, spot_and_sun, with_shading
 

@@ -8,9 +8,9 @@ import itertools
 import numpy as np
 import pytest
 
-from app import reference
+from app.model.scene import Camera, Frequency, Light, LightType, Material, Scene, SceneObject, Terms
+from app.reference import render as reference
 from app.render.renderer import Renderer
-from app.scene import Camera, Frequency, Light, LightType, Material, Scene, SceneObject, Terms
 from tests.scenes import point_on_sphere_and_floor, with_shading
 
 W, H = 160, 120

@@ -11,10 +11,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from app import presets
-from app.codegen import fixed_function_c
+from app.model.scene import FlatNormal, Frequency, Sides, SpecularModel
 from app.render.renderer import Renderer
-from app.scene import FlatNormal, Frequency, Sides, SpecularModel
+from app.scenefiles import presets
+from app.teaching.codegen import fixed_function_c
 from tests.conftest import PRESETS
 from tests.fixed_function import render_fixed_function_many
 from tests.scenes import with_shading

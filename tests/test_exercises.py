@@ -7,11 +7,11 @@ import moderngl
 import numpy as np
 import pytest
 
-from app import reference
 from app.grading import catalogue, grading
 from app.grading.catalogue import Exercise
+from app.model.variants import variant_for
+from app.reference import render as reference
 from app.render.source import Substitution, assemble
-from app.variants import variant_for
 
 
 def spotlight_with(**bodies: str) -> str:

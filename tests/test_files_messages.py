@@ -8,9 +8,10 @@ from pathlib import Path
 
 import pytest
 
-from app import files, presets
+from app import files
 from app.files import printable
-from app.presets import PresetError
+from app.scenefiles import presets
+from app.scenefiles.presets import PresetError
 from tests.conftest import PRESETS
 from tests.files_support import one_line_error, run_cli
 

@@ -9,8 +9,8 @@ from pathlib import Path
 import moderngl
 import pytest
 
-from app import gl_limits
-from app.gl_limits import OptionError, check_render
+from app.render import gl_limits
+from app.render.gl_limits import OptionError, check_render
 from tests.files_support import digests, one_line_error, run_cli
 
 

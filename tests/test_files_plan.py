@@ -13,7 +13,7 @@ from PIL import Image
 
 from app import files
 from app.files import BatchError, FileWriteError, Plan
-from app.images import load_scene_from_png
+from app.scenefiles.images import load_scene_from_png
 from tests.conftest import PRESETS, ROOT
 from tests.files_support import digests, one_line_error, run_cli, temporaries
 

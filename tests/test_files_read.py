@@ -15,12 +15,13 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from app import files, presets
+from app import files
+from app.disk.pngfile import SCENE_CHUNK, PngError, read
 from app.files import FileReadError
-from app.images import load_scene_from_png, save_png
-from app.pngfile import SCENE_CHUNK, PngError, read
-from app.presets import PresetError
-from app.scene import Scene
+from app.model.scene import Scene
+from app.scenefiles import presets
+from app.scenefiles.images import load_scene_from_png, save_png
+from app.scenefiles.presets import PresetError
 
 
 def _chunk(kind: bytes, body: bytes) -> bytes:
@@ -116,7 +117,7 @@ def test_dimensions_come_from_the_header_never_from_the_pixels(tmp_path: Path) -
 
 
 def test_a_lab_png_reads_back_by_the_chunk_reader(tmp_path: Path) -> None:
-    """Pillow writes it, app.pngfile reads it: two independent codecs agree."""
+    """Pillow writes it, app.disk.pngfile reads it: two independent codecs agree."""
     scene = Scene(title="rond-trip é ✓")
     path = tmp_path / "shot.png"
     save_png(path, np.zeros((3, 5, 3), np.uint8), scene)

@@ -8,11 +8,12 @@ from pathlib import Path
 
 import pytest
 
-from app import files, presets
+from app import files
 from app.files import FileReadError
 from app.gui import recovery
 from app.gui.state import AppState, load_preset
-from app.scene import Scene
+from app.model.scene import Scene
+from app.scenefiles import presets
 
 DEAD_PID = 4_000_000  # above pid_max: never a live process
 

@@ -15,9 +15,9 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from app import presets
-from app.presets import PresetError
 from app.render.renderer import Renderer
+from app.scenefiles import presets
+from app.scenefiles.presets import PresetError
 from tests.conftest import PRESETS, ROOT
 from tests.files_support import one_line_error, run_cli
 

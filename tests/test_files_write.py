@@ -15,10 +15,11 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from app import files, presets
+from app import files
 from app.files import FileWriteError, ForeignFileError
-from app.images import save_png
-from app.scene import Scene
+from app.model.scene import Scene
+from app.scenefiles import presets
+from app.scenefiles.images import save_png
 from tests.conftest import ROOT
 from tests.files_support import temporaries
 

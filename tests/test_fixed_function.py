@@ -30,10 +30,8 @@ from typing import Any
 import numpy as np
 import pytest
 
-from app import meshes, presets
-from app.render.renderer import Renderer
-from app.resources import presets_path
-from app.scene import (
+from app.geometry import meshes
+from app.model.scene import (
     Camera,
     FlatNormal,
     Frequency,
@@ -49,7 +47,10 @@ from app.scene import (
     Terms,
     Transform,
 )
-from app.transforms import model_matrix
+from app.model.transforms import model_matrix
+from app.render.renderer import Renderer
+from app.resources import presets_path
+from app.scenefiles import presets
 from tests.ff_compare import compare, describe_worst, id_scene, worst_interior
 from tests.fixed_function import Job, MesaChange, check_supported, render_fixed_function_many
 

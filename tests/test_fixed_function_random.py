@@ -25,10 +25,7 @@ import imageio.v3 as iio
 import numpy as np
 import pytest
 
-from app import presets
-from app.render.renderer import Renderer
-from app.resources import presets_path
-from app.scene import (
+from app.model.scene import (
     Camera,
     FlatNormal,
     Frequency,
@@ -44,6 +41,9 @@ from app.scene import (
     Transform,
     Vec3,
 )
+from app.render.renderer import Renderer
+from app.resources import presets_path
+from app.scenefiles import presets
 from tests.ff_compare import Comparison, compare, id_scene, worst_interior
 from tests.fixed_function import Job, Program, render_fixed_function_many
 

@@ -5,8 +5,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from app.raycast import cast_pixel, cast_triangles
-from app.world_meshes import world_meshes
+from app.reference.raycast import cast_pixel, cast_triangles
+from app.reference.world_meshes import world_meshes
 from tests import scenes
 
 W, H = 16, 12

@@ -8,10 +8,11 @@ import itertools
 import numpy as np
 import pytest
 
-from app import reference, termviews
+from app.model.scene import FlatNormal, Frequency, Scene, SceneObject
+from app.model.variants import Output
+from app.reference import render as reference
 from app.render.renderer import Renderer, TermView
-from app.scene import FlatNormal, Frequency, Scene, SceneObject
-from app.variants import Output
+from app.teaching import termviews
 from tests.scenes import ALL, point_on_sphere_and_floor, with_shading
 
 W, H = 160, 120
@@ -137,7 +138,7 @@ def test_the_flat_normals_differ() -> None:
 
 
 def test_gl_flat_term_view_uses_the_provoking_vertexs_normal(renderer: Renderer) -> None:
-    """The GPU's N·L view of a GL_FLAT scene against app.termviews' (the probe's N)."""
+    """The GPU's N·L view of a GL_FLAT scene against app.teaching.termviews' (the probe's N)."""
     scene = _glu_and_flat_vertex(Frequency.FLAT, FlatNormal.VERTEX)
     dots = termviews.dot_images(scene, W, H, 0)
     image = reference.render(scene, W, H)

@@ -1,5 +1,5 @@
 """The teaching instruments without a window: the GPU term views against
-app.termviews' CPU ones, the split view's scenes, the plots' marks, the
+app.teaching.termviews' CPU ones, the split view's scenes, the plots' marks, the
 OUTPUT shader option (docs/instruments.md)."""
 
 from __future__ import annotations
@@ -10,14 +10,16 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from app import probe as probing
-from app import reference, teaching, termviews
 from app.gui import instruments
 from app.gui.instruments import SplitMode, TermMode
 from app.gui.state import load_preset
+from app.model.scene import Frequency, LightType, Sides, SpecularModel
+from app.model.variants import Output, variant_for
+from app.reference import render as reference
 from app.render.renderer import Renderer, TermView
-from app.scene import Frequency, LightType, Sides, SpecularModel
-from app.variants import Output, variant_for
+from app.teaching import curves as teaching
+from app.teaching import probe as probing
+from app.teaching import termviews
 from tests.helpers import interior
 
 W, H = 120, 90

@@ -1,4 +1,4 @@
-"""A light keeps its meaning when its type changes (app/light_placement.py).
+"""A light keeps its meaning when its type changes (app/geometry/light_placement.py).
 
 The placement math is checked against geometry worked out by hand; then every
 light of every preset goes through every type change (directional, point and
@@ -14,8 +14,7 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from app import presets
-from app.light_placement import (
+from app.geometry.light_placement import (
     SPOT_CONE_SHARE,
     change_type,
     duplicate,
@@ -26,8 +25,9 @@ from app.light_placement import (
     target_of,
     towards_light,
 )
+from app.model.scene import Light, LightType, Material, Scene
 from app.render.renderer import Renderer
-from app.scene import Light, LightType, Material, Scene
+from app.scenefiles import presets
 from tests.helpers import lit_share
 
 SIZE = 48

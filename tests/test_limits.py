@@ -1,4 +1,4 @@
-"""The GUI's controls take their ends from app.limits: every end must load."""
+"""The GUI's controls take their ends from app.model.limits: every end must load."""
 
 from __future__ import annotations
 
@@ -6,9 +6,9 @@ import dataclasses
 
 import pytest
 
-from app import presets
-from app.limits import RANGES, clamp, control_range, range_of
-from app.scene import Scene, SceneObject, Transform
+from app.model.limits import RANGES, clamp, control_range, range_of
+from app.model.scene import Scene, SceneObject, Transform
+from app.scenefiles import presets
 
 
 @pytest.mark.parametrize(("owner", "name"), sorted(RANGES), ids=lambda k: str(k))

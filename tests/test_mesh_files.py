@@ -21,12 +21,14 @@ import trimesh
 from PIL import Image
 from scipy.spatial import cKDTree
 
-from app import mesh_files, presets, reference
-from app.frame_error import frame_error
-from app.images import load_scene_from_png
-from app.meshes import MeshData, MeshInputWarning
+from app.geometry import mesh_files
+from app.geometry.meshes import MeshData, MeshInputWarning
+from app.model.scene import Frequency, Material, Scene, Transform
+from app.reference import render as reference
+from app.reference.compare import frame_error
 from app.render.renderer import Renderer
-from app.scene import Frequency, Material, Scene, Transform
+from app.scenefiles import presets
+from app.scenefiles.images import load_scene_from_png
 from tests.conftest import ROOT
 
 FORMATS = ("obj", "ply", "stl", "glb")
@@ -271,7 +273,7 @@ def test_a_file_object_needs_a_path() -> None:
 
 
 def test_the_code_view_draws_a_file_mesh_from_vertex_arrays(tmp_path: Path) -> None:
-    from app.codegen import fixed_function_c
+    from app.teaching.codegen import fixed_function_c
     from tests.test_codegen import CC, _compile
 
     path = tmp_path / "box.stl"
@@ -286,7 +288,7 @@ def test_the_code_view_draws_a_file_mesh_from_vertex_arrays(tmp_path: Path) -> N
 
 
 def test_the_probe_explains_a_pixel_of_a_file_mesh(bunny: dict[str, Path]) -> None:
-    from app.probe import probe
+    from app.teaching.probe import probe
 
     scene = _scene(bunny["stl"])
     ref = reference.render(scene, 64, 48)
@@ -302,7 +304,7 @@ def test_the_lab_adds_an_opened_mesh_and_says_when_a_pictures_mesh_changed(
 ) -> None:
     from app.gui import documents
     from app.gui.state import AppState
-    from app.images import save_png
+    from app.scenefiles.images import save_png
 
     state = AppState.from_scene(presets.load(presets.find("course-init")))
     mesh = tmp_path / "part.stl"
@@ -327,9 +329,9 @@ def test_the_lab_adds_an_opened_mesh_and_says_when_a_pictures_mesh_changed(
 def test_the_term_views_of_a_file_mesh_match_the_cpus(
     renderer: Renderer, bunny: dict[str, Path]
 ) -> None:
-    from app import termviews
+    from app.model.variants import Output
     from app.render.renderer import TermView
-    from app.variants import Output
+    from app.teaching import termviews
 
     scene = _scene(bunny["glb"])
     dots = termviews.dot_images(scene, 64, 48, 0)

@@ -1,4 +1,4 @@
-"""Tests for app.meshes: geometry, normals and winding of every mesh kind, no GL needed."""
+"""Tests for app.geometry.meshes: geometry, normals and winding of every mesh kind, no GL needed."""
 
 from __future__ import annotations
 
@@ -8,8 +8,8 @@ import math
 import numpy as np
 import pytest
 
-from app import meshes, teapot, teapot_data
-from app.meshes import MeshData, build_mesh
+from app.geometry import meshes, teapot, teapot_data
+from app.geometry.meshes import MeshData, build_mesh
 
 # (kind, resolution) pairs exercised by the invariants every mesh must hold:
 # the coarsest allowed and something finer.
@@ -515,7 +515,7 @@ def test_glu_sphere_counts_are_glus() -> None:
         with pytest.raises(ValueError):
             meshes.glu_sphere_mesh(slices, stacks)
     # Without slices and stacks a sphere is the lab's own, y through the poles.
-    from app.scene import SceneObject
+    from app.model.scene import SceneObject
 
     assert meshes.object_mesh(SceneObject(resolution=20)) is build_mesh("sphere", 20)
     glu = meshes.object_mesh(SceneObject(slices=20, stacks=16))
@@ -529,7 +529,7 @@ def test_glu_sphere_counts_are_glus() -> None:
 
 
 def _bezier_points(grid: np.ndarray, u: np.ndarray, v: np.ndarray) -> np.ndarray:
-    """S(u, v) of a bicubic patch from the binomial form, independent of app.meshes'."""
+    """S(u, v) of a bicubic patch from the binomial form, independent of app.geometry.meshes'."""
     def basis(t: np.ndarray) -> np.ndarray:
         return np.stack([math.comb(3, k) * t**k * (1 - t) ** (3 - k) for k in range(4)], axis=1)
 
@@ -577,7 +577,7 @@ def test_teapot_vertices_lie_on_the_bezier_surfaces() -> None:
 ])
 def test_a_preset_with_bad_glu_counts_is_refused_in_one_line(objects: str, key: str,
                                                              words: str) -> None:
-    from app import presets
+    from app.scenefiles import presets
 
     with pytest.raises(presets.PresetError) as error:
         presets.loads(f"[[objects]]\n{objects}\n", "test.toml")
@@ -586,7 +586,7 @@ def test_a_preset_with_bad_glu_counts_is_refused_in_one_line(objects: str, key: 
 
 
 def test_a_preset_round_trips_its_glu_counts() -> None:
-    from app import presets
+    from app.scenefiles import presets
 
     scene = presets.loads('[[objects]]\nmesh = "sphere"\nslices = 20\nstacks = 16\n')
     assert (scene.objects[0].slices, scene.objects[0].stacks) == (20, 16)

@@ -8,10 +8,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from app import presets, reference
-from app.presets import PresetError
+from app.model.scene import Frequency, LightType, Scene, SpecularModel
+from app.reference import render as reference
 from app.render.renderer import Renderer
-from app.scene import Frequency, LightType, Scene, SpecularModel
+from app.scenefiles import presets
+from app.scenefiles.presets import PresetError
 from tests.conftest import PRESETS
 
 ALL_PRESETS = sorted(PRESETS.glob("*.toml"))

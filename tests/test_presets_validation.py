@@ -7,9 +7,9 @@ from pathlib import Path
 
 import pytest
 
-from app import presets
-from app.limits import MIN_NEAR, MIN_SCALE
-from app.presets import PresetError
+from app.model.limits import MIN_NEAR, MIN_SCALE
+from app.scenefiles import presets
+from app.scenefiles.presets import PresetError
 from tests.test_presets import assert_one_line_error
 
 SPOT = "[[lights]]\ntype = 'spot'\nposition = [0, 2, 0]\ndirection = [0, -1, 0]\n"

@@ -1,4 +1,4 @@
-"""The pixel probe (app.probe): its numbers against hand computation, against
+"""The pixel probe (app.teaching.probe): its numbers against hand computation, against
 reference.render at the same pixel, and against its own parts."""
 
 from __future__ import annotations
@@ -9,9 +9,7 @@ import math
 import numpy as np
 import pytest
 
-from app import probe as pr
-from app import reference
-from app.scene import (
+from app.model.scene import (
     Camera,
     FlatNormal,
     Frequency,
@@ -26,7 +24,9 @@ from app.scene import (
     Terms,
     Transform,
 )
-from app.transforms import view_direction
+from app.model.transforms import view_direction
+from app.reference import render as reference
+from app.teaching import probe as pr
 from tests import scenes
 
 W, H = 48, 36

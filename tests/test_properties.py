@@ -1,7 +1,7 @@
 """Property tests: random valid scenes, drawn on the GPU, stay within the
 float32 tolerance of the float64 reference and never show a NaN.
 
-Scenes are drawn from the documented ranges (app/limits.py): any mesh,
+Scenes are drawn from the documented ranges (app/model/limits.py): any mesh,
 frequency, specular model and sides; shininess from 0 to 1e5, Warn exponents
 to 1e4, cutoffs from 0 to 90 degrees, intensities from 1e-8 to 1e6, any
 attenuation. Each scene's tolerance comes from its own numbers
@@ -20,12 +20,10 @@ import pytest
 from hypothesis import HealthCheck, given, note, settings
 from hypothesis import strategies as st
 
-from app import presets, reference
-from app.limits import MIN_NEAR
+from app.geometry.meshes import MESH_KINDS
 from app.measure import catalogue as cat
-from app.meshes import MESH_KINDS
-from app.render.renderer import Renderer
-from app.scene import (
+from app.model.limits import MIN_NEAR
+from app.model.scene import (
     Camera,
     Frequency,
     Light,
@@ -38,6 +36,9 @@ from app.scene import (
     SpecularModel,
     Transform,
 )
+from app.reference import render as reference
+from app.render.renderer import Renderer
+from app.scenefiles import presets
 
 W, H = 48, 48
 # Every mesh at scale <= 1.5 lies within this distance of its position (the

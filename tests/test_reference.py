@@ -10,23 +10,8 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from app import raycast
-from app.meshes import build_mesh
-from app.reference import (
-    ReferenceImage,
-    TermImages,
-    ambient,
-    attenuation,
-    diffuse,
-    pow_guarded,
-    render,
-    safe_normalize,
-    shade_terms,
-    specular_blinn,
-    specular_phong,
-    spot_warn,
-)
-from app.scene import (
+from app.geometry.meshes import build_mesh
+from app.model.scene import (
     Camera,
     Frequency,
     Light,
@@ -41,7 +26,22 @@ from app.scene import (
     Terms,
     Transform,
 )
-from app.transforms import model_matrix, pixel_rays
+from app.model.transforms import model_matrix, pixel_rays
+from app.reference import raycast
+from app.reference.render import (
+    ReferenceImage,
+    TermImages,
+    ambient,
+    attenuation,
+    diffuse,
+    pow_guarded,
+    render,
+    safe_normalize,
+    shade_terms,
+    specular_blinn,
+    specular_phong,
+    spot_warn,
+)
 
 S60, C60 = math.sin(math.radians(60)), 0.5
 Z = np.array([0.0, 0.0, 1.0])

@@ -21,12 +21,12 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from app import reference
 from app.cli import _parser
-from app.frame_error import ONE_LEVEL, frame_error
 from app.measure import report as rp
+from app.model.scene import Frequency, SpecularModel
+from app.reference import render as reference
+from app.reference.compare import ONE_LEVEL, frame_error
 from app.render.renderer import Renderer
-from app.scene import Frequency, SpecularModel
 
 # Phong's error may stay level (not grow) from one resolution to the next by
 # this much. Two things move it without the shading getting worse: the

@@ -17,11 +17,12 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from PIL import Image
 
-from app import cli, files, presets
+from app import cli, files
 from app.files import write_stream
-from app.images import ImageWriteError, load_scene_from_png, save_png
-from app.presets import PresetError
-from app.scene import Scene
+from app.model.scene import Scene
+from app.scenefiles import presets
+from app.scenefiles.images import ImageWriteError, load_scene_from_png, save_png
+from app.scenefiles.presets import PresetError
 from tests.conftest import PRESETS, ROOT
 
 KEYS = ["title", "lights", "objects", "camera", "shading", "material", "type", "color",
@@ -192,8 +193,8 @@ def test_a_failed_write_keeps_the_old_file(tmp_path: Path) -> None:
 SAVER = """
 import sys, numpy as np
 from pathlib import Path
-from app.images import save_png
-from app.scene import Scene
+from app.scenefiles.images import save_png
+from app.model.scene import Scene
 target = Path(sys.argv[1])
 rng = np.random.default_rng(0)
 print("ready", flush=True)

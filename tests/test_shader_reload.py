@@ -13,11 +13,11 @@ import moderngl
 import numpy as np
 import pytest
 
-from app import presets
+from app.model.scene import Frequency, Scene
 from app.render import renderer as renderer_module
 from app.render.renderer import Renderer
 from app.resources import shaders_path
-from app.scene import Frequency, Scene
+from app.scenefiles import presets
 
 SIZE = 64
 

@@ -9,11 +9,11 @@ from pathlib import Path
 import moderngl
 import pytest
 
+from app.model.scene import MAX_LIGHTS, Frequency, Light, LightType, Scene, SceneObject, Shading
+from app.model.variants import Variant, variant_for
 from app.render.features import constants
 from app.render.source import ShaderSource, ShaderSourceError, assemble
 from app.resources import shaders_path
-from app.scene import MAX_LIGHTS, Frequency, Light, LightType, Scene, SceneObject, Shading
-from app.variants import Variant, variant_for
 
 VERTEX = "#version 330 core\nvoid main() { gl_Position = vec4(0.0); }\n"
 
@@ -83,7 +83,7 @@ def test_float_options_are_glsl_float_literals(
 
 def test_a_constant_only_python_sets_must_be_known(tmp_path: Path) -> None:
     root = write(tmp_path, {"main.frag": "#version 330 core\n"
-                            "#define MAX_LIGHTS FROM_PYTHON  // app.scene's\n"
+                            "#define MAX_LIGHTS FROM_PYTHON  // app.model.scene's\n"
                             "#define NOT_A_CONSTANT FROM_PYTHON\n"})
     with pytest.raises(ShaderSourceError, match=r"main.frag:3: NOT_A_CONSTANT is set from Python"):
         assemble("main.frag", {}, root=root)

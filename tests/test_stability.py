@@ -13,9 +13,12 @@ import moderngl
 import numpy as np
 import pytest
 
-from app import cli, meshes, reference, terms
+from app import cli
+from app.geometry import meshes
 from app.measure import catalogue as cat
 from app.measure import check
+from app.reference import render as reference
+from app.reference import terms
 from app.render.features import constants
 from app.render.renderer import Renderer
 from tests.conftest import ROOT

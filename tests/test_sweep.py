@@ -11,9 +11,10 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from app import presets, sweep
-from app.images import load_scene_from_png
+from app.content import sweep
 from app.render.renderer import Renderer
+from app.scenefiles import presets
+from app.scenefiles.images import load_scene_from_png
 from tests.conftest import ROOT
 
 

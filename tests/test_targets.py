@@ -10,11 +10,11 @@ import moderngl
 import numpy as np
 import pytest
 
-from app import meshes
+from app.geometry import meshes
+from app.model.scene import Scene, SceneObject
 from app.render.renderer import Renderer
 from app.render.targets import FrameTimer, Offscreen, keep_binding
 from app.render.uniforms import UniformWriter, declared_uniforms
-from app.scene import Scene, SceneObject
 
 W, H = 8, 6
 

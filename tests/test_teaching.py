@@ -1,4 +1,4 @@
-"""The teaching plots' curves and tables (app.teaching) against closed forms and
+"""The teaching plots' curves and tables (app.teaching.curves) against closed forms and
 against the reference's own term functions."""
 
 from __future__ import annotations
@@ -8,8 +8,9 @@ import math
 import numpy as np
 import pytest
 
-from app import reference, teaching
-from app.scene import Material, SpecularModel
+from app.model.scene import Material, SpecularModel
+from app.reference import render as reference
+from app.teaching import curves as teaching
 
 ANGLES = np.linspace(0.0, 90.0, 1801)
 

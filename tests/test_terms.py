@@ -1,4 +1,4 @@
-"""app.terms is the file a reader holds beside shaders/lighting.glsl: the
+"""app.reference.terms is the file a reader holds beside shaders/lighting.glsl: the
 same functions, in the same order, and nothing else."""
 
 from __future__ import annotations
@@ -7,11 +7,11 @@ import ast
 import re
 from pathlib import Path
 
-from app import shading, terms
+from app.reference import shading, terms
 
 ROOT = Path(__file__).resolve().parents[1]
 
-# The sum over lights is app.shading.shade (it walks the scene, which app.terms
+# The sum over lights is app.reference.shading.shade (it walks the scene, which app.reference.terms
 # does not); GLSL's built-in dot is terms.dot.
 ELSEWHERE = {"shade"}
 BUILT_IN = {"dot"}

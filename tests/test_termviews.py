@@ -1,4 +1,4 @@
-"""Term views (app.termviews): colour maps, term and dot-product images, and
+"""Term views (app.teaching.termviews): colour maps, term and dot-product images, and
 the overexposure mask, against the reference and the probe."""
 
 from __future__ import annotations
@@ -8,9 +8,10 @@ import dataclasses
 import numpy as np
 import pytest
 
-from app import probe as pr
-from app import reference, termviews
-from app.scene import FlatNormal, Frequency, Light
+from app.model.scene import FlatNormal, Frequency, Light
+from app.reference import render as reference
+from app.teaching import probe as pr
+from app.teaching import termviews
 from tests import scenes
 
 W, H = 40, 30

@@ -1,4 +1,4 @@
-"""app.transforms against matrices worked out by hand, and against Mesa's own
+"""app.model.transforms against matrices worked out by hand, and against Mesa's own
 gluLookAt, gluPerspective, glOrtho and glTranslate / glRotate / glScale (read
 back with glGetFloatv in a compatibility context, tests/fixed_function.py)."""
 
@@ -9,8 +9,8 @@ import math
 import numpy as np
 import pytest
 
-from app.scene import Camera, OrthoFit, Projection, Transform
-from app.transforms import (
+from app.model.scene import Camera, OrthoFit, Projection, Transform
+from app.model.transforms import (
     model_matrix,
     normal_matrix,
     pixel_rays,

@@ -8,9 +8,7 @@ import dataclasses
 import numpy as np
 import pytest
 
-from app import presets, reference
-from app.render.renderer import Renderer
-from app.scene import (
+from app.model.scene import (
     Camera,
     Frequency,
     Light,
@@ -22,7 +20,10 @@ from app.scene import (
     SpecularModel,
     Transform,
 )
-from app.transmission import drawing_order
+from app.model.transmission import drawing_order
+from app.reference import render as reference
+from app.render.renderer import Renderer
+from app.scenefiles import presets
 from tests.conftest import PRESETS
 
 W, H = 160, 120

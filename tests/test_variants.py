@@ -7,12 +7,8 @@ import re
 
 import pytest
 
-from app import reference
-from app.floors import ATTENUATION_MIN_DENOMINATOR
-from app.render import features
-from app.render.source import assemble
-from app.resources import shaders_path
-from app.scene import (
+from app.model.floors import ATTENUATION_MIN_DENOMINATOR
+from app.model.scene import (
     MAX_LIGHTS,
     Camera,
     Frequency,
@@ -26,7 +22,11 @@ from app.scene import (
     SpecularModel,
     Terms,
 )
-from app.variants import SIDES_CODES, SPECULAR_CODES, Output, Variant, enum_codes, variant_for
+from app.model.variants import SIDES_CODES, SPECULAR_CODES, Output, Variant, enum_codes, variant_for
+from app.reference import render as reference
+from app.render import features
+from app.render.source import assemble
+from app.resources import shaders_path
 
 SHINY = Material(ks=(1.0, 1.0, 1.0), shininess=30.0)
 SUN = Light(direction=(-1.0, -1.0, -1.0))

@@ -17,10 +17,10 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
-from app import presets
-from app.presets import PresetError
+from app.model.scene import LightType, Scene
 from app.resources import exercises_path
-from app.scene import LightType, Scene
+from app.scenefiles import presets
+from app.scenefiles.presets import PresetError
 
 MAX_EXERCISE_BYTES = 1 << 18
 TERMS = ("ambient", "diffuse", "specular")

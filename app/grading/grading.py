@@ -6,7 +6,7 @@ student's endless loop can only hang that process, which the parent kills.
 The result is plain data (JSON), per check (a term or a light) and per scene:
 the largest error and the RMSE in 8-bit levels, the share of covered pixels
 over the tolerance, pass or fail, and for a failure an example pixel with
-its inputs (N, L, V, expected and actual) from app.probe.
+its inputs (N, L, V, expected and actual) from app.teaching.probe.
 """
 
 from __future__ import annotations
@@ -19,12 +19,12 @@ from typing import Any
 import moderngl
 import numpy as np
 
-from app import reference
 from app.grading import submission
 from app.grading.catalogue import Check, Exercise
+from app.model.scene import Scene
+from app.reference import render as reference
 from app.render.programs import ShaderCompileError
 from app.render.source import Substitution
-from app.scene import Scene
 
 PICTURE_SCALE = 1.5  # the GUI's pictures, relative to the graded renders
 LEVELS = 255.0  # errors are in 8-bit levels: 1 = one step of the 8-bit frame
@@ -183,7 +183,7 @@ def measure(exercise: Exercise, check: Check, scene_name: str, r: Renders,
 
 def example_pixel(r: Renders, diff: np.ndarray) -> Example | None:
     """The worst covered pixel, with its N, L, V from the reference's probe."""
-    from app.probe import probe
+    from app.teaching.probe import probe
 
     worst = np.where(r.covered, diff.max(axis=-1), -1.0)
     y, x = np.unravel_index(int(np.argmax(worst)), worst.shape)

@@ -57,9 +57,9 @@ from app.gui.recorder import Recorder
 from app.gui.recovery import Recovery, RecoveryPrompt, leftovers
 from app.gui.state import SHOT_SIZES, AppState
 from app.gui.viewport import Viewport
-from app.images import ImageWriteError, save_png
+from app.model.scene import Scene
 from app.render.context import GL_REQUIRED, NoOpenGLError, window_context
-from app.scene import Scene
+from app.scenefiles.images import ImageWriteError, save_png
 
 TITLE = "Lighting Lab"
 PANEL_EM = 27.0  # the side panel's width in font heights

@@ -27,7 +27,7 @@ from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
-from app.scene import Light, LightType, Scene
+from app.model.scene import Light, LightType, Scene
 
 WARMUP_S = 1.0
 TIMEOUT_MARGIN_S = 60.0  # startup, two warm-ups, slack on a loaded machine
@@ -143,8 +143,8 @@ def _clicks_child(args: dict[str, Any]) -> None:
     from app.gui import panel_lights
     from app.gui.app import Lab, runner_params
     from app.gui.state import AppState, load_preset
-    from app.scene import Frequency, SpecularModel
-    from app.variants import variant_for
+    from app.model.scene import Frequency, SpecularModel
+    from app.model.variants import variant_for
 
     scene = with_lights(load_preset(args["preset"]), int(args["lights"]))
     state = AppState.from_scene(scene, preset_name=args["preset"])

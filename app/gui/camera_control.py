@@ -12,7 +12,7 @@ from dataclasses import replace
 
 import numpy as np
 
-from app.scene import Camera, Light, LightType, Projection, Vec3
+from app.model.scene import Camera, Light, LightType, Projection, Vec3
 
 ORBIT_DEGREES_PER_PIXEL = 0.4
 MAX_PITCH = 89.0

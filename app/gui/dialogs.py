@@ -16,9 +16,10 @@ from pathlib import Path
 from imgui_bundle import hello_imgui, imgui
 from imgui_bundle import portable_file_dialogs as pfd
 
-from app import files, user_presets
+from app import files
 from app.gui import documents
 from app.gui.state import AppState
+from app.scenefiles import user_presets
 
 _BACKENDS = ("zenity", "kdialog", "qarma", "matedialog")
 SCENE_FILTERS = ["Lab scenes (.toml .png)", "*.toml *.png",
@@ -67,7 +68,7 @@ class Dialogs:
     def ask_save_as(self, state: AppState) -> None:
         def on_path(p: Path) -> None:
             self._save_checked(state, p)
-        # The user's own presets folder, listed in the picker (app.user_presets).
+        # The user's own presets folder, listed in the picker (app.scenefiles.user_presets).
         where = user_presets.ensure_folder() or Path.cwd()
         if self.native:
             # force_overwrite: the native dialog does not ask; the lab asks

@@ -10,18 +10,18 @@ from __future__ import annotations
 import dataclasses
 from pathlib import Path
 
-from app import presets
-from app.file_kinds import not_a_scene
+from app.disk.file_kinds import not_a_scene
 from app.files import lab_header, printable, write_file
 from app.gui.state import AppState
-from app.images import ImageWriteError, load_scene_from_png
-from app.presets import PresetError
-from app.scene import Scene
+from app.model.scene import Scene
+from app.scenefiles import presets
+from app.scenefiles.images import ImageWriteError, load_scene_from_png
+from app.scenefiles.presets import PresetError
 
 
 def read_scene(path: Path) -> Scene:
     """A scene from a .toml preset or a PNG the lab wrote; PresetError otherwise."""
-    from app.mesh_files import check_files
+    from app.geometry.mesh_files import check_files
 
     if path.suffix.lower() == ".png":
         scene = load_scene_from_png(path)
@@ -35,7 +35,7 @@ def read_scene(path: Path) -> Scene:
 
 
 def open_path(state: AppState, path: Path) -> bool:
-    from app.mesh_files import is_mesh_file
+    from app.geometry.mesh_files import is_mesh_file
 
     if is_mesh_file(path):  # a mesh joins the scene rather than replacing it
         from app.gui.mesh_open import add_mesh_file
@@ -43,7 +43,7 @@ def open_path(state: AppState, path: Path) -> bool:
         return add_mesh_file(state, path)
     import warnings
 
-    from app.meshes import MeshInputWarning
+    from app.geometry.meshes import MeshInputWarning
 
     try:
         # A mesh file changed since the picture, or repaired: said in the status line.

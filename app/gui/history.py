@@ -11,7 +11,7 @@ from __future__ import annotations
 import time
 from dataclasses import dataclass, field
 
-from app.scene import Scene
+from app.model.scene import Scene
 
 MAX_STEPS = 200
 

@@ -14,12 +14,12 @@ from enum import StrEnum
 import numpy as np
 import numpy.typing as npt
 
-from app import presets
 from app.arrays import FloatArray
-from app.probe import LightProbe, Probe
+from app.model.scene import Frequency, LightType, Material, Scene, Sides, SpecularModel
+from app.model.variants import Output
 from app.render.renderer import TermView
-from app.scene import Frequency, LightType, Material, Scene, Sides, SpecularModel
-from app.variants import Output
+from app.scenefiles import presets
+from app.teaching.probe import LightProbe, Probe
 
 Colour = tuple[float, float, float]
 
@@ -201,9 +201,9 @@ ANGLES = np.linspace(0.0, 90.0, 361)
 def plots(scene: Scene, material: Material, light_index: int, probe: Probe | None) -> list[Plot]:
     """The four plots of docs/instruments.md for `material` and scene.lights
     [light_index], each marked at the probe's value for that light. The marks
-    are the probe's own numbers (app.probe), and they lie on the curves,
-    which are app.teaching's: tests/gui holds both."""
-    from app import teaching
+    are the probe's own numbers (app.teaching.probe), and they lie on the curves,
+    which are app.teaching.curves's: tests/gui holds both."""
+    from app.teaching import curves as teaching
 
     n = material.shininess
     model = scene.shading.specular

@@ -1,6 +1,6 @@
 """The Stats panel's Measure button: the current frame's error against the
 float64 reference, computed off the GUI thread, with a heat map of where it
-differs (app.frame_error does the numbers).
+differs (app.reference.compare does the numbers).
 
 The frame measured is the scene alone, float32, drawn offscreen at the view's
 size through the same Renderer.draw the view uses (so no glyph or arrow is
@@ -16,8 +16,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from app.frame_error import FrameError, frame_error
-from app.scene import Scene
+from app.model.scene import Scene
+from app.reference.compare import FrameError, frame_error
 
 
 @dataclass(frozen=True)

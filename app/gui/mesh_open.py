@@ -5,10 +5,10 @@ from __future__ import annotations
 from dataclasses import replace
 from pathlib import Path
 
-from app import mesh_files
+from app.geometry import mesh_files
 from app.gui.state import AppState
-from app.presets import MAX_OBJECTS, PresetError
-from app.scene import SceneObject
+from app.model.scene import SceneObject
+from app.scenefiles.presets import MAX_OBJECTS, PresetError
 
 
 def add_mesh_file(state: AppState, path: Path) -> bool:

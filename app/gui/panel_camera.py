@@ -9,7 +9,7 @@ from imgui_bundle import imgui
 
 from app.gui import widgets
 from app.gui.state import AppState
-from app.scene import Projection
+from app.model.scene import Projection
 
 
 def draw(state: AppState) -> None:

@@ -1,5 +1,5 @@
 """Code view panel: the scene as the course's fixed-function init() in C
-(app.codegen.fixed_function_c, compiled by tests/test_codegen.py), and the
+(app.teaching.codegen.fixed_function_c, compiled by tests/test_codegen.py), and the
 GLSL the active variant was compiled from (the assembled vertex and fragment
 sources, which the viewport hands over: no GL here); each with Copy."""
 
@@ -9,9 +9,9 @@ import functools
 
 from imgui_bundle import hello_imgui, imgui
 
-from app.codegen import fixed_function_c
 from app.gui.state import AppState
-from app.scene import Scene
+from app.model.scene import Scene
+from app.teaching.codegen import fixed_function_c
 
 
 @functools.lru_cache(maxsize=4)

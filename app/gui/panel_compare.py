@@ -10,7 +10,7 @@ from imgui_bundle import imgui
 from app.gui import widgets
 from app.gui.instruments import SplitMode, TermMode, lit_lights
 from app.gui.state import AppState, preset_names
-from app.termviews import COOLWARM
+from app.teaching.termviews import COOLWARM
 
 
 def draw(state: AppState) -> None:
@@ -39,7 +39,7 @@ def draw(state: AppState) -> None:
     imgui.set_next_item_width(imgui.get_content_region_avail().x * 0.6)
     state.term_mode = widgets.enum_combo("Term view", state.term_mode, TermMode)
     widgets.help_marker("N.L, R.V, N.H: the signed cosine, blue -1, grey 0 (the "
-                        "terminator), red +1 (app.termviews' cool-warm map), at each "
+                        "terminator), red +1 (app.teaching.termviews' cool-warm map), at each "
                         "pixel's own point. Overexposure: the pixels whose sum before "
                         "clamping exceeded 1.")
     if state.term_mode in (TermMode.N_DOT_L, TermMode.R_DOT_V, TermMode.N_DOT_H):
@@ -64,7 +64,7 @@ def draw(state: AppState) -> None:
 
 
 def _colour_key() -> None:
-    """The false colours' key: app.termviews.COOLWARM from -1 to +1."""
+    """The false colours' key: app.teaching.termviews.COOLWARM from -1 to +1."""
     draw = imgui.get_window_draw_list()
     origin = imgui.get_cursor_screen_pos()
     width = imgui.get_content_region_avail().x * 0.6

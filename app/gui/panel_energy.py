@@ -7,9 +7,9 @@ from __future__ import annotations
 
 from imgui_bundle import imgui
 
-from app import teaching
 from app.gui import widgets
 from app.gui.state import AppState
+from app.teaching import curves as teaching
 
 PART_COLOURS = {
     "kd": imgui.ImVec4(0.35, 0.6, 1.0, 1.0),

@@ -31,7 +31,7 @@ from app.grading import catalogue, runner
 from app.grading.catalogue import Exercise, ExerciseError
 from app.grading.grading import Grade
 from app.gui.state import AppState
-from app.probe import probe
+from app.teaching.probe import probe
 
 WINDOW = "Exercise"
 RECHECK_AFTER_S = 0.8  # quiet typing time before the text is graded again

@@ -7,14 +7,14 @@ from dataclasses import replace
 
 from imgui_bundle import imgui
 
-from app import light_placement
+from app.geometry import light_placement
 from app.gui import tooltips, widgets
 from app.gui.state import AppState
-from app.scene import MAX_LIGHTS, Light, LightType
-from app.teaching import ATTENUATION_RANGES
+from app.model.scene import MAX_LIGHTS, Light, LightType
+from app.teaching.curves import ATTENUATION_RANGES
 
 # The range presets, (range in world units, kc, kl, kq) as the combo lists
-# them: app.teaching's Ogre3D / LearnOpenGL table, so the light fades out near `range`.
+# them: app.teaching.curves's Ogre3D / LearnOpenGL table, so the light fades out near `range`.
 ATTENUATION_TABLE: tuple[tuple[int, float, float, float], ...] = tuple(
     (int(row.range), row.kc, row.kl, row.kq) for row in ATTENUATION_RANGES
 )
@@ -64,7 +64,7 @@ def add_light(state: AppState) -> None:
 
 
 def change_light_type(state: AppState, index: int, kind: LightType) -> None:
-    """The light as `kind`, keeping its meaning (app.light_placement)."""
+    """The light as `kind`, keeping its meaning (app.geometry.light_placement)."""
     before = state.scene.lights[index]
     light = light_placement.change_type(state.scene, index, kind, state.selected_object,
                                         state.view_aspect)

@@ -7,12 +7,13 @@ from pathlib import Path
 
 from imgui_bundle import imgui
 
-from app import limits, meshes
+from app.geometry import meshes
 from app.gui import widgets
 from app.gui.state import AppState
-from app.limits import control_range
-from app.presets import MAX_OBJECTS
-from app.scene import SceneObject, Transform
+from app.model import limits
+from app.model.limits import control_range
+from app.model.scene import SceneObject, Transform
+from app.scenefiles.presets import MAX_OBJECTS
 
 # Past a few hundred the software rasteriser slows to a crawl; Ctrl+click the
 # slider to type a larger value, up to the mesh's own limit.

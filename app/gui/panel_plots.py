@@ -10,10 +10,10 @@ from dataclasses import replace
 import numpy as np
 from imgui_bundle import hello_imgui, imgui, implot
 
-from app import teaching
 from app.gui import instruments, widgets
 from app.gui.state import AppState
-from app.scene import Shading, SpecularModel
+from app.model.scene import Shading, SpecularModel
+from app.teaching import curves as teaching
 
 MARK_COLOUR = imgui.ImVec4(1.0, 0.9, 0.1, 1.0)
 
@@ -64,7 +64,7 @@ def _convert_button(state: AppState, index: int) -> None:
         objects = list(scene.objects)
         objects[index] = replace(objects[index], material=replace(m, shininess=n))
         state.edit(replace(scene, shading=shading, objects=tuple(objects)))
-    widgets.help_marker("Same half width at half maximum (app.teaching): the highlight "
+    widgets.help_marker("Same half width at half maximum (app.teaching.curves): the highlight "
                         "keeps its size when the model changes.")
 
 

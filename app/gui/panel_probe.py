@@ -1,7 +1,7 @@
 """Pixel probe panel: why the probed pixel has its colour (docs/instruments.md).
 
 Ctrl+click a pixel of the 3D view (or Ctrl+drag across it); a plain click
-still selects objects. The numbers are app.probe's (the float64 reference's
+still selects objects. The numbers are app.teaching.probe's (the float64 reference's
 terms), beside the GPU's value read back at that pixel by the viewport.
 """
 
@@ -13,8 +13,8 @@ from imgui_bundle import imgui
 
 from app.gui.instruments import VECTOR_COLOURS, lit_lights
 from app.gui.state import AppState
-from app.probe import LightProbe, Probe
-from app.scene import SpecularModel
+from app.model.scene import SpecularModel
+from app.teaching.probe import LightProbe, Probe
 
 WARNING_COLOUR = imgui.ImVec4(1.0, 0.75, 0.2, 1.0)
 

@@ -7,13 +7,13 @@ import sys
 
 from imgui_bundle import hello_imgui, imgui
 
-from app import presets, user_presets
 from app.files import printable
 from app.gui import documents
 from app.gui.dialogs import Dialogs
 from app.gui.recent import RecentFiles
 from app.gui.state import AppState, preset_names
-from app.presets import PresetError
+from app.scenefiles import presets, user_presets
+from app.scenefiles.presets import PresetError
 
 
 @functools.cache
@@ -31,7 +31,7 @@ def preset_catalogue() -> tuple[tuple[str, str, str], ...]:
 
 
 def _user_presets(state: AppState) -> None:
-    """The user's own presets (app.user_presets), below the teaching ones."""
+    """The user's own presets (app.scenefiles.user_presets), below the teaching ones."""
     imgui.separator_text("Your presets")
     mine = user_presets.listing()
     if not mine:

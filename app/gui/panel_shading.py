@@ -8,7 +8,7 @@ from imgui_bundle import imgui
 
 from app.gui import tooltips, widgets
 from app.gui.state import AppState
-from app.scene import FlatNormal, Frequency, Shading, Sides, SpecularModel, Terms
+from app.model.scene import FlatNormal, Frequency, Shading, Sides, SpecularModel, Terms
 
 # The course notes' form: per-pixel, (R.V)^n, a local viewer, abs(N.L) (each
 # light sees the side turned to it, as in the notes' equation).

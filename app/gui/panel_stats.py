@@ -7,7 +7,7 @@ from imgui_bundle import imgui
 from app.gui.measure import Measurer
 from app.gui.state import AppState
 from app.gui.viewport import FrameStats
-from app.scene import Frequency, LightType, Scene, Sides, SpecularModel
+from app.model.scene import Frequency, LightType, Scene, Sides, SpecularModel
 
 FREQUENCY_WORDS = {Frequency.FLAT: "flat (per face)", Frequency.GOURAUD: "per-vertex Gouraud",
                    Frequency.PHONG: "per-pixel Phong"}

@@ -11,7 +11,7 @@ from typing import TYPE_CHECKING
 from imgui_bundle import hello_imgui, imgui
 
 from app.files import FileWriteError
-from app.presets import PresetError
+from app.scenefiles.presets import PresetError
 
 if TYPE_CHECKING:
     from app.gui.app import Lab
@@ -130,7 +130,7 @@ def _dialog(lab: Lab) -> None:
 
 def make_sheet(lab: Lab, form: SweepForm = FORM) -> str:
     """Render the sheet of the current scene into the screenshots folder; the status line."""
-    from app import sweep
+    from app.content import sweep
     from app.gui import screenshots
 
     viewport = lab.viewport

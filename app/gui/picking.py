@@ -11,10 +11,10 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from app import meshes
+from app.geometry import meshes
+from app.model.scene import Light, LightType, Scene, Vec3
+from app.model.transforms import model_matrix, projection_matrix, view_matrix
 from app.render.glyphs import ARROW_DISTANCE, CONE_LENGTH
-from app.scene import Light, LightType, Scene, Vec3
-from app.transforms import model_matrix, projection_matrix, view_matrix
 
 HANDLE_RADIUS_PIXELS = 14.0
 

@@ -1,7 +1,7 @@
 """Record: what the 3D view shows, for a chosen time, into a clip in the screenshots folder.
 
 Each GUI frame draws the current scene offscreen (the screenshot's path, no
-glyphs) and hands it to an encoder thread (ffmpeg through app.animate.encode,
+glyphs) and hands it to an encoder thread (ffmpeg through app.content.animate.encode,
 so the clip is written atomically). The clip runs at a fixed rate in wall-clock
 time: when the window draws slower than that, a frame is repeated, so ten
 seconds recorded play as ten seconds.
@@ -51,7 +51,7 @@ class Recorder:
 
     def start(self, folder: Path, seconds: float, size: tuple[int, int]) -> Path:
         """Begin a clip of `seconds` at `size` (made even, which H.264 needs)."""
-        from app.animate import encode
+        from app.content.animate import encode
 
         width, height = max(2, size[0] // 2 * 2), max(2, size[1] // 2 * 2)
         self.size = (width, height)

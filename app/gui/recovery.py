@@ -30,12 +30,13 @@ from pathlib import Path
 
 from imgui_bundle import imgui
 
-from app import files, presets
+from app import files
 from app.files import write_file
 from app.gui.state import AppState
-from app.images import ImageWriteError
-from app.presets import PresetError
-from app.scene import Scene
+from app.model.scene import Scene
+from app.scenefiles import presets
+from app.scenefiles.images import ImageWriteError
+from app.scenefiles.presets import PresetError
 
 ENV_DIR = "LIGHTLAB_STATE_DIR"
 AUTOSAVE_S = 5.0

@@ -12,11 +12,11 @@ from enum import StrEnum
 from pathlib import Path
 from typing import Any
 
-from app import presets
 from app.gui.history import History
 from app.gui.instruments import SplitMode, TermMode
-from app.probe import Probe
-from app.scene import Scene
+from app.model.scene import Scene
+from app.scenefiles import presets
+from app.teaching.probe import Probe
 
 # How long a status message stays before the line says what is on show again.
 STATUS_SECONDS = 8.0

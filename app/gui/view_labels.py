@@ -15,10 +15,10 @@ from imgui_bundle import imgui
 from app.gui import instruments, picking, widgets
 from app.gui.instruments import SplitMode, TermMode
 from app.gui.state import AppState
+from app.model.scene import LightType, Scene
+from app.model.transforms import projection_matrix, view_matrix
 from app.render.glyphs import ARROW_DISTANCE, ARROW_LENGTH, display_colour
-from app.scene import LightType, Scene
-from app.termviews import COOLWARM
-from app.transforms import projection_matrix, view_matrix
+from app.teaching.termviews import COOLWARM
 
 BACKING = imgui.ImVec4(0.0, 0.0, 0.0, 0.72)
 PROBE_COLOUR = imgui.ImVec4(1.0, 1.0, 0.0, 1.0)

@@ -14,18 +14,18 @@ import moderngl
 import numpy as np
 from imgui_bundle import imgui
 
-from app import probe as probing
 from app.gui import camera_control, instruments, picking, view_labels, warmup
 from app.gui.instruments import SplitMode
 from app.gui.state import AppState
+from app.model.scene import Scene
+from app.model.variants import variant_for
 from app.render.compositing import Compositor
 from app.render.glyphs import LightGlyphs
 from app.render.programs import ShaderCompileError
 from app.render.renderer import DrawStats, Renderer
 from app.render.targets import FrameTimer, ViewTarget, image_texture, keep_binding
 from app.render.vectors import OverlayLines
-from app.scene import Scene
-from app.variants import variant_for
+from app.teaching import probe as probing
 
 
 @dataclass

@@ -7,7 +7,7 @@ each scene one click away from the current one, so that the click later finds
 its program compiled and its mesh uploaded.
 
 The scenes are made by the same functions the panels' clicks call (a type
-change through app.light_placement, Add light, Remove, Duplicate), so a
+change through app.geometry.light_placement, Add light, Remove, Duplicate), so a
 neighbour is exactly the scene the click will make; `lightlab bench` measures
 what is left (app/gui/bench.py, click_to_frame).
 """
@@ -16,8 +16,8 @@ from __future__ import annotations
 
 from dataclasses import replace
 
-from app import light_placement
-from app.scene import MAX_LIGHTS, Frequency, Light, LightType, Scene, Sides, SpecularModel
+from app.geometry import light_placement
+from app.model.scene import MAX_LIGHTS, Frequency, Light, LightType, Scene, Sides, SpecularModel
 
 # A tiny target: enough to compile, link and JIT the variant.
 WARM_SIZE = 8

@@ -1,5 +1,5 @@
 """Small ImGui helpers shared by the panels: every slider's range comes from
-app.limits, so the GUI cannot produce a scene the preset loader would reject."""
+app.model.limits, so the GUI cannot produce a scene the preset loader would reject."""
 
 from __future__ import annotations
 
@@ -11,8 +11,8 @@ from typing import Any, TypeVar
 from imgui_bundle import imgui
 
 from app.gui.state import AppState
-from app.limits import clamp, control_range
-from app.scene import Light, Material, SceneObject, Vec3
+from app.model.limits import clamp, control_range
+from app.model.scene import Light, Material, SceneObject, Vec3
 
 E = TypeVar("E", bound=Enum)
 

@@ -27,11 +27,7 @@ from typing import TYPE_CHECKING, Any
 import moderngl
 
 from app.measure.timing import interleaved_minimum
-from app.render.context import headless_context
-from app.render.renderer import Renderer
-from app.render.targets import Offscreen
-from app.render.yardstick import Yardstick
-from app.scene import (
+from app.model.scene import (
     Frequency,
     Light,
     LightType,
@@ -42,7 +38,11 @@ from app.scene import (
     SpecularModel,
     Transform,
 )
-from app.variants import variant_for
+from app.model.variants import variant_for
+from app.render.context import headless_context
+from app.render.renderer import Renderer
+from app.render.targets import Offscreen
+from app.render.yardstick import Yardstick
 
 if TYPE_CHECKING:
     from app.measure.soak import Session
@@ -314,7 +314,7 @@ def run_bench(rounds: int = 15, as_json: bool = False, quick: bool = False,
     from app.grading.timing import grading_figures  # `lightlab grade`: one file's time
 
     results["grading"] = grading_figures(repeats=1 if quick else 2)
-    from app.animate import bench_figures  # `lightlab animate` at 1280x720
+    from app.content.animate import bench_figures  # `lightlab animate` at 1280x720
 
     results["animate"] = bench_figures(ctx, frames=20 if quick else 50)
     results.update(_gui_figures(gui))

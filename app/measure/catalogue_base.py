@@ -25,9 +25,9 @@ from typing import Protocol
 import numpy as np
 import numpy.typing as npt
 
-from app import floors
-from app.meshes import MeshData
-from app.scene import (
+from app.geometry.meshes import MeshData
+from app.model import floors
+from app.model.scene import (
     Camera,
     Frequency,
     LightType,

@@ -8,6 +8,7 @@ import math
 
 import numpy as np
 
+from app.geometry.meshes import MeshData, build_mesh, repair
 from app.measure.catalogue_base import (
     FLOOR,
     OVERHEAD,
@@ -18,8 +19,7 @@ from app.measure.catalogue_base import (
     pow_error,
     sphere,
 )
-from app.meshes import MeshData, build_mesh, repair
-from app.scene import (
+from app.model.scene import (
     MAX_LIGHTS,
     Camera,
     Frequency,

@@ -28,7 +28,7 @@ from app.measure.catalogue_base import (
     sphere,
     unit,
 )
-from app.scene import (
+from app.model.scene import (
     Camera,
     Light,
     LightType,

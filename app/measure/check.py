@@ -22,11 +22,12 @@ from typing import TextIO
 import numpy as np
 import numpy.typing as npt
 
-from app import meshes, reference
 from app.arrays import BoolArray
+from app.geometry import meshes
 from app.measure.catalogue import SPECKLE_LEVEL, Case, Catalogue, Sweep, catalogue
+from app.model.scene import Frequency, SceneObject
+from app.reference import render as reference
 from app.render.renderer import Renderer
-from app.scene import Frequency, SceneObject
 
 F32 = npt.NDArray[np.float32]
 

@@ -48,11 +48,11 @@ from typing import Any, Protocol
 import moderngl
 import numpy as np
 
-from app import presets
-from app.images import save_png
+from app.model.scene import Scene
 from app.render.renderer import Renderer
 from app.render.targets import Offscreen
-from app.scene import Scene
+from app.scenefiles import presets
+from app.scenefiles.images import save_png
 
 FRAMES = 10_000
 GROWTH_LIMIT_MB = 5.0

@@ -1,7 +1,7 @@
 """The split view's compositing pass: two images of the same view drawn by
 Renderer.draw (two shading settings), shown divided by a vertical line, or as
 their amplified difference clip(gain |A - B|), the GPU twin of
-app.termviews.amplified_difference. GL only; the GUI owns the textures.
+app.teaching.termviews.amplified_difference. GL only; the GUI owns the textures.
 """
 
 from __future__ import annotations

@@ -5,9 +5,9 @@ app.render.source.assemble writes the value below in its place (and fails,
 naming it, where a file declares one that is not here). They are:
 
 - the enum codes (SHADING_FLAT, SPECULAR_BLINN, SIDES_ABS, OUTPUT_N_DOT_L...),
-  generated from app.variants' tables and Output;
-- MAX_LIGHTS, app.scene's (the baseline's array sizes);
-- the numerical floors shared with the float64 reference (app.floors).
+  generated from app.model.variants' tables and Output;
+- MAX_LIGHTS, app.model.scene's (the baseline's array sizes);
+- the numerical floors shared with the float64 reference (app.model.floors).
 
 The per-scene options (SPECULAR, NUM_POINT, ...) are Variant.defines().
 """
@@ -16,8 +16,8 @@ from __future__ import annotations
 
 import functools
 
-from app import floors, scene
-from app.variants import enum_codes
+from app.model import floors, scene
+from app.model.variants import enum_codes
 
 # The value a shader file gives a constant that only Python may set.
 PLACEHOLDER = "FROM_PYTHON"

@@ -15,12 +15,12 @@ import math
 import moderngl
 import numpy as np
 
-from app import meshes
+from app.geometry import meshes
+from app.model.scene import Light, LightType, Scene
+from app.model.transforms import projection_matrix, view_direction, view_matrix
 from app.render import wide_lines
 from app.render.source import assemble
 from app.render.uniforms import UniformWriter
-from app.scene import Light, LightType, Scene
-from app.transforms import projection_matrix, view_direction, view_matrix
 
 SPHERE_RADIUS = 0.08
 ARROW_LENGTH = 0.9

@@ -23,10 +23,10 @@ from pathlib import Path
 
 import moderngl
 
+from app.model.scene import Frequency
+from app.model.variants import Variant
 from app.render.source import ShaderSource, ShaderSourceError, Substitution, assemble
 from app.render.uniforms import UniformWriter
-from app.scene import Frequency
-from app.variants import Variant
 
 # Enough for the variants a classroom session moves between (the GUI's
 # warm-up alone compiles about 15 neighbours of the current scene). Each one

@@ -21,13 +21,9 @@ from dataclasses import dataclass, replace
 import moderngl
 import numpy as np
 
-from app import meshes
-from app.colourmaps import COOLWARM
-from app.render.blending import GL_CONSTANT_COLOR, GL_ONE_MINUS_CONSTANT_COLOR, set_blend_color
-from app.render.programs import CompiledProgram, ProgramCache
-from app.render.targets import Offscreen, PixelType
-from app.render.uniforms import UniformWriter
-from app.scene import (
+from app.geometry import meshes
+from app.model.colourmaps import COOLWARM
+from app.model.scene import (
     Camera,
     FlatNormal,
     Frequency,
@@ -39,15 +35,19 @@ from app.scene import (
     Transform,
     Vec3,
 )
-from app.transforms import (
+from app.model.transforms import (
     model_matrix,
     normal_matrix,
     projection_matrix,
     view_direction,
     view_matrix,
 )
-from app.transmission import drawing_order, is_transmissive
-from app.variants import Output, Variant, variant_for
+from app.model.transmission import drawing_order, is_transmissive
+from app.model.variants import Output, Variant, variant_for
+from app.render.blending import GL_CONSTANT_COLOR, GL_ONE_MINUS_CONSTANT_COLOR, set_blend_color
+from app.render.programs import CompiledProgram, ProgramCache
+from app.render.targets import Offscreen, PixelType
+from app.render.uniforms import UniformWriter
 
 # meshes.mesh_key(obj) and whether the mesh is unwelded for face-normal flat shading.
 _MeshKey = tuple[str, int, int, int, bool]
@@ -74,7 +74,7 @@ class TermView:
     """One of the GUI's term views (docs/instruments.md): N·L, R·V or N·H of
     `light` in false colour, or the lit image with the clipped pixels painted
     `marker`. Always per pixel, at each pixel's own point, as
-    app.termviews.dot_images computes them."""
+    app.teaching.termviews.dot_images computes them."""
 
     output: Output
     light: Light | None = None  # directional, point or spot (not for OVEREXPOSURE)
@@ -198,7 +198,7 @@ class Renderer:
         if mesh is None and given is not None:
             mesh = self._upload_data(given, flat)
             mesh.source = given
-        elif mesh is None and obj.mesh == "file":  # a mesh from a file (app.mesh_files)
+        elif mesh is None and obj.mesh == "file":  # a mesh from a file (app.geometry.mesh_files)
             mesh = self._upload_data(meshes.object_mesh(obj), flat)
         elif mesh is None:
             kind, resolution, slices, stacks = meshes.mesh_key(obj)
@@ -397,7 +397,7 @@ def _upload_term_view(prog: UniformWriter, term: TermView, scene: Scene) -> None
         term_light = (*light.position, 1.0)
     prog.write_declared({
         # The table itself, not a copy in GLSL: the GPU's false colour and
-        # app.termviews' CPU one cannot drift apart.
+        # app.teaching.termviews' CPU one cannot drift apart.
         "u_coolwarm": COOLWARM,
         "u_marker": term.marker,
         "u_term_flat": 0 if not is_flat else 2

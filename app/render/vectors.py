@@ -11,11 +11,11 @@ from collections.abc import Sequence
 import moderngl
 import numpy as np
 
+from app.model.scene import Scene
+from app.model.transforms import projection_matrix, view_direction, view_matrix
 from app.render import wide_lines
 from app.render.source import assemble
 from app.render.uniforms import UniformWriter
-from app.scene import Scene
-from app.transforms import projection_matrix, view_direction, view_matrix
 
 Colour = tuple[float, float, float]
 # Floats per vertex: position and a zero normal (the overlay shader's layout).

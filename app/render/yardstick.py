@@ -6,17 +6,17 @@ from __future__ import annotations
 import moderngl
 import numpy as np
 
-from app import meshes
-from app.render.uniforms import UniformWriter
-from app.resources import bench_path
-from app.scene import LightType, Scene
-from app.transforms import (
+from app.geometry import meshes
+from app.model.scene import LightType, Scene
+from app.model.transforms import (
     model_matrix,
     normal_matrix,
     projection_matrix,
     view_direction,
     view_matrix,
 )
+from app.render.uniforms import UniformWriter
+from app.resources import bench_path
 
 
 class Yardstick:

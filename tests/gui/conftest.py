@@ -38,7 +38,7 @@ def display() -> Iterator[str]:
 def user_presets_folder(tmp_path_factory: pytest.TempPathFactory) -> Iterator[None]:
     """Save As proposes the user's presets folder: in tests, a temporary one
     (inherited by the lab's subprocesses), never the real home's."""
-    from app.user_presets import ENV
+    from app.scenefiles.user_presets import ENV
 
     before = os.environ.get(ENV)
     os.environ[ENV] = str(tmp_path_factory.mktemp("user-presets"))

@@ -1,7 +1,7 @@
 """The teaching instruments' steps for tests/gui/driver.py (issue 7): each
 drives one instrument in the real window as a user would and records what
 the GUI showed; tests/gui/test_gui_instruments.py compares it with the
-reference, app.probe, app.termviews and app.codegen."""
+reference, app.teaching.probe, app.teaching.termviews and app.teaching.codegen."""
 
 from __future__ import annotations
 
@@ -13,11 +13,11 @@ from typing import Any
 import numpy as np
 from imgui_bundle import imgui
 
-from app import presets
-from app import probe as probing
 from app.gui.app import Lab
 from app.gui.instruments import SplitMode, TermMode
 from app.gui.state import load_preset
+from app.scenefiles import presets
+from app.teaching import probe as probing
 from tests.gui.frames import view_pixels
 from tests.gui.screen import shown_text
 
@@ -37,7 +37,7 @@ def clean_scene(ctx: Ctx, lab: Lab, name: str = "phong-full") -> None:
 
 
 def highlight_pixel(lab: Lab) -> tuple[int, int]:
-    """A pixel on object 0 with some specular in it, found with app.probe."""
+    """A pixel on object 0 with some specular in it, found with app.teaching.probe."""
     w, h = lab.viewport.size if lab.viewport else (1, 1)
     best, best_s = (w // 2, h // 2), -1.0
     for y in range(h // 6, 5 * h // 6, 16):

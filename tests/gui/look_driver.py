@@ -36,7 +36,7 @@ from PIL import Image  # noqa: E402
 from app.gui import fonts, shortcuts, tooltips  # noqa: E402
 from app.gui.app import PANEL_WINDOW, Lab, run_with_test  # noqa: E402
 from app.gui.state import AppState, load_preset  # noqa: E402
-from app.scene import Camera, Light, LightType, Material, SceneObject  # noqa: E402
+from app.model.scene import Camera, Light, LightType, Material, SceneObject  # noqa: E402
 from tests.gui.frames import view_pixels  # noqa: E402
 
 WINDOW = (1280, 720)

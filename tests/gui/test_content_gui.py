@@ -11,9 +11,9 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from app import presets
-from app.images import load_scene_from_png
 from app.render.renderer import Renderer
+from app.scenefiles import presets
+from app.scenefiles.images import load_scene_from_png
 from tests.gui.runner import run_driver, step
 
 ROOT = Path(__file__).resolve().parents[2]

@@ -17,9 +17,9 @@ from typing import Any
 import numpy as np
 from PIL import Image
 
-from app import presets
-from app.images import load_scene_from_png
 from app.render.renderer import Renderer
+from app.scenefiles import presets
+from app.scenefiles.images import load_scene_from_png
 from tests.gui.runner import ROOT, step
 
 # lab_run (tests/gui/conftest.py) is driver.py's one run of the lab; the teaching
@@ -166,7 +166,7 @@ def test_measure_gives_the_frames_error_against_the_reference(
 ) -> None:
     """The Stats panel's numbers equal frame_error of the same scene's frame,
     computed here from a separate render, and the heat map matches."""
-    from app.frame_error import frame_error
+    from app.reference.compare import frame_error
 
     data = step(lab_run, "measure")
     assert data["shown_heatmap"] and data["status"].startswith("Measured:")

@@ -1,6 +1,6 @@
 """Checks of the teaching instruments' steps (tests/gui/instrument_steps.py):
-what the real window showed against app.probe, the float64 reference,
-app.teaching's curves, app.termviews and app.codegen. They read the run
+what the real window showed against app.teaching.probe, the float64 reference,
+app.teaching.curves's curves, app.teaching.termviews and app.teaching.codegen. They read the run
 test_gui.py reads: the `lab_run` fixture (tests/gui/conftest.py)."""
 
 from __future__ import annotations
@@ -12,14 +12,17 @@ from typing import Any
 
 import numpy as np
 
-from app import presets, reference, teaching, termviews
-from app import probe as probing
-from app.codegen import fixed_function_c
 from app.gui.instruments import SplitMode, split_scenes
+from app.model.scene import SpecularModel
+from app.model.variants import variant_for
+from app.reference import render as reference
 from app.render.renderer import Renderer
 from app.render.source import assemble
-from app.scene import SpecularModel
-from app.variants import variant_for
+from app.scenefiles import presets
+from app.teaching import curves as teaching
+from app.teaching import probe as probing
+from app.teaching import termviews
+from app.teaching.codegen import fixed_function_c
 from tests.gui.runner import step
 from tests.helpers import interior
 
@@ -32,7 +35,7 @@ def test_ctrl_click_probes_the_pixel_and_matches_the_reference(lab_run: dict[str
     (w, h), (x, y) = data["size"], data["pixel"]
     expected = probing.probe(scene, w, h, x, y)
     assert expected is not None and data["object"] == expected.object_index == 0
-    # The panel's numbers are app.probe's ...
+    # The panel's numbers are app.teaching.probe's ...
     assert np.allclose(data["reference"], expected.reference, rtol=0, atol=1e-12)
     assert np.allclose(data["total"], expected.at_pixel.total, rtol=0, atol=1e-12)
     lp = expected.at_pixel.lights[0]

@@ -20,10 +20,10 @@ from typing import Any
 import numpy as np
 import pytest
 
-from app import presets
 from app.gui import picking
+from app.model.scene import LightType, Material, Scene
 from app.render.renderer import Renderer
-from app.scene import LightType, Material, Scene
+from app.scenefiles import presets
 from tests.gui.runner import run_driver
 from tests.helpers import lit_share
 

@@ -9,15 +9,15 @@ from pathlib import Path
 
 import pytest
 
-from app import light_placement
-from app.file_kinds import not_a_scene
+from app.disk.file_kinds import not_a_scene
+from app.geometry import light_placement
 from app.gui import camera_control, warmup
 from app.gui.documents import open_path, save_to
 from app.gui.history import History
 from app.gui.state import STATUS_SECONDS, load_preset
-from app.scene import Frequency, LightType, Projection
-from app.user_presets import ENV, folder, listing
-from app.variants import variant_for
+from app.model.scene import Frequency, LightType, Projection
+from app.model.variants import variant_for
+from app.scenefiles.user_presets import ENV, folder, listing
 from tests.gui.conftest import StateFactory
 
 
@@ -139,7 +139,7 @@ def test_every_structural_click_is_warmed_up() -> None:
 
 def test_save_as_of_an_edited_preset_stops_claiming_its_title(
         new_state: StateFactory, tmp_path: Path) -> None:
-    from app import presets
+    from app.scenefiles import presets
 
     state = new_state("course-init")
     preset_title = state.scene.title
@@ -160,7 +160,7 @@ def test_save_as_of_an_edited_preset_stops_claiming_its_title(
 
 def test_save_as_keeps_a_title_the_user_gave_and_an_unedited_preset_s(
         new_state: StateFactory, tmp_path: Path) -> None:
-    from app import presets
+    from app.scenefiles import presets
 
     state = new_state("course-init")
     assert save_to(state, tmp_path / "same")

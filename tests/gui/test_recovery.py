@@ -17,9 +17,9 @@ from typing import Any
 
 import pytest
 
-from app import presets
 from app.gui import recovery
-from app.scene import Scene
+from app.model.scene import Scene
+from app.scenefiles import presets
 from tests.gui.conftest import StateFactory
 from tests.gui.runner import run_driver
 

@@ -16,10 +16,11 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from app import files, images, presets
+from app import files
 from app.gui import documents
 from app.gui.dialogs import Dialogs
 from app.gui.state import AppState, load_preset
+from app.scenefiles import images, presets
 
 
 def _edited_state(saved_to: Path) -> AppState:

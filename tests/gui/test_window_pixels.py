@@ -19,9 +19,9 @@ from typing import Any
 import numpy as np
 import pytest
 
-from app import presets
-from app.frame_error import frame_error
+from app.reference.compare import frame_error
 from app.render.renderer import Renderer
+from app.scenefiles import presets
 from tests.conftest import PRESETS
 from tests.gui.runner import run_driver, step
 

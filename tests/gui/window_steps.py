@@ -17,8 +17,8 @@ from typing import Any
 import numpy as np
 from imgui_bundle import imgui
 
-from app import presets
 from app.gui.app import Lab
+from app.scenefiles import presets
 from tests.gui.instrument_steps import clean_scene
 from tests.gui.screen import cursor_at, flipped_blit, view_on_screen, view_rect, window_pixels
 

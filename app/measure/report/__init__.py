@@ -4,12 +4,12 @@ A sweep over shading frequency x mesh resolution x specular exponent x
 specular model x image size x MSAA. At each point: the GPU time per frame
 (timer queries, after warm-up) and the error of the frame against the float64
 reference, per pixel, on the float32 target and on the 8-bit output, interior
-and silhouette pixels apart (app.frame_error says how they are split).
+and silhouette pixels apart (app.reference.compare says how they are split).
 
 The reference is the exact geometry (the analytic sphere) lit per pixel: the
 continuum limit every mesh and every shading frequency converges to, so the
 error counts what the mesh and the frequency cost, not only float32 rounding.
-The teapot and the torus have no analytic form in app.raycast; for them the
+The teapot and the torus have no analytic form in app.reference.raycast; for them the
 reference is the same-geometry reference on a much finer mesh, lit per pixel.
 The reference itself is checked at sampled pixels against a long-double
 evaluation written independently below; the report shows that its error lies

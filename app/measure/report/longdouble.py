@@ -9,14 +9,11 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
-from app.frame_error import (
-    erode,
-)
+from app.geometry.meshes import build_mesh
 from app.measure.report.references import (
     Reference,
 )
-from app.meshes import build_mesh
-from app.scene import (
+from app.model.scene import (
     LightType,
     Material,
     Projection,
@@ -25,6 +22,9 @@ from app.scene import (
     Sides,
     SpecularModel,
     Transform,
+)
+from app.reference.compare import (
+    erode,
 )
 
 LD = np.longdouble

@@ -8,10 +8,10 @@ from pathlib import Path
 
 from app import files
 from app.files import FileWriter
-from app.frame_error import (
+from app.measure.report.rows import Report
+from app.reference.compare import (
     ONE_LEVEL,
 )
-from app.measure.report.rows import Report
 
 _COLOURS = {"flat": "#7f7f7f", "gouraud": "#1f77b4", "phong": "#d62728"}
 _STYLES = {"phong": "-", "blinn": "--"}

@@ -8,18 +8,18 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from app import reference
 from app.arrays import BoolArray, FloatArray
-from app.frame_error import (
-    dilate,
-)
-from app.meshes import build_mesh
-from app.raycast import SurfaceHits, cast_exact
-from app.scene import (
+from app.geometry.meshes import build_mesh
+from app.model.scene import (
     Frequency,
     Scene,
 )
-from app.transforms import model_matrix, normal_matrix
+from app.model.transforms import model_matrix, normal_matrix
+from app.reference import render as reference
+from app.reference.compare import (
+    dilate,
+)
+from app.reference.raycast import SurfaceHits, cast_exact
 
 
 @dataclass

@@ -8,13 +8,6 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from app.frame_error import (
-    RegionError,
-    as_unit_float,
-    covered,
-    region_error,
-    regions,
-)
 from app.measure.report.longdouble import (
     ReferenceCheck,
 )
@@ -28,6 +21,13 @@ from app.measure.report.sweep import (
 )
 from app.measure.report.timing import (
     Timing,
+)
+from app.reference.compare import (
+    RegionError,
+    as_unit_float,
+    covered,
+    region_error,
+    regions,
 )
 from app.render.renderer import Renderer
 from app.render.targets import PixelType

@@ -9,9 +9,7 @@ from pathlib import Path
 import moderngl
 
 from app import files
-from app.frame_error import (
-    RegionError,
-)
+from app.geometry.meshes import build_mesh
 from app.measure.report.longdouble import (
     ReferenceCheck,
     check_reference,
@@ -52,13 +50,15 @@ from app.measure.report.timing import (
     timed_frame,
     timing_key,
 )
-from app.meshes import build_mesh
-from app.progress import progress
-from app.render.renderer import Renderer
-from app.render.targets import FrameTimer, Offscreen
-from app.scene import (
+from app.model.scene import (
     Scene,
 )
+from app.progress import progress
+from app.reference.compare import (
+    RegionError,
+)
+from app.render.renderer import Renderer
+from app.render.targets import FrameTimer, Offscreen
 
 DEFAULT_OUTPUT = Path("docs/report")
 QUICK_OUTPUT = Path("build/report-quick")  # never over the committed full report

@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import statistics
 
-from app.frame_error import ONE_LEVEL
 from app.measure.report.rows import Report, Row
+from app.reference.compare import ONE_LEVEL
 
 
 def _at(r: Row, w: int, h: int, model: str) -> bool:

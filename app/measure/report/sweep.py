@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from app.scene import (
+from app.model.scene import (
     Frequency,
     Light,
     LightType,

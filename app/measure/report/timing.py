@@ -12,14 +12,14 @@ from app.measure.report.sweep import (
     Point,
     SweepConfig,
 )
-from app.progress import progress
-from app.render.renderer import Renderer
-from app.render.targets import FrameTimer, Offscreen
-from app.scene import (
+from app.model.scene import (
     Frequency,
     Scene,
     SpecularModel,
 )
+from app.progress import progress
+from app.render.renderer import Renderer
+from app.render.targets import FrameTimer, Offscreen
 
 TimingKey = tuple[str, int, Frequency, SpecularModel, int, int, int, str]
 

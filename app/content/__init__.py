@@ -1,0 +1,1 @@
+"""Made content: parameter sweeps and animations."""

@@ -1,0 +1,202 @@
+"""Parameter sweeps: one scene rendered across a range of values, as a contact sheet.
+
+`--vary key.path=START:STOP[:N][:log]` names any scene value `--set` can set
+(app.scenefiles.presets.apply_override: `material.` is the first object's material,
+`light.` the first light). One `--vary` gives a row of tiles, two give a grid
+(the first across, the second down). Each tile is labelled with its value(s);
+every tile can also be kept as a lab PNG, which reopens as its own scene.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+from PIL import Image, ImageDraw, ImageFont
+
+from app.model.scene import Scene
+from app.scenefiles import presets
+from app.scenefiles.presets import PresetError
+
+DEFAULT_STEPS = 5
+MAX_STEPS = 64
+MAX_TILES = 400
+LABEL_COLOUR = (235, 235, 235)
+BAND_COLOUR = (24, 24, 24)
+
+
+@dataclass(frozen=True)
+class Vary:
+    """A scene value and the values it takes."""
+
+    path: str  # as --set spells it
+    values: tuple[float, ...]
+    log: bool = False
+
+    @property
+    def name(self) -> str:
+        """The label's short name: the last key of the path."""
+        return self.path.rsplit(".", 1)[-1]
+
+
+def parse_vary(text: str, *, default_steps: int = DEFAULT_STEPS,
+               source: str = "--vary") -> Vary:
+    """`key.path=START:STOP[:N][:log]`, or a PresetError naming what was wrong."""
+    if "=" not in text:
+        raise PresetError(source, text, "expected key.path=START:STOP[:N][:log]")
+    path, spec = (s.strip() for s in text.split("=", 1))
+    parts = [p.strip() for p in spec.split(":")]
+    log = bool(parts) and parts[-1].lower() == "log"
+    if log:
+        parts = parts[:-1]
+    if len(parts) not in (2, 3):
+        raise PresetError(source, text, "expected START:STOP, START:STOP:N or START:STOP:N:log")
+    try:
+        start, stop = float(parts[0]), float(parts[1])
+    except ValueError:
+        raise PresetError(source, text, "START and STOP must be numbers") from None
+    if not (math.isfinite(start) and math.isfinite(stop)):
+        raise PresetError(source, text, "START and STOP must be finite numbers")
+    steps = default_steps
+    if len(parts) == 3:
+        if not parts[2].isdigit():
+            raise PresetError(source, text, f"N must be a whole number, got {parts[2]!r}")
+        steps = int(parts[2])
+    if not 1 <= steps <= MAX_STEPS:
+        raise PresetError(source, text, f"N must be 1 ... {MAX_STEPS}, got {steps}")
+    if log and (start <= 0.0 or stop <= 0.0):
+        raise PresetError(source, text, "a log sweep needs START and STOP above 0")
+    return Vary(path, tuple(float(v) for v in spaced(start, stop, steps, log)), log)
+
+
+def spaced(start: float, stop: float, steps: int, log: bool) -> np.ndarray:
+    """`steps` values from start to stop, both ends included: even, or even in log."""
+    if steps == 1:
+        return np.array([start])
+    if log:
+        return np.geomspace(start, stop, steps)
+    return np.linspace(start, stop, steps)
+
+
+def with_value(scene: Scene, path: str, value: float, source: str = "--vary") -> Scene:
+    """The scene with `path` set to `value` through --set's own rules; a value
+    for a whole-number field (a mesh's resolution) is rounded to one."""
+    try:
+        return presets.apply_override(scene, f"{path}={value!r}", source)
+    except PresetError as e:
+        if "whole number" not in e.message:
+            raise
+    return presets.apply_override(scene, f"{path}={round(value)}", source)
+
+
+def label(value: float) -> str:
+    return f"{value:.4g}"
+
+
+@dataclass(frozen=True)
+class Tile:
+    scene: Scene
+    column: int
+    row: int
+    caption: tuple[str, ...]  # one line per varied value
+    stem: str  # a file name for the tile, without suffix
+
+
+def tiles(scene: Scene, varies: Sequence[Vary]) -> list[Tile]:
+    """Every tile of the sheet, row by row; all validated before any is drawn."""
+    if not 1 <= len(varies) <= 2:
+        raise PresetError("--vary", "", f"expected one or two --vary, got {len(varies)}")
+    across = varies[0]
+    down = varies[1] if len(varies) == 2 else None
+    rows = down.values if down is not None else (None,)
+    if len(across.values) * len(rows) > MAX_TILES:
+        raise PresetError("--vary", "", f"at most {MAX_TILES} tiles, got "
+                          f"{len(across.values) * len(rows)}")
+    out = []
+    for r, down_value in enumerate(rows):
+        row_scene = scene if down is None or down_value is None else \
+            with_value(scene, down.path, down_value)
+        for c, value in enumerate(across.values):
+            tile_scene = with_value(row_scene, across.path, value)
+            caption = [f"{across.name} = {label(value)}"]
+            stem = f"{r * len(across.values) + c:03d}-{across.name}-{label(value)}"
+            if down is not None and down_value is not None:
+                caption.append(f"{down.name} = {label(down_value)}")
+                stem += f"-{down.name}-{label(down_value)}"
+            out.append(Tile(tile_scene, c, r, tuple(caption), stem))
+    return out
+
+
+def font(size: int) -> ImageFont.FreeTypeFont | ImageFont.ImageFont:
+    """A legible scalable font: Pillow's own (>= 10.1 ships one), DejaVu as a fallback."""
+    try:
+        return ImageFont.load_default(size=size)
+    except (TypeError, OSError):
+        return ImageFont.truetype("DejaVuSans.ttf", size)
+
+
+def contact_sheet(images: Sequence[np.ndarray], layout: Sequence[Tile],
+                  ui_scale: float = 1.0) -> np.ndarray:
+    """The tiles in their grid, each with its caption in a band beneath it."""
+    height, width = images[0].shape[:2]
+    columns = max(t.column for t in layout) + 1
+    rows = max(t.row for t in layout) + 1
+    lines = max(len(t.caption) for t in layout)
+    size = max(12, round(min(width, 256) / 12 * ui_scale))
+    longest = max((line for t in layout for line in t.caption), key=len)
+    face = font(size)
+    # Smaller type for narrow tiles, so neighbouring captions never run together.
+    while size > 8 and face.getlength(longest) > 0.94 * width:
+        size -= 1
+        face = font(size)
+    band = lines * round(size * 1.3) + round(size * 0.6)
+    gap = max(2, width // 64)
+    sheet = Image.new("RGB", (columns * width + (columns + 1) * gap,
+                              rows * (height + band) + (rows + 1) * gap), BAND_COLOUR)
+    draw = ImageDraw.Draw(sheet)
+    for pixels, tile in zip(images, layout, strict=True):
+        x = gap + tile.column * (width + gap)
+        y = gap + tile.row * (height + band + gap)
+        sheet.paste(Image.fromarray(np.ascontiguousarray(pixels), mode="RGB"), (x, y))
+        for k, line in enumerate(tile.caption):
+            draw.text((x + width / 2, y + height + round(size * 0.3) + k * round(size * 1.3)),
+                      line, fill=LABEL_COLOUR, font=face, anchor="ma")
+    return np.asarray(sheet)
+
+
+def run_sweep(scene: Scene, varies: Sequence[Vary], size: tuple[int, int],
+              render: Callable[[Scene, int, int], np.ndarray],
+              progress_label: str | None = "sweep") -> tuple[np.ndarray, list[Tile],
+                                                            list[np.ndarray]]:
+    """Render every tile (with a progress bar when `progress_label` is given)
+    and lay out the sheet: (sheet, tiles, tile images)."""
+    from app.progress import progress
+
+    layout = tiles(scene, varies)
+    for tile in layout:
+        _check_files(tile.scene)
+    width, height = size
+    steps = progress(layout, len(layout), progress_label) if progress_label else layout
+    images = [render(tile.scene, width, height) for tile in steps]
+    return contact_sheet(images, layout), layout, images
+
+
+def _check_files(scene: Scene) -> None:
+    from app.geometry.mesh_files import check_files
+
+    check_files(scene)
+
+
+def write(sheet_path: Path, sheet: np.ndarray, base: Scene, layout: Sequence[Tile],
+          images: Sequence[np.ndarray], tiles_dir: Path | None = None, *,
+          force: bool = False) -> None:
+    """The sheet as a lab PNG carrying the base scene, and each tile as its own."""
+    from app.scenefiles.images import save_png
+
+    save_png(sheet_path, sheet, base, replace_foreign=force)
+    if tiles_dir is not None:
+        for tile, pixels in zip(layout, images, strict=True):
+            save_png(tiles_dir / f"{tile.stem}.png", pixels, tile.scene, replace_foreign=force)

@@ -1,0 +1,1 @@
+"""Files on disk below the write path: safe reads, PNG chunks, messages, kinds."""

@@ -1,0 +1,1 @@
+"""CPU geometry: meshes, primitives, mesh files, light placement."""

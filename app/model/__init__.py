@@ -1,0 +1,1 @@
+"""The scene as data: scene, limits, materials, transforms, variants, floors."""

@@ -1,0 +1,1 @@
+"""The scene on disk: presets, PNGs that carry their scene, user presets."""

@@ -1,0 +1,1 @@
+"""Explaining a pixel: probe, equation text, term views, curves, code view."""
