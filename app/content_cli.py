@@ -1,4 +1,5 @@
-"""`lightlab sweep` and `lightlab animate`: the command lines over app.content.sweep and app.content.animate."""
+"""`lightlab sweep` and `lightlab animate`: the command lines over app.content.sweep
+and app.content.animate."""
 
 from __future__ import annotations
 

@@ -13,7 +13,8 @@ should catch it there (PYTHONPATH pointing at the copy):
 
   glsl       shaders/lighting.glsl: the code of every GLSL function, found by
              its signature, so new functions are mutated too;
-  reference  app/reference/terms.py, app/reference/light_geometry.py and app/reference/shading.py: every
+  reference  app/reference/terms.py, app/reference/light_geometry.py and
+             app/reference/shading.py: every
              function named like a GLSL function (the same equation in
              float64), plus the functions that sum the terms (ambient,
              shade_terms, names with light or term in them, and _finish).
@@ -50,7 +51,8 @@ GLSL = "shaders/lighting.glsl"
 # The reference's equation: the term functions (held beside lighting.glsl),
 # the per-light geometry (L, the side flips, attenuation and spot) and the sum
 # over lights.
-REFERENCE = ("app/reference/terms.py", "app/reference/light_geometry.py", "app/reference/shading.py")
+REFERENCE = ("app/reference/terms.py", "app/reference/light_geometry.py",
+             "app/reference/shading.py")
 # Fastest and sharpest first: pytest stops at the first failure (-x).
 EDGES = "tests/test_properties.py::test_the_equations_edges_match_the_reference"
 TESTS = {

@@ -6,8 +6,8 @@ points out of the surface, and each vertex normal is the exact normal of the
 smooth surface the mesh approximates (flat faces for the cube and the plane).
 
 The surfaces are built from a parametrisation P(u, v) sampled on a grid whose
-axis 1 is u and axis 0 is v. ``app.geometry.primitives.grid_triangles`` splits each grid cell so that
-the winding follows dP/du x dP/dv; each builder picks u and v so that this
+axis 1 is u and axis 0 is v. ``app.geometry.primitives.grid_triangles`` splits each
+grid cell so that the winding follows dP/du x dP/dv; each builder picks u and v so that this
 cross product points outwards, which the tests check through the signed volume.
 
 The builders live in app.geometry.primitives (sphere, torus, cube, plane), app.geometry.teapot

@@ -121,7 +121,8 @@ class Transform:
 
 @dataclass(frozen=True)
 class SceneObject:
-    mesh: str = "sphere"  # one of app.geometry.meshes.MESH_KINDS, or "file" (app.geometry.mesh_files)
+    # One of app.geometry.meshes.MESH_KINDS, or "file" (app.geometry.mesh_files).
+    mesh: str = "sphere"
     resolution: int = 0  # 0: the mesh's default resolution
     transform: Transform = field(default_factory=Transform)
     material: Material = field(default_factory=Material)

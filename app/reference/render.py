@@ -3,8 +3,8 @@
 docs/lighting-model.md is the equation; app.reference.terms is it term by term, with
 the names shaders/lighting.glsl uses, and app.reference.shading sums it over the lights
 (`shade_terms`, at any number of points). `render` here ray-casts a scene
-(app.reference.world_meshes, app.reference.raycast, app.reference.surface) and shades it at the frequency
-the scene asks for, as OpenGL would.
+(app.reference.world_meshes, app.reference.raycast, app.reference.surface) and shades it
+at the frequency the scene asks for, as OpenGL would.
 """
 
 from __future__ import annotations
