@@ -104,8 +104,8 @@ def _parser() -> argparse.ArgumentParser:
                    help="a preset name, a .toml file, a lab PNG, or a folder of presets")
     r.add_argument("-o", "--output", required=True, type=Path,
                    help="a .png file for one preset, or a folder")
-    _scene_options(r)
-    r.add_argument("--size", default="512x512", type=_size, metavar="WxH")
+    scene_options(r)
+    r.add_argument("--size", default="512x512", type=parse_size, metavar="WxH")
     r.add_argument("--samples", default=0, type=int,
                    help="MSAA samples (0 = off; at most what the OpenGL context supports)")
     r.add_argument("--force", action="store_true",
@@ -118,7 +118,7 @@ def _parser() -> argparse.ArgumentParser:
 
     s = sub.add_parser("show", help="print the effective scene as TOML, defaults filled in")
     s.add_argument("preset", metavar="PRESET")
-    _scene_options(s)
+    scene_options(s)
     s.set_defaults(func=_cmd_show)
 
     b = sub.add_parser("bench", help="measure frame times and print ratios from one run")
@@ -158,12 +158,14 @@ def _parser() -> argparse.ArgumentParser:
     return p
 
 
-def _scene_options(p: argparse.ArgumentParser) -> None:
+def scene_options(p: argparse.ArgumentParser) -> None:
+    """--set KEY=VALUE, the same on every command that takes a scene."""
     p.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
                    help="override a scene value, e.g. material.shininess=200 (repeatable)")
 
 
-def _size(text: str) -> tuple[int, int]:
+def parse_size(text: str) -> tuple[int, int]:
+    """An argparse type: WxH, each side 1 ... 8192."""
     try:
         w, h = (int(v) for v in text.lower().split("x"))
     except ValueError:

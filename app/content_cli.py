@@ -10,7 +10,7 @@ from app.scenefiles.presets import PresetError
 
 
 def add_commands(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
-    from app.cli import _scene_options, _size
+    from app.cli import parse_size, scene_options
 
     w = sub.add_parser("sweep", help="render a scene across a range of values as a "
                        "labelled contact sheet")
@@ -23,11 +23,12 @@ def add_commands(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> No
     w.add_argument("-o", "--output", required=True, type=Path, help="the sheet (.png)")
     w.add_argument("--tiles", type=Path, default=None, metavar="DIR",
                    help="also write every tile as a lab PNG into DIR")
-    w.add_argument("--size", default="256x256", type=_size, metavar="WxH", help="one tile's size")
+    w.add_argument("--size", default="256x256", type=parse_size, metavar="WxH",
+                   help="one tile's size")
     w.add_argument("--samples", default=0, type=int, choices=(0, 2, 4, 8), help="MSAA samples")
     w.add_argument("--force", action="store_true",
                    help="replace existing files that the lab did not write")
-    _scene_options(w)
+    scene_options(w)
     w.set_defaults(func=cmd_sweep)
 
     a = sub.add_parser("animate", help="render a scene in motion to .mp4, .webm or .gif")
@@ -42,11 +43,11 @@ def add_commands(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> No
                    help="the camera circles its target once")
     a.add_argument("--vary", action="append", default=[], metavar="KEY=START:STOP[:log]",
                    help="a value that runs from START to STOP over the clip")
-    a.add_argument("--size", default="1280x720", type=_size, metavar="WxH")
+    a.add_argument("--size", default="1280x720", type=parse_size, metavar="WxH")
     a.add_argument("--samples", default=4, type=int, choices=(0, 2, 4, 8),
                    help="MSAA samples (default 4)")
     a.add_argument("--force", action="store_true", help="replace an existing file")
-    _scene_options(a)
+    scene_options(a)
     a.set_defaults(func=cmd_animate)
 
 

@@ -33,8 +33,8 @@ from typing import Any
 import numpy as np
 
 from app.geometry.meshes import MeshData, MeshInputWarning, repair
+from app.model.errors import PresetError
 from app.model.scene import Scene, SceneObject
-from app.scenefiles.presets import PresetError
 
 FILE_KIND = "file"
 SUFFIXES = (".obj", ".ply", ".stl", ".off", ".gltf", ".glb")

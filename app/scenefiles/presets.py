@@ -22,8 +22,9 @@ from typing import Any
 import numpy as np
 import tomli_w
 
-from app.files import FileReadError, printable, read_limited
+from app.files import FileReadError, read_limited
 from app.model import limits
+from app.model.errors import PresetError as PresetError  # its home is below geometry
 from app.model.limits import COLOUR_FIELDS, DIRECTION_FIELDS, MIN_SCALE, range_of
 from app.model.scene import MAX_LIGHTS, Camera, LightType, Projection, Scene, SceneObject
 
@@ -36,17 +37,6 @@ MAX_ITEMS = {"lights": MAX_LIGHTS, "objects": MAX_OBJECTS}
 MAX_INT_DIGITS = 30
 # The largest entry of projection x view that the float32 shaders can use.
 MAX_MATRIX_ENTRY = 1e30
-
-
-class PresetError(ValueError):
-    """A user's mistake in a preset or an override: one line, no traceback."""
-
-    def __init__(self, source: str, key: str, message: str) -> None:
-        self.source, self.key, self.message = source, key, message
-        where = f"{source}: {key}" if key else source
-        # A file name, key or value with a newline or an escape sequence in it
-        # can neither split the line nor drive the terminal.
-        super().__init__(printable(f"{where}: {message}"))
 
 
 # ---------------------------------------------------------------- reading

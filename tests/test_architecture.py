@@ -1,0 +1,173 @@
+"""The package structure docs/architecture.md describes, read from app/ with ast.
+
+Every import counts, the module-level ones and the lazy ones inside functions
+(a lazy import is still a dependency; it only moves the time it is paid). The
+layer table below is the one docs/architecture.md draws: a unit imports only
+from its own layer or a lower one, so the flow is one way and no two packages
+can need each other."""
+from __future__ import annotations
+
+import ast
+import itertools
+from collections.abc import Iterator
+from pathlib import Path
+
+APP = Path(__file__).resolve().parent.parent / "app"
+
+# Top to bottom. A unit is a package under app/ or, for the modules at the app/
+# root, the name given here. Units in one layer may import each other; the
+# cycle test below still forbids two units that need each other.
+LAYERS: list[tuple[str, ...]] = [
+    ("entry",),        # __main__, cli, api, content_cli: the command line and the script API
+    ("gui",),          # the window: imgui, glfw, panels, viewport, the GUI bench
+    ("measure",),      # bench, soak, check, report
+    ("grading",),      # exercises, submissions, grades
+    ("content",),      # sweeps and animations
+    ("teaching",),     # probe, equation text, term views, curves, code view
+    ("render",),       # every GL object
+    ("reference",),    # the float64 equation and images
+    ("scenefiles",),   # presets, PNGs with their scene, user presets
+    ("geometry",),     # meshes, primitives, mesh files, light placement
+    ("model",),        # the scene as data
+    ("files",),        # the one write path (app/files.py)
+    ("disk",),         # safe reads, PNG chunks, messages, file kinds
+    ("base",),         # arrays, resources, progress
+]
+ROOT_UNITS = {
+    "__init__": "base", "__main__": "entry", "cli": "entry", "api": "entry",
+    "content_cli": "entry", "files": "files", "arrays": "base", "resources": "base",
+    "progress": "base",
+}
+MAX_LINES = 500
+# ModernGL constructors: whoever calls one owns a GL object, and only app/render may.
+GL_CONSTRUCTORS = {"framebuffer", "simple_framebuffer", "texture", "texture_array",
+                   "texture_cube", "texture3d", "depth_texture", "renderbuffer",
+                   "depth_renderbuffer", "buffer", "program", "vertex_array", "query",
+                   "sampler", "scope", "compute_shader"}
+
+
+def _modules() -> dict[str, Path]:
+    out = {}
+    for path in sorted(APP.rglob("*.py")):
+        parts = ("app", *path.relative_to(APP).with_suffix("").parts)
+        if parts[-1] == "__init__":
+            parts = parts[:-1]
+        out[".".join(parts)] = path
+    return out
+
+
+MODULES = _modules()
+TREES = {name: ast.parse(path.read_text(encoding="utf-8")) for name, path in MODULES.items()}
+
+
+def unit_of(module: str) -> str:
+    parts = module.split(".")
+    if len(parts) == 1:
+        return "base"  # `app` itself: its __init__
+    if len(parts) == 2 and f"app.{parts[1]}" in MODULES and MODULES[module].name != "__init__.py":
+        return ROOT_UNITS[parts[1]]
+    return parts[1]
+
+
+def imports(module: str) -> Iterator[tuple[int, str, ast.ImportFrom | ast.Import]]:
+    """(line, imported module, node) for every app import in module, lazy ones too."""
+    for node in ast.walk(TREES[module]):
+        if isinstance(node, ast.Import):
+            for alias in node.names:
+                if alias.name.split(".")[0] == "app":
+                    yield node.lineno, alias.name, node
+        elif isinstance(node, ast.ImportFrom) and node.level == 0 and node.module \
+                and node.module.split(".")[0] == "app":
+            for alias in node.names:
+                full = f"{node.module}.{alias.name}"
+                yield node.lineno, full if full in MODULES else node.module, node
+
+
+def unit_graph() -> dict[str, dict[str, str]]:
+    """unit -> {imported unit: one place that imports it}."""
+    graph: dict[str, dict[str, str]] = {}
+    for module in MODULES:
+        src = unit_of(module)
+        for line, target, _ in imports(module):
+            dst = unit_of(target)
+            if dst != src:
+                graph.setdefault(src, {}).setdefault(dst, f"{module}:{line} -> {target}")
+    return graph
+
+
+def test_every_unit_is_in_the_layer_table() -> None:
+    named = {u for layer in LAYERS for u in layer}
+    units = {unit_of(m) for m in MODULES}
+    assert units <= named, f"add to LAYERS (and docs/architecture.md): {sorted(units - named)}"
+    roots = {m.split(".")[1] for m in MODULES if m.count(".") == 1
+             and MODULES[m].name != "__init__.py"}
+    missing = sorted(roots - set(ROOT_UNITS))
+    assert not missing, f"give a layer in ROOT_UNITS: {missing}"
+
+
+def test_imports_only_go_down_the_layers() -> None:
+    rank = {u: i for i, layer in enumerate(LAYERS) for u in layer}
+    upward = [f"{where} ({src} imports {dst}, a higher layer)"
+              for src, deps in unit_graph().items() for dst, where in deps.items()
+              if rank[dst] < rank[src]]
+    assert not upward, "\n".join(upward)
+
+
+def test_no_import_cycle_between_packages() -> None:
+    graph = unit_graph()
+    cycles = []
+    state: dict[str, int] = {}  # 1: on the stack, 2: done
+
+    def visit(unit: str, stack: list[str]) -> None:
+        state[unit] = 1
+        for dst in graph.get(unit, {}):
+            if state.get(dst) == 1:
+                loop = [*stack[stack.index(dst):], dst] if dst in stack else [unit, dst]
+                cycles.append(" -> ".join(loop) + ": " + "; ".join(
+                    graph[a][b] for a, b in itertools.pairwise(loop)))
+            elif dst not in state:
+                visit(dst, [*stack, dst])
+        state[unit] = 2
+
+    for unit in sorted(graph):
+        if unit not in state:
+            visit(unit, [unit])
+    assert not cycles, "\n".join(cycles)
+
+
+def test_the_layer_test_sees_a_violation() -> None:
+    """The graph is not empty and knows real edges, so the tests above can fail."""
+    graph = unit_graph()
+    assert "render" in graph.get("gui", {}) and "model" in graph.get("render", {})
+    assert "reference" in graph.get("teaching", {})
+
+
+def test_no_module_is_over_500_lines() -> None:
+    long = {str(p.relative_to(APP.parent)): n for p in MODULES.values()
+            if (n := len(p.read_text(encoding="utf-8").splitlines())) > MAX_LINES}
+    assert not long, f"split by responsibility: {long}"
+
+
+def test_gl_objects_are_made_only_in_render() -> None:
+    found = []
+    for module, tree in TREES.items():
+        if unit_of(module) == "render":
+            continue
+        for node in ast.walk(tree):
+            if not (isinstance(node, ast.Call) and isinstance(node.func, ast.Attribute)):
+                continue
+            attr, owner = node.func.attr, node.func.value
+            context = (attr.startswith("create_") and isinstance(owner, ast.Name)
+                       and owner.id == "moderngl")
+            if attr in GL_CONSTRUCTORS or context:
+                found.append(f"{module}:{node.lineno} {ast.unparse(node.func)}")
+    assert not found, "\n".join(found)
+
+
+def test_no_private_name_is_imported_across_modules() -> None:
+    found = [f"{module}:{line} from {node.module} import {alias.name}"
+             for module in MODULES for line, _, node in imports(module)
+             if isinstance(node, ast.ImportFrom) and node.module != module
+             for alias in node.names
+             if alias.name.startswith("_") and not alias.name.startswith("__")]
+    assert not found, "\n".join(sorted(set(found)))
