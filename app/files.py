@@ -76,18 +76,17 @@ import contextlib
 import datetime as dt
 import io
 import os
-import signal
 import stat
 import tempfile
-import threading
-from collections.abc import Callable, Iterator
+from collections.abc import Callable
 from pathlib import Path
-from types import FrameType, TracebackType
-from typing import Any, BinaryIO
+from types import TracebackType
+from typing import BinaryIO
 
 import numpy as np
 
 # Re-exported: one import for the writers and readers that quote paths.
+from app.disk import temporaries
 from app.disk.messages import has_control as has_control
 from app.disk.messages import printable as printable
 
@@ -97,6 +96,7 @@ from app.disk.reading import FileReadError as FileReadError
 from app.disk.reading import file_size as file_size
 from app.disk.reading import open_regular as open_regular
 from app.disk.reading import read_limited as read_limited
+from app.disk.temporaries import remove_live_temporaries as remove_live_temporaries
 
 Writer = Callable[[BinaryIO], object]
 # write_file's shape, and Plan.write_file's: for functions that can write either way.
@@ -110,7 +110,6 @@ PNG_MARK = "lightlab-file"
 # How much of an existing file is read to see whether the lab wrote it.
 FIRST_LINE_BYTES = 4096
 TEMP_PREFIX, TEMP_SUFFIX = ".ll-", ".tmp"
-_SIGNALS = tuple(getattr(signal, n) for n in ("SIGINT", "SIGTERM", "SIGHUP") if hasattr(signal, n))
 
 
 class FileWriteError(OSError):
@@ -223,7 +222,7 @@ def write_stream(path: Path, write: Writer, *, force: bool = False) -> None:
     flush it to disk, then rename it over `path`."""
     if not force:
         check_target(path)
-    with _guard_signals():
+    with temporaries.guard_signals():
         tmp = _stage(path, write)
         _commit(tmp, path)
 
@@ -238,7 +237,7 @@ def _stage(path: Path, write: Writer) -> str:
         fd, tmp = tempfile.mkstemp(prefix=TEMP_PREFIX, suffix=TEMP_SUFFIX, dir=directory)
     except OSError as e:
         raise FileWriteError(f"{_where(path)}: cannot write here ({e.strerror})") from None
-    _live.add(tmp)
+    temporaries.live.add(tmp)
     try:
         # mkstemp makes the file private (0600); the lab's files are ordinary files.
         os.chmod(tmp, 0o666 & ~_umask())
@@ -247,10 +246,10 @@ def _stage(path: Path, write: Writer) -> str:
             f.flush()
             os.fsync(f.fileno())
     except OSError as e:
-        _drop(tmp)
+        temporaries.drop(tmp)
         raise FileWriteError(f"{_where(path)}: could not be written ({e.strerror})") from None
     except BaseException:
-        _drop(tmp)
+        temporaries.drop(tmp)
         raise
     return tmp
 
@@ -259,18 +258,12 @@ def _commit(tmp: str, path: Path) -> None:
     try:
         os.replace(tmp, path)
     except OSError as e:
-        _drop(tmp)
+        temporaries.drop(tmp)
         raise FileWriteError(f"{_where(path)}: could not be written ({e.strerror})") from None
     except BaseException:
-        _drop(tmp)
+        temporaries.drop(tmp)
         raise
-    _live.discard(tmp)
-
-
-def _drop(tmp: str) -> None:
-    with contextlib.suppress(OSError):
-        os.unlink(tmp)
-    _live.discard(tmp)
+    temporaries.live.discard(tmp)
 
 
 def _umask() -> int:
@@ -290,63 +283,6 @@ def png_bytes(pixels: np.ndarray, texts: dict[str, str] | None = None) -> bytes:
     Image.fromarray(np.ascontiguousarray(pixels), mode="RGB").save(
         buffer, format="PNG", pnginfo=info)
     return buffer.getvalue()
-
-
-# ---------------------------------------------------------------- signals
-
-# Temporaries written but not yet renamed, in any thread.
-_live: set[str] = set()
-_guard_lock = threading.Lock()
-_guard_depth = 0
-_previous: dict[int, Any] = {}
-
-
-def remove_live_temporaries() -> None:
-    for tmp in list(_live):
-        _drop(tmp)
-
-
-def _on_signal(signum: int, frame: FrameType | None) -> None:
-    previous = _previous.get(signum, signal.SIG_DFL)
-    if callable(previous):
-        # e.g. Python's KeyboardInterrupt for SIGINT: the exception unwinds
-        # through the writers, which remove their temporaries on the way.
-        previous(signum, frame)
-    elif previous != signal.SIG_IGN:
-        remove_live_temporaries()
-        # The default action (end the process by this signal), as if the lab
-        # had never caught it.
-        signal.signal(signum, signal.SIG_DFL)
-        os.kill(os.getpid(), signum)
-
-
-@contextlib.contextmanager
-def _guard_signals() -> Iterator[None]:
-    """Handlers that remove live temporaries, installed only while writing
-    (signal handlers can be set from the main thread only; writes from other
-    threads rely on the main thread's guard or on the exception path)."""
-    global _guard_depth
-    main = threading.current_thread() is threading.main_thread()
-    if main:
-        with _guard_lock:
-            _guard_depth += 1
-            if _guard_depth == 1:
-                for s in _SIGNALS:
-                    previous = signal.getsignal(s)
-                    if previous is None:
-                        continue  # a handler set outside Python: it cannot be put back
-                    _previous[s] = previous
-                    signal.signal(s, _on_signal)
-    try:
-        yield
-    finally:
-        if main:
-            with _guard_lock:
-                _guard_depth -= 1
-                if _guard_depth == 0:
-                    for s, previous in list(_previous.items()):
-                        signal.signal(s, previous)
-                    _previous.clear()
 
 
 # ---------------------------------------------------------------- batches
@@ -401,7 +337,7 @@ class Plan:
         self._staged.append((_stage(named, write), named, existed))
 
     def __enter__(self) -> Plan:
-        self._guard = _guard_signals()
+        self._guard = temporaries.guard_signals()
         self._guard.__enter__()
         return self
 
@@ -434,7 +370,7 @@ class Plan:
             tmp, target, existed = self._staged[0]
             if not keep(existed):
                 self._staged.pop(0)
-                _drop(tmp)
+                temporaries.drop(tmp)
                 continue
             _commit(tmp, target)
             self._staged.pop(0)
@@ -442,7 +378,7 @@ class Plan:
 
     def _drop_staged(self) -> None:
         for tmp, _, _ in self._staged:
-            _drop(tmp)
+            temporaries.drop(tmp)
         self._staged.clear()
 
 
