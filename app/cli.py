@@ -284,7 +284,7 @@ def _cmd_default(args: argparse.Namespace) -> int:
     # The live lab on the default preset. Imported here: the headless commands
     # must not need imgui-bundle or a display.
     try:
-        from app.gui.app import run
+        from app.gui.runner import run
     except ImportError as e:
         # A missing piece, said in one line like the others: the Python
         # package, or the system's libGL that imgui-bundle's glfw loads.

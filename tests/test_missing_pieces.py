@@ -57,7 +57,9 @@ def test_a_window_below_opengl_3_3(monkeypatch: pytest.MonkeyPatch, tmp_path: Pa
     def fake_run(params: Any, *_: Any, **__: Any) -> None:
         params.callbacks.post_init()  # what the runner calls once the window exists
 
-    monkeypatch.setattr(gui_app.immapp, "run", fake_run)
+    from app.gui import runner
+
+    monkeypatch.setattr(runner.immapp, "run", fake_run)
     monkeypatch.setenv("DISPLAY", ":0")
     monkeypatch.setenv("LIGHTLAB_STATE_DIR", str(tmp_path))
     assert cli.main([]) == cli.EXIT_ENVIRONMENT

@@ -141,7 +141,8 @@ def _clicks_child(args: dict[str, Any]) -> None:
     from imgui_bundle import immapp
 
     from app.gui import panel_lights
-    from app.gui.app import Lab, runner_params
+    from app.gui.app import Lab
+    from app.gui.runner import runner_params
     from app.gui.state import AppState, load_preset
     from app.model.scene import Frequency, SpecularModel
     from app.model.variants import variant_for
@@ -227,7 +228,8 @@ def _child(args: dict[str, Any]) -> None:
     # Imported here, after the clock started in the parent: they are part of the cold start.
     from imgui_bundle import immapp
 
-    from app.gui.app import Lab, runner_params
+    from app.gui.app import Lab
+    from app.gui.runner import runner_params
     from app.gui.state import AppState, load_preset
 
     scene = with_lights(load_preset(args["preset"]), int(args["lights"]))

@@ -19,7 +19,8 @@ sys.path.insert(0, str(ROOT))
 from imgui_bundle import imgui  # noqa: E402
 from imgui_bundle.immapp import testing  # noqa: E402
 
-from app.gui.app import Lab, run_with_test  # noqa: E402
+from app.gui.app import Lab  # noqa: E402
+from app.gui.runner import run_with_test  # noqa: E402
 from app.gui.state import AppState, load_preset  # noqa: E402
 from app.gui.xvfb import some_display  # noqa: E402
 

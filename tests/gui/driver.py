@@ -27,7 +27,8 @@ sys.path.insert(0, str(ROOT))
 import numpy as np  # noqa: E402
 from imgui_bundle import imgui  # noqa: E402
 
-from app.gui.app import Lab, run_with_test  # noqa: E402
+from app.gui.app import Lab  # noqa: E402
+from app.gui.runner import run_with_test  # noqa: E402
 from app.gui.state import AppState, load_preset  # noqa: E402
 from app.scenefiles import presets  # noqa: E402
 from app.scenefiles.images import load_scene_from_png  # noqa: E402

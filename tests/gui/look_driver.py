@@ -34,7 +34,8 @@ from imgui_bundle.immapp import testing  # noqa: E402
 from PIL import Image  # noqa: E402
 
 from app.gui import fonts, shortcuts, tooltips  # noqa: E402
-from app.gui.app import PANEL_WINDOW, Lab, run_with_test  # noqa: E402
+from app.gui.app import PANEL_WINDOW, Lab  # noqa: E402
+from app.gui.runner import run_with_test  # noqa: E402
 from app.gui.state import AppState, load_preset  # noqa: E402
 from app.model.scene import Camera, Light, LightType, Material, SceneObject  # noqa: E402
 from tests.gui.frames import view_pixels  # noqa: E402

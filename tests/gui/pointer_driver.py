@@ -23,7 +23,8 @@ sys.path.insert(0, str(ROOT))
 import numpy as np  # noqa: E402
 from imgui_bundle import immapp  # noqa: E402
 
-from app.gui.app import Lab, runner_params  # noqa: E402
+from app.gui.app import Lab  # noqa: E402
+from app.gui.runner import runner_params  # noqa: E402
 from app.gui.state import AppState, load_preset  # noqa: E402
 
 WINDOW = (1280, 720)

@@ -27,9 +27,10 @@ sys.path.insert(0, str(ROOT))
 import numpy as np  # noqa: E402
 from imgui_bundle import imgui  # noqa: E402
 
-from app.gui.app import Lab, run_with_test  # noqa: E402
+from app.gui.app import Lab  # noqa: E402
 from app.gui.panel_shader_log import WINDOW as LOG_WINDOW  # noqa: E402
 from app.gui.recovery import POPUP, Recovery  # noqa: E402
+from app.gui.runner import run_with_test  # noqa: E402
 from app.gui.state import AppState, load_preset  # noqa: E402
 from app.resources import shaders_path  # noqa: E402
 from app.scenefiles import presets  # noqa: E402

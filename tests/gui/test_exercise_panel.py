@@ -41,7 +41,8 @@ def _drive(out: Path) -> int:
     sys.path.insert(0, str(ROOT))
     from imgui_bundle import imgui
 
-    from app.gui.app import Lab, run_with_test
+    from app.gui.app import Lab
+    from app.gui.runner import run_with_test
     from app.gui.state import AppState, load_preset
 
     os.chdir(out)
