@@ -91,7 +91,7 @@ def test_the_lab_without_its_libraries(monkeypatch: pytest.MonkeyPatch, missing:
     real_import = builtins.__import__
 
     def failing_import(name: str, *args: Any, **kwargs: Any) -> Any:
-        if name == "app.gui.app":
+        if name in ("app.gui.runner", "app.gui.app"):  # what the CLI imports, and what that needs
             raise ImportError(missing)
         return real_import(name, *args, **kwargs)
 
