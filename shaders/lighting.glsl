@@ -1,5 +1,5 @@
 // The lab's lighting equation, one function per term (docs/lighting-model.md).
-// app/reference/render.py is the same equation in float64 numpy with the same names.
+// app/reference/terms.py is the same equation in float64 numpy with the same names.
 //
 // Options: Python (app/model/variants.py) overrides these #defines per scene, so a
 // scene compiles only the code it uses. The values here are the defaults.

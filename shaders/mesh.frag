@@ -33,7 +33,7 @@ out vec4 f_color;
 // versions are app.teaching.termviews' dot_images, signed_false_colour and
 // overexposure_mask; the tests compare the two.
 uniform vec4 u_term_light;   // xyz: position (w = 1), or unit direction towards the light (w = 0)
-uniform vec3 u_coolwarm[9];  // app.teaching.termviews.COOLWARM, uploaded from Python: one table
+uniform vec3 u_coolwarm[9];  // app.model.colourmaps.COOLWARM, uploaded from Python: one table
 uniform vec3 u_marker;       // the overexposure marker's colour
 uniform int u_term_flat;     // flat-shaded: 1 the triangle's own normal, 2 its last vertex's
 flat in vec3 v_provoking_normal;  // the provoking (last) vertex's normal
