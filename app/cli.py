@@ -11,13 +11,13 @@ from collections.abc import Iterator, Sequence
 from pathlib import Path
 from typing import TextIO
 
-from app import presets
 from app.files import FileWriteError, printable, silence
-from app.gl_limits import OptionError
-from app.presets import PresetError
+from app.model.scene import Scene
 from app.render.context import NoOpenGLError
+from app.render.gl_limits import OptionError
 from app.render.programs import ShaderCompileError
-from app.scene import Scene
+from app.scenefiles import presets
+from app.scenefiles.presets import PresetError
 
 DEFAULT_PRESET = "phong-full"
 EXIT_USER_ERROR = 2
@@ -31,7 +31,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     # what is left to print goes nowhere, as with cat or grep.
     out, err = sys.stdout, sys.stderr
     sys.stdout, sys.stderr = _ClosedPipeSafe(out), _ClosedPipeSafe(err)
-    from app.mesh_files import one_line_warnings
+    from app.geometry.mesh_files import one_line_warnings
 
     one_line_warnings()
     try:
@@ -104,8 +104,8 @@ def _parser() -> argparse.ArgumentParser:
                    help="a preset name, a .toml file, a lab PNG, or a folder of presets")
     r.add_argument("-o", "--output", required=True, type=Path,
                    help="a .png file for one preset, or a folder")
-    _scene_options(r)
-    r.add_argument("--size", default="512x512", type=_size, metavar="WxH")
+    scene_options(r)
+    r.add_argument("--size", default="512x512", type=parse_size, metavar="WxH")
     r.add_argument("--samples", default=0, type=int,
                    help="MSAA samples (0 = off; at most what the OpenGL context supports)")
     r.add_argument("--force", action="store_true",
@@ -118,7 +118,7 @@ def _parser() -> argparse.ArgumentParser:
 
     s = sub.add_parser("show", help="print the effective scene as TOML, defaults filled in")
     s.add_argument("preset", metavar="PRESET")
-    _scene_options(s)
+    scene_options(s)
     s.set_defaults(func=_cmd_show)
 
     b = sub.add_parser("bench", help="measure frame times and print ratios from one run")
@@ -158,12 +158,14 @@ def _parser() -> argparse.ArgumentParser:
     return p
 
 
-def _scene_options(p: argparse.ArgumentParser) -> None:
+def scene_options(p: argparse.ArgumentParser) -> None:
+    """--set KEY=VALUE, the same on every command that takes a scene."""
     p.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
                    help="override a scene value, e.g. material.shininess=200 (repeatable)")
 
 
-def _size(text: str) -> tuple[int, int]:
+def parse_size(text: str) -> tuple[int, int]:
+    """An argparse type: WxH, each side 1 ... 8192."""
     try:
         w, h = (int(v) for v in text.lower().split("x"))
     except ValueError:
@@ -175,13 +177,13 @@ def _size(text: str) -> tuple[int, int]:
 
 def load_scene(name: str | Path, overrides: Sequence[str] = ()) -> Scene:
     """A scene from a preset name, a .toml file or a lab PNG, with overrides."""
-    from app.images import load_scene_from_png
+    from app.scenefiles.images import load_scene_from_png
 
     path = presets.find(str(name))
     scene = load_scene_from_png(path) if path.suffix.lower() == ".png" else presets.load(path)
     for assignment in overrides:
         scene = presets.apply_override(scene, assignment)
-    from app.mesh_files import check_files
+    from app.geometry.mesh_files import check_files
 
     check_files(scene)  # a broken mesh file fails here, before anything is written
     return scene
@@ -189,11 +191,11 @@ def load_scene(name: str | Path, overrides: Sequence[str] = ()) -> Scene:
 
 def _cmd_render(args: argparse.Namespace) -> int:
     from app.files import Plan
-    from app.gl_limits import check_render
-    from app.images import png_data
     from app.progress import progress
     from app.render.context import headless_context
+    from app.render.gl_limits import check_render
     from app.render.renderer import Renderer
+    from app.scenefiles.images import png_data
 
     paths = presets.expand(args.presets)
     if not paths:
@@ -282,7 +284,7 @@ def _cmd_default(args: argparse.Namespace) -> int:
     # The live lab on the default preset. Imported here: the headless commands
     # must not need imgui-bundle or a display.
     try:
-        from app.gui.app import run
+        from app.gui.runner import run
     except ImportError as e:
         # A missing piece, said in one line like the others: the Python
         # package, or the system's libGL that imgui-bundle's glfw loads.
