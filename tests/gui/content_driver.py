@@ -9,12 +9,10 @@ a mesh file dropped on the window, the Sweep... dialog, Record.
 
 from __future__ import annotations
 
-import json
 import os
 import shutil
 import subprocess
 import sys
-import traceback
 from dataclasses import replace
 from pathlib import Path
 from typing import Any
@@ -28,10 +26,10 @@ from imgui_bundle import imgui  # noqa: E402
 
 from app.gui import panel_sweep  # noqa: E402
 from app.gui.app import Lab  # noqa: E402
-from app.gui.runner import run_with_test  # noqa: E402
 from app.gui.state import AppState, load_preset  # noqa: E402
 from app.scenefiles import presets  # noqa: E402
 from tests.gui.frames import view_pixels  # noqa: E402
+from tests.gui.steps_loop import run_steps  # noqa: E402
 
 WINDOW = (1280, 720)
 Ctx = Any
@@ -147,29 +145,8 @@ def main(out: Path, shots: bool) -> int:
     lab = Lab(state, screenshot_dir=out / "screenshots")
     lab.dialogs.native = False
     lab.strict = True
-    results: dict[str, Any] = {}
     steps = STEPS + ([("shots", step_shots)] if shots else [])
-
-    def test(ctx: Ctx) -> None:
-        ctx.yield_(5)
-        for name, step in steps:
-            try:
-                data = step(ctx, lab, out)
-                data["engine_error"] = bool(ctx.is_error())
-                results[name] = data
-            except Exception:
-                results[name] = {"exception": traceback.format_exc()}
-            if ctx.is_error():
-                break
-
-    error = None
-    try:
-        run_with_test(lab, test, WINDOW)
-    except Exception as e:
-        error = str(e)
-    results["_engine"] = {"error": error, "frames": lab.frames}
-    (out / "results.json").write_text(json.dumps(results, indent=2, default=str))
-    return 0
+    return run_steps(lab, steps, out, out / "results.json", WINDOW)
 
 
 if __name__ == "__main__":

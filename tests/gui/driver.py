@@ -13,10 +13,8 @@ the comparisons that need a second, headless renderer.
 
 from __future__ import annotations
 
-import json
 import os
 import sys
-import traceback
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any
@@ -28,12 +26,12 @@ import numpy as np  # noqa: E402
 from imgui_bundle import imgui  # noqa: E402
 
 from app.gui.app import Lab  # noqa: E402
-from app.gui.runner import run_with_test  # noqa: E402
 from app.gui.state import AppState, load_preset  # noqa: E402
 from app.scenefiles import presets  # noqa: E402
 from app.scenefiles.images import load_scene_from_png  # noqa: E402
 from tests.gui.frames import view_pixels  # noqa: E402
 from tests.gui.instrument_steps import STEPS as INSTRUMENT_STEPS  # noqa: E402
+from tests.gui.steps_loop import run_steps  # noqa: E402
 
 WINDOW = (1280, 720)
 Ctx = Any  # imgui.test_engine.TestContext
@@ -415,28 +413,7 @@ def main(out: Path) -> int:
     lab = Lab(state, screenshot_dir=out / "screenshots")
     lab.dialogs.native = False  # type the paths: no zenity under Xvfb
     lab.strict = True  # a panel's exception fails the run
-    results: dict[str, Any] = {}
-
-    def test(ctx: Ctx) -> None:
-        ctx.yield_(5)
-        for name, step in STEPS:
-            try:
-                data = step(ctx, lab, out)
-                data["engine_error"] = bool(ctx.is_error())
-                results[name] = data
-            except Exception:
-                results[name] = {"exception": traceback.format_exc()}
-            if ctx.is_error():
-                break
-
-    error = None
-    try:
-        run_with_test(lab, test, WINDOW)
-    except Exception as e:  # the engine reports a failed step after the run
-        error = str(e)
-    results["_engine"] = {"error": error, "frames": lab.frames}
-    (out / "results.json").write_text(json.dumps(results, indent=2, default=str))
-    return 0
+    return run_steps(lab, STEPS, out, out / "results.json", WINDOW)
 
 
 if __name__ == "__main__":

@@ -10,10 +10,8 @@ renderer, which the window's code did not draw.
 
 from __future__ import annotations
 
-import json
 import os
 import sys
-import traceback
 from pathlib import Path
 from typing import Any
 
@@ -24,10 +22,10 @@ import numpy as np  # noqa: E402
 from imgui_bundle import imgui  # noqa: E402
 
 from app.gui.app import Lab  # noqa: E402
-from app.gui.runner import run_with_test  # noqa: E402
 from app.gui.state import AppState, load_preset  # noqa: E402
 from app.scenefiles import presets  # noqa: E402
 from tests.gui.frames import view_pixels  # noqa: E402
+from tests.gui.steps_loop import run_steps  # noqa: E402
 
 WINDOW = (1280, 720)
 Ctx = Any
@@ -123,27 +121,7 @@ def main(out: Path, scale: float) -> int:
     lab = Lab(state, screenshot_dir=out / "screenshots")
     lab.dialogs.native = False
     lab.strict = True
-    results: dict[str, Any] = {}
-
-    def test(ctx: Ctx) -> None:
-        ctx.yield_(5)
-        for name, run in JOURNEYS:
-            try:
-                results[name] = run(ctx, lab, out)
-                results[name]["engine_error"] = bool(ctx.is_error())
-            except Exception:
-                results[name] = {"exception": traceback.format_exc()}
-            if ctx.is_error():
-                break
-
-    error = None
-    try:
-        run_with_test(lab, test, WINDOW)
-    except Exception as e:
-        error = str(e)
-    results["_engine"] = {"error": error, "frames": lab.frames}
-    (out / "results.json").write_text(json.dumps(results, indent=2, default=str))
-    return 0
+    return run_steps(lab, JOURNEYS, out, out / "results.json", WINDOW)
 
 
 if __name__ == "__main__":

@@ -16,10 +16,8 @@ from __future__ import annotations
 
 import functools
 import itertools
-import json
 import shutil
 import sys
-import traceback
 from collections.abc import Callable
 from dataclasses import replace
 from pathlib import Path
@@ -35,10 +33,10 @@ from PIL import Image  # noqa: E402
 
 from app.gui import fonts, shortcuts, tooltips  # noqa: E402
 from app.gui.app import PANEL_WINDOW, Lab  # noqa: E402
-from app.gui.runner import run_with_test  # noqa: E402
 from app.gui.state import AppState, load_preset  # noqa: E402
 from app.model.scene import Camera, Light, LightType, Material, SceneObject  # noqa: E402
 from tests.gui.frames import view_pixels  # noqa: E402
+from tests.gui.steps_loop import run_steps  # noqa: E402
 
 WINDOW = (1280, 720)
 Ctx = Any
@@ -464,28 +462,7 @@ def main(out: Path) -> int:
     lab.dialogs.native = False
     lab.strict = True
     lab.warm_up = False  # keep the two cores for the steps
-    results: dict[str, Any] = {}
-
-    def test(ctx: Ctx) -> None:
-        ctx.yield_(5)
-        for name, step in STEPS:
-            try:
-                data = step(ctx, lab, out)
-                data["engine_error"] = bool(ctx.is_error())
-                results[name] = data
-            except Exception:
-                results[name] = {"exception": traceback.format_exc()}
-            if ctx.is_error():
-                break
-
-    error = None
-    try:
-        run_with_test(lab, test, WINDOW)
-    except Exception as e:
-        error = str(e)
-    results["_engine"] = {"error": error, "frames": lab.frames}
-    (out / "look.json").write_text(json.dumps(results, indent=2, default=str))
-    return 0
+    return run_steps(lab, STEPS, out, out / "look.json", WINDOW)
 
 
 if __name__ == "__main__":
