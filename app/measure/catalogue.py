@@ -1,16 +1,9 @@
 """The stability catalogue: stiff and extreme scenes the lab must draw right.
 
-Each Case is a small scene and the largest error its float32 GPU frame may
-show against the float64 reference, with the reason for that number
-(docs/lighting-model.md, "Tolerances"). A Sweep is a run of cases along one
-parameter, with the behaviour the picture must show along it (the highlight
-shrinks as n grows; the brightness never jumps at the terminator; a far point
-light becomes the directional light). `lightlab check` (app.measure.check) and
-tests/test_stability.py both run this catalogue.
-
-Tolerances are derived, not fitted: u = 2^-24 is float32's unit roundoff, and
-every figure below is a budget of u's (or of pow's exponent times them), argued
-in the doc. Nothing here knows GL.
+`catalogue()` gathers the single cases (catalogue_cases) and the sweeps
+(catalogue_sweeps); what a Case and a Sweep are, and how their tolerances are
+derived from float32's unit roundoff, is in catalogue_base. `lightlab check`
+(app.measure.check) and tests/test_stability.py both run this catalogue.
 """
 
 from __future__ import annotations
