@@ -25,8 +25,8 @@ EXIT_ENVIRONMENT = 1
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    parser = _parser()
-    args = parser.parse_args(argv)
+    argv_parser = parser()
+    args = argv_parser.parse_args(argv)
     # A reader that went away (`| head -1`) ends the output, not the work:
     # what is left to print goes nowhere, as with cat or grep.
     out, err = sys.stdout, sys.stderr
@@ -92,7 +92,8 @@ def _suppress_pipe(stream: TextIO | None = None) -> Iterator[None]:
             silence(fd)
 
 
-def _parser() -> argparse.ArgumentParser:
+def parser() -> argparse.ArgumentParser:
+    """The command line's argument parser (tests read the commands from it)."""
     p = argparse.ArgumentParser(
         prog="lightlab", description="Lighting Lab: the Phong illumination model, live."
     )

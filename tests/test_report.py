@@ -21,7 +21,7 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from app.cli import _parser
+from app.cli import parser
 from app.measure import report as rp
 from app.model.scene import Frequency, SpecularModel
 from app.reference import render as reference
@@ -260,7 +260,7 @@ def test_pareto_front() -> None:
 
 
 def test_report_command_in_the_parser() -> None:
-    args = _parser().parse_args(["report", "--quick", "-o", "out"])
+    args = parser().parse_args(["report", "--quick", "-o", "out"])
     assert args.quick and args.output == Path("out") and args.clock == "auto"
 
 

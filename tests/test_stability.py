@@ -168,7 +168,7 @@ def test_non_finite_positions_are_rejected() -> None:
 
 
 def test_check_is_a_command() -> None:
-    args = cli._parser().parse_args(["check"])
+    args = cli.parser().parse_args(["check"])
     assert args.func is cli._cmd_check
 
 
