@@ -1,57 +1,23 @@
 // The lab's lighting equation, one function per term (docs/lighting-model.md).
 // app/reference/terms.py is the same equation in float64 numpy with the same names.
 //
-// Options: Python (app/model/variants.py) overrides these #defines per scene, so a
-// scene compiles only the code it uses. The values here are the defaults.
-// FROM_PYTHON: a constant only Python sets (app/render/features.py): the enum
-// codes, MAX_LIGHTS and the numerical floors, each with one home there.
-
-#define SHADING_FLAT FROM_PYTHON
-#define SHADING_GOURAUD FROM_PYTHON
-#define SHADING_PHONG FROM_PYTHON
-#define SHADING SHADING_PHONG
-
-#define SPECULAR_PHONG FROM_PYTHON
-#define SPECULAR_BLINN FROM_PYTHON
-#define SPECULAR SPECULAR_BLINN
-
-#define SIDES_ONE FROM_PYTHON
-#define SIDES_TWO FROM_PYTHON
-#define SIDES_ABS FROM_PYTHON
-#define SIDES SIDES_ONE
-
-#define LOCAL_VIEWER 0
-#define NUM_DIRECTIONAL 1
-#define NUM_POINT 0
-#define NUM_SPOT 0
-#define ATTENUATION 0
-#define LIGHT_AMBIENT 0
-#define EMISSION 0
-#define TERM_AMBIENT 1
-#define TERM_DIFFUSE 1
-#define TERM_SPECULAR 1
-#define TERM_EMISSION 1
-#define CLAMP 1
-
-// What the fragment stage writes: the lit colour, or a teaching view of one
-// part of the equation (the GUI's term views, app.teaching.termviews for the CPU side).
-// Like SHADING it is compile-time even in the baseline: a view, not a value.
-#define OUTPUT_TOTAL FROM_PYTHON
-#define OUTPUT_N_DOT_L FROM_PYTHON
-#define OUTPUT_R_DOT_V FROM_PYTHON
-#define OUTPUT_N_DOT_H FROM_PYTHON
-#define OUTPUT_OVEREXPOSURE FROM_PYTHON
-#define OUTPUT OUTPUT_TOTAL
-
-// The all-features baseline (docs/variants.md): every option above except
-// SHADING is read at run time from a uniform of the same name (u_specular,
-// u_num_point, ...) and the light arrays hold MAX_LIGHTS of each type. The
-// benchmark measures the specialised variants against it; it is also the
-// fallback for a driver that cannot afford one program per scene. Shading
-// frequency stays compile-time: `flat` and `smooth` are qualifiers, not values.
-#define UBER 0
+// Options: every #define a scene sets (SHADING, SPECULAR, NUM_POINT, ...) is
+// declared once, as a field of app.model.variants.Variant, and arrives here in
+// the generated header below, with its default, its enum codes and its form in
+// code: OPT_X (COUNT_X and SLOTS_X for a light count), a compile-time constant
+// in a specialised build and the uniform u_x in the all-features baseline
+// (UBER, docs/variants.md). What each option means is written here: HAS_X, USE_X.
+// FROM_PYTHON: a constant only Python sets (app/render/features.py), each with
+// one home there.
 #define MAX_LIGHTS FROM_PYTHON  // app.model.scene.MAX_LIGHTS
 #define ATTENUATION_MIN_DENOMINATOR FROM_PYTHON  // app.model.floors
+#include "generated/options.glsl"
+
+// OUTPUT is what the fragment stage writes: the lit colour, or a teaching view
+// of one part of the equation (the GUI's term views, app.teaching.termviews for
+// the CPU side). Like SHADING it is compile-time even in the baseline: a view,
+// not a value. Shading frequency stays compile-time too: `flat` and `smooth`
+// are qualifiers, not values.
 
 // ---------------------------------------------------------------- features
 //
@@ -61,49 +27,6 @@
 // inside `#if HAS_X` as well (HAS_X: compiled at all), so a scene that does
 // not use the feature hands the compiler none of its text (the assembler
 // drops inactive #if branches). Rule: HAS_ in #if, USE_ in code.
-
-#if UBER
-uniform int u_specular, u_sides, u_local_viewer, u_attenuation, u_light_ambient,
-    u_emission, u_term_ambient, u_term_diffuse, u_term_specular, u_term_emission,
-    u_clamp;
-uniform int u_num_directional, u_num_point, u_num_spot;  // lights in use, <= MAX_LIGHTS
-#define OPT_SPECULAR u_specular
-#define OPT_SIDES u_sides
-#define OPT_LOCAL_VIEWER u_local_viewer
-#define OPT_ATTENUATION u_attenuation
-#define OPT_LIGHT_AMBIENT u_light_ambient
-#define OPT_EMISSION u_emission
-#define OPT_TERM_AMBIENT u_term_ambient
-#define OPT_TERM_DIFFUSE u_term_diffuse
-#define OPT_TERM_SPECULAR u_term_specular
-#define OPT_TERM_EMISSION u_term_emission
-#define OPT_CLAMP u_clamp
-#define COUNT_DIRECTIONAL u_num_directional
-#define COUNT_POINT u_num_point
-#define COUNT_SPOT u_num_spot
-// Array sizes: room for the most lights of each type a scene may have.
-#define SLOTS_DIRECTIONAL MAX_LIGHTS
-#define SLOTS_POINT MAX_LIGHTS
-#define SLOTS_SPOT MAX_LIGHTS
-#else
-#define OPT_SPECULAR SPECULAR
-#define OPT_SIDES SIDES
-#define OPT_LOCAL_VIEWER LOCAL_VIEWER
-#define OPT_ATTENUATION ATTENUATION
-#define OPT_LIGHT_AMBIENT LIGHT_AMBIENT
-#define OPT_EMISSION EMISSION
-#define OPT_TERM_AMBIENT TERM_AMBIENT
-#define OPT_TERM_DIFFUSE TERM_DIFFUSE
-#define OPT_TERM_SPECULAR TERM_SPECULAR
-#define OPT_TERM_EMISSION TERM_EMISSION
-#define OPT_CLAMP CLAMP
-#define COUNT_DIRECTIONAL NUM_DIRECTIONAL
-#define COUNT_POINT NUM_POINT
-#define COUNT_SPOT NUM_SPOT
-#define SLOTS_DIRECTIONAL NUM_DIRECTIONAL
-#define SLOTS_POINT NUM_POINT
-#define SLOTS_SPOT NUM_SPOT
-#endif
 
 // Compiled at all (for #if): always in the baseline, else when the scene uses it.
 #define HAS_SIDES_TWO (UBER || SIDES == SIDES_TWO)

@@ -12,8 +12,7 @@ import pytest
 from app.model.scene import MAX_LIGHTS, Frequency, Light, LightType, Scene, SceneObject, Shading
 from app.model.variants import Variant, variant_for
 from app.render.features import constants
-from app.render.source import ShaderSource, ShaderSourceError, assemble
-from app.resources import shaders_path
+from app.render.source import ShaderSource, ShaderSourceError, assemble, read_source
 
 VERTEX = "#version 330 core\nvoid main() { gl_Position = vec4(0.0); }\n"
 
@@ -53,6 +52,23 @@ def test_an_error_after_an_include_and_a_dropped_branch_names_the_stage_line(
     })
     log = compile_log(gl_context, assemble("main.frag", {}, root=root))
     assert "main.frag:8:" in log, log
+
+
+def test_an_error_in_the_generated_options_header_names_it(
+        gl_context: moderngl.Context, tmp_path: Path) -> None:
+    """The header generated from Variant's fields is a file of its own to the
+    compiler: a clash with it is reported at its line, under its name."""
+    root = write(tmp_path, {
+        "main.frag": "#version 330 core\n#define u_specular 1.0\n"
+                     '#include "generated/options.glsl"\nout vec4 c;\n'
+                     "void main() { c = vec4(1.0); }\n",
+    })
+    src = assemble("main.frag", {"UBER": 1}, root=root)
+    assert "generated/options.glsl" in src.files
+    header = read_source("generated/options.glsl").splitlines()
+    line = next(i for i, text in enumerate(header, 1) if text.startswith("uniform int u_specular"))
+    log = compile_log(gl_context, src)
+    assert f"generated/options.glsl:{line}:" in log, log
 
 
 def test_a_bare_location_is_rewritten_and_others_kept() -> None:
@@ -252,7 +268,7 @@ def test_every_line_handed_over_sits_at_its_own_file_and_line(stage: str,
     """Follow the #line directives as the compiler does: each line of the
     assembled text must be that line of that file (options aside)."""
     src = assemble(stage, variant.defines())
-    originals = {name: (shaders_path() / name).read_text().splitlines() for name in src.files}
+    originals = {name: read_source(name).splitlines() for name in src.files}
     file, number = 0, 1
     for line in src.text.splitlines():
         if line.startswith("#line "):

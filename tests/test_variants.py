@@ -22,7 +22,15 @@ from app.model.scene import (
     SpecularModel,
     Terms,
 )
-from app.model.variants import SIDES_CODES, SPECULAR_CODES, Output, Variant, enum_codes, variant_for
+from app.model.variants import (
+    SIDES_CODES,
+    SPECULAR_CODES,
+    Output,
+    Variant,
+    enum_codes,
+    options,
+    variant_for,
+)
 from app.reference import render as reference
 from app.render import features
 from app.render.source import assemble
@@ -152,13 +160,38 @@ def test_one_baseline_per_frequency_whatever_the_scene() -> None:
 
 
 def test_the_library_declares_every_option() -> None:
-    text = (shaders_path() / "lighting.glsl").read_text(encoding="utf-8")
-    declared = set(re.findall(r"^#define\s+([A-Z_]+)\s", text, flags=re.MULTILINE))
+    """Each option field is declared in the assembled library exactly once, with
+    its default, and has its run-time uniform and code form in the baseline."""
+    defaults = assemble("mesh.frag", {}).text
+    declared = re.findall(r"^#define\s+([A-Z_]+)\s+(\S+)", defaults, flags=re.MULTILINE)
+    names = [name for name, _ in declared]
     v = variant_for(scene(SUN))
-    assert set(v.defines()) | {"UBER"} <= declared
-    # Every run-time option of the baseline has its uniform, named after the define.
+    for f in options():
+        define = f.metadata["define"]
+        assert names.count(define) == 1, define
+    assert set(v.defines()) | {"UBER"} <= set(names)
+    value = dict(declared)
+    assert value["NUM_DIRECTIONAL"] == "1" and value["SPECULAR"] == "SPECULAR_BLINN"
+    assert value["UBER"] == "0"
+    base = assemble("mesh.frag", Variant.baseline(Frequency.PHONG).defines()).text
+    # Every run-time option of the baseline has its uniform, named after the define,
+    # and reaches the code through OPT_X or, for a light count, COUNT_X and SLOTS_X.
     for name in v.runtime_options():
-        assert re.search(rf"\bu_{name.lower()}\b", text), name
+        assert re.search(rf"\bu_{name.lower()}\b", base), name
+        forms = ([f"COUNT_{name[4:]} u_{name.lower()}", f"SLOTS_{name[4:]} MAX_LIGHTS"]
+                 if name.startswith("NUM_") else [f"OPT_{name} u_{name.lower()}"])
+        for form in forms:
+            assert f"#define {form}" in base, form
+        specialised = [f"COUNT_{name[4:]} {name}", f"SLOTS_{name[4:]} {name}"] \
+            if name.startswith("NUM_") else [f"OPT_{name} {name}"]
+        for form in specialised:
+            assert f"#define {form}" in defaults, form
+    # The GLSL file itself declares none of them: the Variant field is the one home.
+    library = re.sub(r"//[^\n]*", "", (shaders_path() / "lighting.glsl").read_text("utf-8"))
+    typed = set(re.findall(r"^#define\s+([A-Z_]+)\s", library, flags=re.MULTILINE))
+    assert not typed & {f.metadata["define"] for f in options()}
+    assert not re.search(r"^#define (OPT|COUNT|SLOTS)_", library, flags=re.MULTILINE)
+    assert "uniform int" not in library
 
 
 def test_python_sets_max_lights_the_floor_and_the_enum_codes() -> None:
@@ -181,9 +214,10 @@ def test_python_sets_max_lights_the_floor_and_the_enum_codes() -> None:
 def test_options_and_codes_come_from_the_variant_fields() -> None:
     """Each option field is one #define: none is forgotten, none is typed twice."""
     v = variant_for(scene(SUN, BULB, sides=Sides.ABS))
-    options = [f for f in dataclasses.fields(Variant) if "define" in f.metadata]
+    fields = [f for f in dataclasses.fields(Variant) if "define" in f.metadata]
+    assert fields == options()
     assert list(v.defines()) == ["SHADING", "OUTPUT", *v.runtime_options()]
-    assert len(v.runtime_options()) == len(options) - 1  # all but SHADING
+    assert len(v.runtime_options()) == len(fields) - 2  # all but SHADING and OUTPUT
     assert v.runtime_options()["SIDES"] == SIDES_CODES[Sides.ABS] == enum_codes()["SIDES_ABS"]
     assert v.runtime_options()["NUM_POINT"] == 1
 

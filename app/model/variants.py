@@ -1,7 +1,8 @@
 """Scene -> Variant: the structural features a scene uses, nothing more.
 
-A Variant decides which code is compiled (each field becomes a #define that
-shaders/lighting.glsl declares with its default); the continuous values a
+A Variant decides which code is compiled (each option field becomes a #define
+of shaders/lighting.glsl, declared from the field: app/render/features.py);
+the continuous values a
 slider moves stay uniforms, so moving a slider never recompiles. Pure Python:
 testable without a GL context.
 """
@@ -9,7 +10,7 @@ testable without a GL context.
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import dataclass, field, fields
+from dataclasses import Field, dataclass, field, fields
 from enum import Enum, IntEnum
 from typing import Any
 
@@ -35,22 +36,40 @@ class Output(IntEnum):
     OVEREXPOSURE = 4
 
 
-def option(define: str, *, codes: Mapping[Any, int] | None = None,
-           runtime: bool = True) -> dict[str, Any]:
-    """The metadata of a Variant field that is a shader option: compiled in as
-    `#define <define> <value>` (through `codes` for an enum), and in the
-    all-features baseline read from the uniform `u_<define in lower case>`
-    when `runtime`."""
-    return {"define": define, "codes": codes, "runtime": runtime}
+OUTPUT_CODES: Mapping[Output, int] = {o: int(o) for o in Output}
+
+
+def option(define: str, default: object, *, codes: Mapping[Any, int] | None = None,
+           runtime: bool = True, count: bool = False) -> dict[str, Any]:
+    """The metadata of a Variant field that is a shader option, its one
+    declaration: compiled in as `#define <define> <value>` (through `codes` for
+    an enum), and in the all-features baseline read from the uniform
+    `u_<define in lower case>` when `runtime`. `default` is the value the
+    shader library declares (what an assembly with no options compiles).
+    A `count` is a light count: its code form is a loop bound and an array
+    size (app/render/features.py generates all of these)."""
+    assert runtime or not count, "a light count is read at run time in the baseline"
+    return {"define": define, "default": default, "codes": codes, "runtime": runtime,
+            "count": count}
+
+
+def options() -> list[Field[Any]]:
+    """The Variant fields that are shader options, in declaration order."""
+    return [f for f in fields(Variant) if "define" in f.metadata]
+
+
+def encode(f: Field[Any], value: object) -> int:
+    """A field's value as the integer its #define carries."""
+    return _encode(value, f.metadata["codes"])
 
 
 def enum_codes() -> dict[str, int]:
     """Every enum option's codes by the shader's name for them, SHADING_FLAT,
     SPECULAR_BLINN, SIDES_ABS, OUTPUT_N_DOT_L...: the one source the GLSL's
     constants are generated from."""
-    codes: dict[str, int] = {f"OUTPUT_{o.name}": int(o) for o in Output}
-    for f in fields(Variant):
-        table = f.metadata.get("codes")
+    codes: dict[str, int] = {}
+    for f in options():
+        table = f.metadata["codes"]
         if table is not None:
             codes.update({f"{f.metadata['define']}_{key.name}": code
                           for key, code in table.items()})
@@ -66,31 +85,38 @@ def _encode(value: object, codes: Mapping[Any, int] | None) -> int:
 
 @dataclass(frozen=True)
 class Variant:
-    # Each field with `option(...)` is a #define of shaders/lighting.glsl:
-    # `defines()` and `runtime_options()` are generated from these.
-    frequency: Frequency = field(metadata=option("SHADING", codes=SHADING_CODES, runtime=False))
-    specular: SpecularModel = field(metadata=option("SPECULAR", codes=SPECULAR_CODES))
-    sides: Sides = field(metadata=option("SIDES", codes=SIDES_CODES))
-    local_viewer: bool = field(metadata=option("LOCAL_VIEWER"))
-    num_directional: int = field(metadata=option("NUM_DIRECTIONAL"))
-    num_point: int = field(metadata=option("NUM_POINT"))
-    num_spot: int = field(metadata=option("NUM_SPOT"))
+    # Each field with `option(...)` is a shader option, declared here only:
+    # `defines()`, `runtime_options()` and the GLSL's declarations (the option
+    # with its default, its enum codes, OPT_/COUNT_/SLOTS_ and the baseline's
+    # uniform; app/render/features.py) are generated from these.
+    frequency: Frequency = field(metadata=option("SHADING", Frequency.PHONG, codes=SHADING_CODES,
+                                                  runtime=False))
+    specular: SpecularModel = field(metadata=option("SPECULAR", SpecularModel.BLINN,
+                                                    codes=SPECULAR_CODES))
+    sides: Sides = field(metadata=option("SIDES", Sides.ONE, codes=SIDES_CODES))
+    local_viewer: bool = field(metadata=option("LOCAL_VIEWER", False))
+    num_directional: int = field(metadata=option("NUM_DIRECTIONAL", 1, count=True))
+    num_point: int = field(metadata=option("NUM_POINT", 0, count=True))
+    num_spot: int = field(metadata=option("NUM_SPOT", 0, count=True))
     # Some point or spot light is attenuated; some light carries its own
     # GL_AMBIENT colour; some object emits.
-    attenuation: bool = field(metadata=option("ATTENUATION"))
-    light_ambient: bool = field(metadata=option("LIGHT_AMBIENT"))
-    emission: bool = field(metadata=option("EMISSION"))
-    term_ambient: bool = field(metadata=option("TERM_AMBIENT"))
-    term_diffuse: bool = field(metadata=option("TERM_DIFFUSE"))
-    term_specular: bool = field(metadata=option("TERM_SPECULAR"))
-    term_emission: bool = field(metadata=option("TERM_EMISSION"))
-    clamp: bool = field(metadata=option("CLAMP"))
-    # The all-features baseline: every option but the shading frequency read
-    # from uniforms at run time (see `baseline` and docs/variants.md).
+    attenuation: bool = field(metadata=option("ATTENUATION", False))
+    light_ambient: bool = field(metadata=option("LIGHT_AMBIENT", False))
+    emission: bool = field(metadata=option("EMISSION", False))
+    term_ambient: bool = field(metadata=option("TERM_AMBIENT", True))
+    term_diffuse: bool = field(metadata=option("TERM_DIFFUSE", True))
+    term_specular: bool = field(metadata=option("TERM_SPECULAR", True))
+    term_emission: bool = field(metadata=option("TERM_EMISSION", True))
+    clamp: bool = field(metadata=option("CLAMP", True))
+    # The all-features baseline: every option but the shading frequency and
+    # the output read from uniforms at run time (see `baseline` and
+    # docs/variants.md). It is the UBER switch, not an option of its own.
     all_features: bool = False
     # A term view instead of the lit colour (per-pixel shading only). Like the
     # frequency, compile-time in the baseline too: it changes the output.
-    output: Output = Output.TOTAL
+    output: Output = field(default=Output.TOTAL,
+                           metadata=option("OUTPUT", Output.TOTAL, codes=OUTPUT_CODES,
+                                           runtime=False))
 
     @classmethod
     def baseline(cls, frequency: Frequency) -> Variant:
@@ -108,9 +134,8 @@ class Variant:
     def defines(self) -> dict[str, int]:
         """The #defines a program is compiled with. The baseline sets only the
         shading frequency; everything else it reads from `runtime_options`."""
-        compiled = {f.metadata["define"]: _encode(getattr(self, f.name), f.metadata["codes"])
-                    for f in fields(self) if "define" in f.metadata and not f.metadata["runtime"]}
-        compiled["OUTPUT"] = int(self.output)
+        compiled = {f.metadata["define"]: encode(f, getattr(self, f.name))
+                    for f in options() if not f.metadata["runtime"]}
         if self.all_features:
             return {**compiled, "UBER": 1}
         return {**compiled, **self.runtime_options()}
@@ -119,8 +144,8 @@ class Variant:
         """Every option except the shading frequency, by #define name: a
         specialised build compiles them in, the baseline reads each one from
         the uniform `u_<name in lower case>`."""
-        return {f.metadata["define"]: _encode(getattr(self, f.name), f.metadata["codes"])
-                for f in fields(self) if f.metadata.get("runtime")}
+        return {f.metadata["define"]: encode(f, getattr(self, f.name))
+                for f in options() if f.metadata["runtime"]}
 
     def label(self) -> str:
         """A short human-readable name, for the Stats panel and the bench."""

@@ -1,8 +1,9 @@
 """GLSL source assembly: #include, #define options, #if evaluation and #line bookkeeping.
 
 A stage file must start with `#version`. `#include "file"` pastes a file from
-the shaders folder (each file once; an include cycle or nesting deeper than
-MAX_INCLUDE_DEPTH is an error), and
+the shaders folder, or a header generated from Python (app.render.features:
+"generated/options.glsl", the Variant's options); each file once; an include
+cycle or nesting deeper than MAX_INCLUDE_DEPTH is an error. And
 `#line` directives keep the compiler's line numbers true to each file, so an
 error can be mapped back to "lighting.glsl:42". Python may only set an option
 the source declares with a default (`#define NAME value`); setting one that is
@@ -32,7 +33,7 @@ from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from app.render.features import PLACEHOLDER, constants, glsl_literal
+from app.render.features import PLACEHOLDER, constants, generated, glsl_literal
 from app.resources import shaders_path
 
 _INCLUDE = re.compile(r'^\s*#\s*include\s+"([^"]+)"\s*$')
@@ -99,6 +100,18 @@ def assemble(stage: str, defines: Mapping[str, int | float], root: Path | None =
     return ShaderSource("\n".join(lines) + "\n", files)
 
 
+def read_source(name: str, root: Path | None = None) -> str:
+    """One file an assembly may name: a generated header (app.render.features)
+    or a file of the shaders folder (`root`)."""
+    text = generated(name)
+    if text is not None:
+        return text
+    try:
+        return ((root or shaders_path()) / name).read_text(encoding="utf-8")
+    except OSError as e:
+        raise ShaderSourceError(f"{name}: cannot read the shader file ({e.strerror})") from None
+
+
 def _expand(
     root: Path,
     name: str,
@@ -114,10 +127,7 @@ def _expand(
         raise ShaderSourceError(f"{name}: includes nested deeper than {MAX_INCLUDE_DEPTH}")
     if name in files:
         return []  # each file once: the library has no include guards to forget
-    try:
-        text = (root / name).read_text(encoding="utf-8")
-    except OSError as e:
-        raise ShaderSourceError(f"{name}: cannot read the shader file ({e.strerror})") from None
+    text = read_source(name, root)
     index = len(files)
     files.append(name)
     out: list[str] = []
