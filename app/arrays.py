@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+
 import numpy as np
 import numpy.typing as npt
 
@@ -24,7 +26,23 @@ def unit_rows(vectors: npt.ArrayLike) -> FloatArray:
     return unit
 
 
-def unit3(v: tuple[float, float, float]) -> Vec3:
-    """A 3-tuple scaled to unit length (the caller guarantees it is not zero)."""
-    n = float(np.sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]))
+def unit3(v: Sequence[float], sign: float = 1.0) -> Vec3:
+    """A 3-vector scaled to length `sign` (the caller guarantees it is not zero):
+    -1 turns a light's direction into the unit vector towards it."""
+    n = float(np.sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2])) / sign
     return (v[0] / n, v[1] / n, v[2] / n)
+
+
+def unit_or(v: npt.ArrayLike, fallback: npt.ArrayLike) -> FloatArray:
+    """`v` scaled to unit length, or `fallback` for a vector too short to have
+    a direction (a direction a user typed as zero, a degenerate camera): the
+    GUI's geometry must draw something rather than NaN."""
+    a = np.asarray(v, dtype=np.float64)
+    n = float(np.linalg.norm(a))
+    unit: FloatArray = a / n if n > 1e-12 else np.asarray(fallback, dtype=np.float64)
+    return unit
+
+
+def vec3(v: Sequence[float] | npt.NDArray[np.floating]) -> Vec3:
+    """A 3-vector as the plain float triple the model's frozen dataclasses hold."""
+    return (float(v[0]), float(v[1]), float(v[2]))

@@ -20,6 +20,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
+from app.arrays import unit_or, vec3
 from app.geometry import meshes
 from app.model.scene import Camera, Light, LightType, Scene, Vec3
 from app.model.transforms import model_matrix, projection_matrix, view_matrix
@@ -163,18 +164,18 @@ def change_type(scene: Scene, index: int, kind: LightType, selected_object: int 
         if distance < 1e-9:
             return replace(light, type=kind)
         intensity = light.intensity / _attenuation_at(light, distance, radius)
-        return replace(light, type=kind, direction=_vec(towards_target / distance),
+        return replace(light, type=kind, direction=vec3(towards_target / distance),
                        intensity=intensity)
     if light.type in positional:
         position = np.asarray(light.position, dtype=float)
         if _inside_any(position, object_bounds(scene)):
             position = place_along(scene, position - target, target, radius, aspect)
-        moved = replace(light, type=kind, position=_vec(position))
+        moved = replace(light, type=kind, position=vec3(position))
     else:
         # Directional (or ambient) to positional: where its rays came from.
         position = place_along(scene, -_unit(light.direction), target, radius, aspect)
         distance = float(np.linalg.norm(position - target))
-        moved = replace(light, type=kind, position=_vec(position),
+        moved = replace(light, type=kind, position=vec3(position),
                         intensity=light.intensity * _attenuation_at(light, distance, radius))
     if kind is not LightType.SPOT:
         return moved
@@ -193,7 +194,7 @@ def aim_spot(light: Light, target: np.ndarray, radius: float, *, keep_cone: bool
     cutoff, exponent = light.spot_cutoff, light.spot_exponent
     if not (keep_cone and 0.6 * angular <= cutoff < 90.0):
         cutoff, exponent = max(SPOT_CONE_SHARE * angular, 1.0), SPOT_EXPONENT
-    return replace(light, direction=_vec(towards / distance), spot_cutoff=cutoff,
+    return replace(light, direction=vec3(towards / distance), spot_cutoff=cutoff,
                    spot_exponent=exponent)
 
 
@@ -233,7 +234,7 @@ def new_light(scene: Scene, selected_object: int | None = 0,
             best = (score, position, name)
     assert best is not None
     _, position, name = best
-    light = Light(type=LightType.POINT, position=_vec(position), intensity=NEW_LIGHT_INTENSITY)
+    light = Light(type=LightType.POINT, position=vec3(position), intensity=NEW_LIGHT_INTENSITY)
     return light, f"at the {name}" if name != "above" else "above"
 
 
@@ -248,10 +249,10 @@ def duplicate(scene: Scene, index: int, selected_object: int | None = 0,
     target, _ = target_of(scene, selected_object)
     towards_target = _unit(target - np.asarray(free.position, dtype=float))
     if light.type is LightType.DIRECTIONAL:
-        return replace(light, direction=_vec(towards_target)), where
+        return replace(light, direction=vec3(towards_target)), where
     moved = replace(light, position=free.position)
     if light.type is LightType.SPOT:
-        moved = replace(moved, direction=_vec(towards_target))
+        moved = replace(moved, direction=vec3(towards_target))
     return moved, where
 
 
@@ -260,10 +261,5 @@ def _inside_any(point: np.ndarray, bounds: list[Bounds]) -> bool:
 
 
 def _unit(v: np.ndarray | Vec3) -> np.ndarray:
-    a = np.asarray(v, dtype=float)
-    n = float(np.linalg.norm(a))
-    return a / n if n > 1e-12 else np.array([0.0, 0.0, 1.0])
-
-
-def _vec(v: np.ndarray) -> Vec3:
-    return (float(v[0]), float(v[1]), float(v[2]))
+    # A zero vector (a degenerate camera or direction) points at the viewer's +z.
+    return unit_or(v, (0.0, 0.0, 1.0))

@@ -12,6 +12,7 @@ from dataclasses import replace
 
 import numpy as np
 
+from app.arrays import unit_or, vec3
 from app.model.scene import Camera, Light, LightType, Projection, Vec3
 
 ORBIT_DEGREES_PER_PIXEL = 0.4
@@ -40,15 +41,6 @@ def drag_delta(pressed_now: bool, moved: bool, press: tuple[float, float],
     return delta
 
 
-def _vec(v: np.ndarray) -> Vec3:
-    return (float(v[0]), float(v[1]), float(v[2]))
-
-
-def _unit(v: np.ndarray) -> np.ndarray:
-    n = float(np.linalg.norm(v))
-    return v / n if n > 1e-12 else v
-
-
 def orbit(cam: Camera, dx_pixels: float, dy_pixels: float) -> Camera:
     target = np.asarray(cam.target, dtype=float)
     offset = np.asarray(cam.eye, dtype=float) - target
@@ -61,14 +53,16 @@ def orbit(cam: Camera, dx_pixels: float, dy_pixels: float) -> Camera:
     y, p = math.radians(yaw), math.radians(pitch)
     new_offset = distance * np.array([math.cos(p) * math.sin(y), math.sin(p),
                                       math.cos(p) * math.cos(y)])
-    return replace(cam, eye=_vec(target + new_offset), up=(0.0, 1.0, 0.0))
+    return replace(cam, eye=vec3(target + new_offset), up=(0.0, 1.0, 0.0))
 
 
 def pan(cam: Camera, dx_pixels: float, dy_pixels: float, view_height_pixels: int) -> Camera:
     eye = np.asarray(cam.eye, dtype=float)
     target = np.asarray(cam.target, dtype=float)
-    forward = _unit(target - eye)
-    right = _unit(np.cross(forward, np.asarray(cam.up, dtype=float)))
+    # A degenerate camera (eye on the target, up along the view) pans nowhere:
+    # a zero vector stays zero instead of turning into NaN.
+    forward = unit_or(target - eye, (0.0, 0.0, 0.0))
+    right = unit_or(np.cross(forward, np.asarray(cam.up, dtype=float)), (0.0, 0.0, 0.0))
     up = np.cross(right, forward)
     distance = float(np.linalg.norm(target - eye))
     # World units per pixel at the target's depth, so the scene follows the mouse.
@@ -76,7 +70,7 @@ def pan(cam: Camera, dx_pixels: float, dy_pixels: float, view_height_pixels: int
         else 2.0 * distance * math.tan(math.radians(cam.fov_y) / 2.0)
     per_pixel = world_height / max(view_height_pixels, 1)
     shift = (-dx_pixels * right + dy_pixels * up) * per_pixel
-    return replace(cam, eye=_vec(eye + shift), target=_vec(target + shift))
+    return replace(cam, eye=vec3(eye + shift), target=vec3(target + shift))
 
 
 def zoom(cam: Camera, wheel_steps: float) -> Camera:
@@ -92,7 +86,7 @@ def zoom(cam: Camera, wheel_steps: float) -> Camera:
     if distance < 1e-9:
         return cam
     new_distance = max(MIN_DISTANCE, min(MAX_DISTANCE, distance * 0.9 ** wheel_steps))
-    return replace(cam, eye=_vec(target + offset * (new_distance / distance)))
+    return replace(cam, eye=vec3(target + offset * (new_distance / distance)))
 
 
 def orbit_light(light: Light, center: Vec3, degrees: float) -> Light:

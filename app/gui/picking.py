@@ -11,12 +11,15 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
+from app.arrays import unit_or, vec3
 from app.geometry import meshes
 from app.model.scene import Light, LightType, Scene, Vec3
 from app.model.transforms import model_matrix, projection_matrix, view_matrix
 from app.render.glyphs import ARROW_DISTANCE, CONE_LENGTH
 
 HANDLE_RADIUS_PIXELS = 14.0
+# Where a light with a zero direction points: down the view, as the glyphs draw it.
+DOWN_VIEW = (0.0, 0.0, -1.0)
 
 
 def _view_proj(scene: Scene, width: int, height: int) -> np.ndarray:
@@ -91,11 +94,11 @@ def handles(scene: Scene) -> list[Handle]:
         if light.type in (LightType.POINT, LightType.SPOT):
             out.append(Handle(index, "position", light.position))
         if light.type is LightType.SPOT:
-            tip = np.asarray(light.position) + _unit(light.direction) * CONE_LENGTH
-            out.append(Handle(index, "direction", _vec(tip)))
+            tip = np.asarray(light.position) + unit_or(light.direction, DOWN_VIEW) * CONE_LENGTH
+            out.append(Handle(index, "direction", vec3(tip)))
         elif light.type is LightType.DIRECTIONAL:
-            tip = target - _unit(light.direction) * ARROW_DISTANCE
-            out.append(Handle(index, "direction", _vec(tip)))
+            tip = target - unit_or(light.direction, DOWN_VIEW) * ARROW_DISTANCE
+            out.append(Handle(index, "direction", vec3(tip)))
     return out
 
 
@@ -127,7 +130,7 @@ def drag_handle(scene: Scene, handle: Handle, width: int, height: int, x: float,
     light = scene.lights[handle.light]
     p = np.asarray(move_in_view_plane(scene, handle.point, width, height, x, y))
     if handle.kind == "position":
-        return replace(light, position=_vec(p))
+        return replace(light, position=vec3(p))
     if light.type is LightType.DIRECTIONAL:
         d = np.asarray(scene.camera.target, dtype=float) - p
     else:
@@ -135,17 +138,7 @@ def drag_handle(scene: Scene, handle: Handle, width: int, height: int, x: float,
     # A zero direction means nothing: keep the old one (the loader rejects it too).
     if float(np.linalg.norm(d)) < 1e-6:
         return light
-    return replace(light, direction=_vec(d / np.linalg.norm(d)))
-
-
-def _unit(v: Vec3) -> np.ndarray:
-    a = np.asarray(v, dtype=float)
-    n = float(np.linalg.norm(a))
-    return a / n if n > 1e-12 else np.array([0.0, 0.0, -1.0])
-
-
-def _vec(v: np.ndarray) -> Vec3:
-    return (float(v[0]), float(v[1]), float(v[2]))
+    return replace(light, direction=vec3(d / np.linalg.norm(d)))
 
 
 def move_in_view_plane(scene: Scene, position: tuple[float, float, float], width: int,

@@ -17,7 +17,6 @@ in the doc. Nothing here knows GL.
 
 from __future__ import annotations
 
-import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from typing import Protocol
@@ -188,6 +187,3 @@ def sphere(material: Material = SHINY, resolution: int = 48,
                        transform=transform or Transform())
 
 
-def unit(v: Sequence[float]) -> tuple[float, float, float]:
-    n = math.sqrt(sum(x * x for x in v))
-    return (v[0] / n, v[1] / n, v[2] / n)

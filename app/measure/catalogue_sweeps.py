@@ -11,6 +11,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from app.arrays import unit3
 from app.measure.catalogue_base import (
     BASE_TOLERANCE,
     CONVERGENCE_ERROR_U,
@@ -26,7 +27,6 @@ from app.measure.catalogue_base import (
     case,
     pow_error,
     sphere,
-    unit,
 )
 from app.model.scene import (
     Camera,
@@ -127,7 +127,7 @@ def terminator_sweep() -> Sweep:
 
 
 DISTANCES = (1e1, 1e2, 1e3, 1e4, 1e5, 1e6)
-_SUN_WAY = unit((0.4, 0.7, 0.6))  # from the scene towards the light
+_SUN_WAY = unit3((0.4, 0.7, 0.6))  # from the scene towards the light
 
 
 def _lit_from(light: Light) -> Scene:

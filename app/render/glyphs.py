@@ -15,6 +15,7 @@ import math
 import moderngl
 import numpy as np
 
+from app.arrays import unit_or
 from app.geometry import meshes
 from app.model.scene import Light, LightType, Scene
 from app.model.transforms import projection_matrix, view_direction, view_matrix
@@ -127,14 +128,8 @@ def _basis(axis: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return u, np.cross(axis, u)
 
 
-def _unit(v: tuple[float, float, float]) -> np.ndarray:
-    a = np.asarray(v, dtype=float)
-    n = float(np.linalg.norm(a))
-    return a / n if n > 1e-12 else np.array([0.0, 0.0, -1.0])
-
-
 def _arrow(light: Light, target: np.ndarray) -> np.ndarray:
-    d = _unit(light.direction)
+    d = unit_or(light.direction, (0.0, 0.0, -1.0))
     tip = target - d * ARROW_DISTANCE
     tail = tip - d * ARROW_LENGTH
     u, v = _basis(d)
@@ -147,7 +142,7 @@ def _arrow(light: Light, target: np.ndarray) -> np.ndarray:
 
 def _cone(light: Light) -> np.ndarray:
     apex = np.asarray(light.position, dtype=float)
-    axis = _unit(light.direction)
+    axis = unit_or(light.direction, (0.0, 0.0, -1.0))
     u, v = _basis(axis)
     cutoff = math.radians(min(light.spot_cutoff, MAX_DRAWN_CUTOFF))
     radius = CONE_LENGTH * math.tan(cutoff)

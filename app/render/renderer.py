@@ -21,6 +21,7 @@ from dataclasses import dataclass, replace
 import moderngl
 import numpy as np
 
+from app.arrays import unit3
 from app.geometry import meshes
 from app.model.colourmaps import COOLWARM
 from app.model.scene import (
@@ -364,14 +365,14 @@ class _LightUniforms:
             if not group:
                 continue
             if prefix == "dir":
-                prog.write("u_dir_L", [_unit(light.direction, -1.0) for light in group])
+                prog.write("u_dir_L", [unit3(light.direction, -1.0) for light in group])
                 continue
             prog.write(f"u_{prefix}_position", [light.position for light in group])
             if self.variant.attenuation:
                 prog.write(f"u_{prefix}_attenuation",
                               [light.attenuation for light in group])
             if prefix == "spot":
-                prog.write("u_spot_axis", [_unit(light.direction, 1.0) for light in group])
+                prog.write("u_spot_axis", [unit3(light.direction, 1.0) for light in group])
                 prog.write("u_spot_cos_cutoff",
                               [math.cos(math.radians(light.spot_cutoff)) for light in group])
                 prog.write("u_spot_exponent", [light.spot_exponent for light in group])
@@ -392,7 +393,7 @@ def _upload_term_view(prog: UniformWriter, term: TermView, scene: Scene) -> None
     if light is None or light.type is LightType.AMBIENT:
         term_light: tuple[float, ...] = (0.0, 0.0, 1.0, 0.0)
     elif light.type is LightType.DIRECTIONAL:
-        term_light = (*_unit(light.direction, -1.0), 0.0)
+        term_light = (*unit3(light.direction, -1.0), 0.0)
     else:
         term_light = (*light.position, 1.0)
     prog.write_declared({
@@ -444,6 +445,3 @@ def _object_matrices(transform: Transform) -> tuple[np.ndarray, np.ndarray]:
     return model, normal_matrix(model)
 
 
-def _unit(v: tuple[float, float, float], sign: float) -> tuple[float, float, float]:
-    n = math.sqrt(v[0] ** 2 + v[1] ** 2 + v[2] ** 2)
-    return (sign * v[0] / n, sign * v[1] / n, sign * v[2] / n)

@@ -118,11 +118,11 @@ def amplified_difference(a: npt.ArrayLike, b: npt.ArrayLike, gain: float = 8.0) 
     """The split view's difference image: clip(gain · |A - B|, 0, 1) per channel.
     Either image may be uint8 (divided by 255) or float in [0, 1]."""
 
-    def unit(x: npt.ArrayLike) -> FloatArray:
+    def as_float(x: npt.ArrayLike) -> FloatArray:
         arr = np.asarray(x)
         return arr / 255.0 if arr.dtype == np.uint8 else arr.astype(np.float64)
 
-    return np.clip(gain * np.abs(unit(a) - unit(b)), 0.0, 1.0)
+    return np.clip(gain * np.abs(as_float(a) - as_float(b)), 0.0, 1.0)
 
 
 # ---------------------------------------------------------------- N·L, R·V, N·H images
