@@ -14,14 +14,12 @@ from enum import StrEnum
 import numpy as np
 import numpy.typing as npt
 
-from app.arrays import FloatArray
+from app.arrays import RGB, FloatArray
 from app.model.scene import Frequency, LightType, Material, Scene, Sides, SpecularModel
 from app.model.variants import Output
 from app.render.renderer import TermView
 from app.scenefiles import presets
 from app.teaching.probe import LightProbe, Probe
-
-Colour = tuple[float, float, float]
 
 
 class SplitMode(StrEnum):
@@ -44,14 +42,14 @@ _OUTPUT = {TermMode.N_DOT_L: Output.N_DOT_L, TermMode.R_DOT_V: Output.R_DOT_V,
            TermMode.N_DOT_H: Output.N_DOT_H, TermMode.OVEREXPOSURE: Output.OVEREXPOSURE}
 
 # The course notes' diagram colours: distinct on a dark and a lit background.
-VECTOR_COLOURS: dict[str, Colour] = {
+VECTOR_COLOURS: dict[str, RGB] = {
     "N": (1.0, 1.0, 1.0),
     "L": (1.0, 0.85, 0.1),
     "V": (0.2, 0.85, 1.0),
     "R": (1.0, 0.3, 0.8),
     "H": (0.3, 1.0, 0.3),
 }
-NORMALS_COLOUR: Colour = (0.3, 0.9, 1.0)
+NORMALS_COLOUR: RGB = (0.3, 0.9, 1.0)
 ARROW_LENGTH = 0.6  # world units: a unit sphere's radius reads well against it
 HEAD = 0.12  # arrowhead length, a fraction of the arrow
 
@@ -87,7 +85,7 @@ def lit_lights(scene: Scene) -> list[int]:
 
 
 def term_view(scene: Scene, mode: TermMode, light_index: int,
-              marker: Colour) -> TermView | None:
+              marker: RGB) -> TermView | None:
     """What Renderer.draw should output, or None for the lit colour. A dot
     product view with no usable light falls back to the lit colour."""
     if mode is TermMode.OFF:
@@ -112,13 +110,13 @@ def light_probe(probe: Probe, light_index: int) -> LightProbe | None:
     return lights[0] if lights else None
 
 
-def probe_vectors(probe: Probe, light_index: int) -> list[tuple[str, FloatArray, Colour]]:
+def probe_vectors(probe: Probe, light_index: int) -> list[tuple[str, FloatArray, RGB]]:
     """(name, unit direction, colour) of N, L, V, R and, for Blinn, H at the
     probed point, for the light `light_probe` picks (its N is the one that
     light sees, after the side rule). Only N and V without a light."""
     point = probe.at_pixel
     lp = light_probe(probe, light_index)
-    out: list[tuple[str, FloatArray, Colour]] = []
+    out: list[tuple[str, FloatArray, RGB]] = []
     if lp is not None:
         out.append(("N", np.asarray(lp.N), VECTOR_COLOURS["N"]))
         out.append(("L", np.asarray(lp.L), VECTOR_COLOURS["L"]))

@@ -11,13 +11,13 @@ from collections.abc import Sequence
 import moderngl
 import numpy as np
 
+from app.arrays import RGB
 from app.model.scene import Scene
 from app.model.transforms import projection_matrix, view_direction, view_matrix
 from app.render import wide_lines
 from app.render.source import assemble
 from app.render.uniforms import UniformWriter
 
-Colour = tuple[float, float, float]
 # Floats per vertex: position and a zero normal (the overlay shader's layout).
 _STRIDE = 6 * 4
 
@@ -33,7 +33,7 @@ class OverlayLines:
             self.program, [(self._vbo, "3f 3f", "in_position", "in_normal")])
 
     def draw(self, scene: Scene, framebuffer: moderngl.Framebuffer,
-             groups: Sequence[tuple[np.ndarray, Colour]], *, depth_test: bool = True,
+             groups: Sequence[tuple[np.ndarray, RGB]], *, depth_test: bool = True,
              line_px: float = 2.0) -> None:
         """Each group: world-space segments (K, 2, 3) in one colour, drawn as
         quads `line_px` wide in the framebuffer's pixels (app.render.wide_lines).
