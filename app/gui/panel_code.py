@@ -9,6 +9,7 @@ import functools
 
 from imgui_bundle import hello_imgui, imgui
 
+from app.gui import fonts
 from app.gui.state import AppState
 from app.model.scene import Scene
 from app.teaching.codegen import fixed_function_c
@@ -38,8 +39,9 @@ def draw(state: AppState, sources: tuple[str, str, str] | None) -> None:
                 imgui.same_line()
                 imgui.text_disabled(f"variant: {sources[0]}")
             state.code_view_text = text
-            imgui.input_text_multiline(f"##{title}", text,
-                                       imgui.ImVec2(-1, hello_imgui.em_size(22.0)),
-                                       imgui.InputTextFlags_.read_only)
+            with fonts.monospace():
+                imgui.input_text_multiline(f"##{title}", text,
+                                           imgui.ImVec2(-1, hello_imgui.em_size(22.0)),
+                                           imgui.InputTextFlags_.read_only)
             imgui.end_tab_item()
     imgui.end_tab_bar()

@@ -30,6 +30,7 @@ from app.files import FileWriteError, write_file
 from app.grading import catalogue, runner
 from app.grading.catalogue import Exercise, ExerciseError
 from app.grading.grading import Grade
+from app.gui import fonts
 from app.gui.exercise_pictures import difference_rgb, draw_picture, reflow, split_rgb
 from app.gui.state import AppState
 from app.teaching.probe import probe
@@ -361,7 +362,8 @@ class ExercisePanel:
         log_h = hello_imgui.em_size(5.5)
         origin = imgui.get_cursor_screen_pos()
         self.editor_pos = (origin.x, origin.y)
-        self._editor().render("##glsl", imgui.ImVec2(0, -log_h))
+        with fonts.monospace():
+            self._editor().render("##glsl", imgui.ImVec2(0, -log_h))
         imgui.begin_child("##compile-log", imgui.ImVec2(0, 0), imgui.ChildFlags_.borders)
         errors = self.error_lines()
         if not errors:
