@@ -24,6 +24,7 @@ from imgui_bundle import hello_imgui, imgui
 
 from app.gui import (
     documents,
+    news,
     panel_camera,
     panel_code,
     panel_compare,
@@ -85,6 +86,7 @@ class Lab:
         self.recovery_prompt = (RecoveryPrompt(recovery, leftovers(recovery.folder, recovery.pid))
                                 if recovery is not None else None)
         self.shader_log = panel_shader_log.ShaderLog()
+        self.news = news.News()  # the status line's news while presenting (app/gui/news.py)
         self.exercise = panel_exercise.ExercisePanel()  # docs/exercises.md
         self.dialogs = Dialogs()
         self.screenshot_dir = screenshot_dir
@@ -226,6 +228,7 @@ class Lab:
         self._view_window(view_w, view_h)
         if not state.presentation:
             self._status_window(display.y - status_h, display.x, status_h)
+        self.news.draw(state)
         self.dialogs.draw(state)
         panel_shader_log.draw(self.shader_log)
         self._guarded("Exercise window", lambda: self.exercise.draw_window(self.state))

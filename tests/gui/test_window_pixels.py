@@ -18,6 +18,7 @@ from typing import Any
 
 import numpy as np
 import pytest
+from PIL import Image
 
 from app.reference.compare import frame_error
 from app.render.renderer import Renderer
@@ -207,3 +208,27 @@ def test_the_plots_draw_their_marks_for_the_probed_pixel(run: dict[str, Any]) ->
     # The marks (a point on each curve, a line at the probed value) and no
     # more: a shifted or scrolled panel would change most of it.
     assert 30 < changed.sum() < 0.1 * changed.size, f"{changed.sum()} panel pixels changed"
+
+
+def test_f12_while_presenting_shows_its_news_and_saves_the_view_alone(
+        run: dict[str, Any], renderer: Renderer) -> None:
+    """With the panels hidden there is no status bar: the news of a screenshot
+    shows in a box over the view's lower-left corner, and only for a while.
+    The file saved is the view alone, without the box."""
+    news = _shot(run, "window_news", "news")
+    height, width = news["image"].shape[:2]
+    assert news["rect"] == [0, 0, width, height], "presenting: the view fills the window"
+    assert news["file"] and news["file"] in news["status"]
+    expected = _render(renderer, news)
+    off = np.abs(news["image"] - expected).max(axis=-1) > 1
+    off &= _not_pointer(news, off.shape)
+    rows, cols = np.nonzero(off)
+    assert rows.size > 500, f"no news box on screen ({rows.size} pixels differ)"
+    assert rows.min() > 0.8 * height and cols.min() < 0.05 * width, \
+        f"the box is not in the lower-left corner (rows {rows.min()}..{rows.max()})"
+    gone = _shot(run, "window_news", "news_gone")
+    worst, share = _matches(gone, _render(renderer, gone))
+    assert worst <= 1, f"the box stays: the window is {worst}/255 off ({share:.2%})"
+    saved = np.asarray(Image.open(news["file"]).convert("RGB")).astype(int)
+    assert saved.shape == expected.shape
+    assert int(np.abs(saved - expected).max()) <= 1, "the screenshot file is not the view alone"

@@ -20,7 +20,14 @@ from imgui_bundle import imgui
 from app.gui.app import Lab
 from app.scenefiles import presets
 from tests.gui.instrument_steps import clean_scene
-from tests.gui.screen import cursor_at, flipped_blit, view_on_screen, view_rect, window_pixels
+from tests.gui.screen import (
+    SETTLE,
+    cursor_at,
+    flipped_blit,
+    view_on_screen,
+    view_rect,
+    window_pixels,
+)
 
 Ctx = Any
 
@@ -161,6 +168,30 @@ def step_window_plot_marks(ctx: Ctx, lab: Lab, out: Path) -> dict[str, Any]:
     return {"shots": shots.saved}
 
 
+def step_window_news(ctx: Ctx, lab: Lab, out: Path) -> dict[str, Any]:
+    """F12 while presenting: the window shows the news for a few seconds (the
+    status bar is hidden with the panels); the file it saved is the view alone."""
+    import time
+
+    from app.gui import news
+
+    clean_scene(ctx, lab)
+    shots = Shots(out, lab)
+    _off_the_panels(ctx, lab)
+    ctx.key_press(imgui.Key.tab)
+    ctx.yield_(SETTLE)
+    ctx.key_press(imgui.Key.f12)
+    saved = lab.last_screenshot
+    shots.keep("news", window_pixels(ctx, lab), status=lab.state.status,
+               file=str(saved) if saved is not None else None)
+    while time.monotonic() - lab.state.status_at < news.SECONDS + 0.3:
+        ctx.yield_()
+    shots.keep("news_gone", window_pixels(ctx, lab))
+    ctx.key_press(imgui.Key.tab)
+    ctx.yield_(3)
+    return {"shots": shots.saved}
+
+
 def _screen_size() -> tuple[int, int]:
     import glfw
 
@@ -172,4 +203,5 @@ STEPS: tuple[tuple[str, Callable[[Ctx, Lab, Path], dict[str, Any]]], ...] = (
     ("window_view", step_window_view),
     ("window_gestures", step_window_gestures),
     ("window_plot_marks", step_window_plot_marks),
+    ("window_news", step_window_news),
 )
