@@ -41,13 +41,21 @@ def colour(label: str, value: Vec3, owner: str, name: str, *,
     return changed, _clamp3(_vec(new), owner, name)
 
 
+# A slider's value is drawn over its grab; an opaque light grab under white
+# digits hides the one it sits on. Half-transparent, the digit keeps its contrast.
+GRAB_ALPHA = 0.45
+
+
 def projector_style() -> None:
     """Opaque popups, menus and tooltips: see-through ones over the 3D view
-    cannot be read on a projector."""
+    cannot be read on a projector. Slider grabs the value reads through."""
     style = imgui.get_style()
     for col in (imgui.Col_.popup_bg, imgui.Col_.window_bg):
         c = style.color_(col)
         style.set_color_(col, imgui.ImVec4(c.x, c.y, c.z, 1.0))
+    for col in (imgui.Col_.slider_grab, imgui.Col_.slider_grab_active):
+        c = style.color_(col)
+        style.set_color_(col, imgui.ImVec4(c.x, c.y, c.z, GRAB_ALPHA))
 
 
 def drag3(label: str, value: Vec3, owner: str, name: str, speed: float = 0.01) -> tuple[bool, Vec3]:
