@@ -55,6 +55,27 @@ def label(draw_list: imgui.ImDrawList, x: float, y: float, colour: int, text: st
     draw_list.add_text(imgui.ImVec2(x, y), colour, text)
 
 
+Box = tuple[float, float, float, float]  # x, y, width, height
+
+
+def spread(wanted: Sequence[Box], inside: tuple[float, float, float, float]) -> list[Box]:
+    """Each box at its wanted place, moved inside `inside` (x0, y0, x1, y1),
+    and where it would cover a box placed before it, moved down or up by
+    whole box heights to the nearest free place (it stays by its arrow)."""
+    placed: list[Box] = []
+    for x, y, w, h in wanted:
+        x = max(min(x, inside[2] - w), inside[0])
+        candidates = [y + k * h for k in (0, 1, -1, 2, -2, 3, -3, 4, -4)]
+        fits = [max(min(c, inside[3] - h), inside[1]) for c in candidates]
+        free = [c for c in fits if not any(_overlap((x, c, w, h), b) for b in placed)]
+        placed.append((x, free[0] if free else fits[0], w, h))
+    return placed
+
+
+def _overlap(a: Box, b: Box) -> bool:
+    return a[0] < b[0] + b[2] and b[0] < a[0] + a[2] and a[1] < b[1] + b[3] and b[1] < a[1] + a[3]
+
+
 def _probe(state: AppState, draw_list: imgui.ImDrawList, ox: float, oy: float, width: int,
            height: int, scale: float) -> None:
     result = state.current_probe()
@@ -73,14 +94,23 @@ def _probe(state: AppState, draw_list: imgui.ImDrawList, ox: float, oy: float, w
         return
     origin = np.asarray(result.at_pixel.point)
     half = imgui.get_font_size() / 2.0
+    pad = max(2.0, imgui.get_font_size() * 0.15)
+    names: list[tuple[str, int]] = []
+    wanted: list[Box] = []
     for name, d, rgb in instruments.probe_vectors(result, state.selected_light):
         tip = origin + instruments.ARROW_LENGTH * 1.1 * np.asarray(d)
         at = picking.screen_position(state.scene, width, height,
                                      (float(tip[0]), float(tip[1]), float(tip[2])))
         if at is not None:
-            col = imgui.get_color_u32(_rgba(rgb))
-            label(draw_list, ox + at[0] - half * 0.5, oy + at[1] - half, col, name,
-                  (ox, oy, ox + width, oy + height))
+            size = imgui.calc_text_size(name)
+            names.append((name, imgui.get_color_u32(_rgba(rgb))))
+            wanted.append((ox + at[0] - half * 0.5 - pad, oy + at[1] - half - pad * 0.5,
+                           size.x + 2 * pad, size.y + pad))
+    # Vectors that point the same way on screen (N and V both at the viewer)
+    # put their tips together: the labels must not print over each other.
+    for (name, col), (x, y, _, _) in zip(names, spread(wanted, (ox, oy, ox + width, oy + height)),
+                                         strict=True):
+        label(draw_list, x + pad, y + pad * 0.5, col, name)
     # The angles in the view's top left corner (below the split line's
     # names), where they cover no arrow.
     pad = imgui.get_font_size() * 0.6
