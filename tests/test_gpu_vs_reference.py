@@ -8,7 +8,19 @@ import itertools
 import numpy as np
 import pytest
 
-from app.model.scene import FlatNormal, Frequency, Scene, SceneObject
+from app.model.scene import (
+    Camera,
+    FlatNormal,
+    Frequency,
+    Light,
+    Material,
+    Scene,
+    SceneObject,
+    Shading,
+    Sides,
+    SpecularModel,
+    Transform,
+)
 from app.model.variants import Output
 from app.reference import render as reference
 from app.render.renderer import Renderer, TermView
@@ -51,6 +63,33 @@ def test_u8_within_one_level(renderer: Renderer, name: str, frequency: Frequency
     mask = _mask(ref, frequency)
     off = np.abs(gpu - ref.to_u8().astype(int)).max(axis=-1)[mask]
     assert np.mean(off <= 1) >= 0.999, f"{np.mean(off > 1):.3%} of pixels off by more than 1/255"
+
+
+@pytest.mark.parametrize("frequency", list(Frequency), ids=lambda f: f.value)
+def test_the_back_of_a_face_lit_from_straight_behind_has_no_highlight(
+        renderer: Renderer, frequency: Frequency) -> None:
+    """One-sided lighting lights the back of a face with its front normal. With
+    the sun straight behind it and an infinite viewer, L = -V exactly: Blinn's
+    half vector L + V is zero and has no direction, so the highlight is zero
+    (safe_normalize's guard), not whatever a made-up direction would give."""
+    scene = Scene(
+        camera=Camera(eye=(0.0, 0.0, 4.0)),
+        shading=Shading(frequency=frequency, specular=SpecularModel.BLINN, sides=Sides.ONE,
+                        local_viewer=False),
+        lights=(Light(direction=(0.0, 0.0, 1.0)),),  # travelling towards the viewer
+        objects=(SceneObject(mesh="plane", resolution=4,  # its normal turned to -z
+                             transform=Transform(rotation=(-90.0, 0.0, 0.0),
+                                                 scale=(2.0, 1.0, 2.0)),
+                             material=Material(ka=(0.0, 0.0, 0.0), kd=(0.5, 0.5, 0.5),
+                                               ks=(1.0, 1.0, 1.0), shininess=1.0)),),
+    )
+    gpu = renderer.render_image(scene, W, H, dtype="f32").astype(np.float64)
+    ref = reference.render(scene, W, H)
+    mask = _mask(ref, frequency)
+    assert mask.mean() > 0.3, "the plane should fill most of the frame"
+    # kd·Ld·(N·L) with N·L = 1, and nothing from the specular term.
+    assert np.allclose(ref.color[mask], 0.5, atol=1e-12)
+    assert np.abs(gpu - ref.color)[mask].max() <= FLOAT_TOLERANCE
 
 
 def test_unclamped_float_matches_reference(renderer: Renderer) -> None:
