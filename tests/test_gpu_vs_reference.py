@@ -72,14 +72,14 @@ def test_the_back_of_a_face_lit_from_straight_behind_has_no_highlight(
     the sun straight behind it and an infinite viewer, L = -V exactly: Blinn's
     half vector L + V is zero and has no direction, so the highlight is zero
     (safe_normalize's guard), not whatever a made-up direction would give."""
+    # The floor's underside seen from below, the sun overhead: N = +y, L = +y,
+    # V = -y. A made-up H (any direction with N·H > 0) would light it.
     scene = Scene(
-        camera=Camera(eye=(0.0, 0.0, 4.0)),
+        camera=Camera(eye=(0.0, -4.0, 0.0), up=(0.0, 0.0, 1.0)),
         shading=Shading(frequency=frequency, specular=SpecularModel.BLINN, sides=Sides.ONE,
                         local_viewer=False),
-        lights=(Light(direction=(0.0, 0.0, 1.0)),),  # travelling towards the viewer
-        objects=(SceneObject(mesh="plane", resolution=4,  # its normal turned to -z
-                             transform=Transform(rotation=(-90.0, 0.0, 0.0),
-                                                 scale=(2.0, 1.0, 2.0)),
+        lights=(Light(direction=(0.0, -1.0, 0.0)),),
+        objects=(SceneObject(mesh="plane", resolution=4, transform=Transform(scale=(2.0, 1.0, 2.0)),
                              material=Material(ka=(0.0, 0.0, 0.0), kd=(0.5, 0.5, 0.5),
                                                ks=(1.0, 1.0, 1.0), shininess=1.0)),),
     )
