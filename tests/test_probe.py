@@ -26,6 +26,8 @@ from app.model.scene import (
 )
 from app.model.transforms import view_direction
 from app.reference import render as reference
+from app.reference.light_geometry import light_geometry
+from app.reference.world_meshes import world_meshes
 from app.teaching import probe as pr
 from tests import scenes
 
@@ -125,8 +127,8 @@ def test_light_on_the_surface_point_is_taken_as_straight_above() -> None:
     # The doc's guard for d = 0: L is the side normal, attenuation at d = 0, no NaN.
     light = Light(type=LightType.POINT, position=(0.0, 0.0, 0.0), attenuation=(2.0, 1.0, 1.0))
     scene = _facing_scene(light, sides=Sides.TWO)
-    vec = pr.light_vectors(scene, light, (0.0, 0.0, 0.0), (0.0, 0.0, 1.0), (0.0, 0.0, 1.0),
-                           False)
+    vec = light_geometry(light, scene.shading.sides, (0.0, 0.0, 0.0), (0.0, 0.0, 1.0),
+                         (0.0, 0.0, 1.0), False)
     np.testing.assert_allclose(vec.L, (0.0, 0.0, -1.0), atol=0)  # the back face's normal
     assert float(vec.n_dot_l) == 1.0 and float(vec.distance) == 0.0
     assert float(vec.attenuation) == 0.5
@@ -181,7 +183,7 @@ def test_flat_pixel_is_its_provoking_vertex_with_the_face_normal() -> None:
     scene = scenes.with_shading(scenes.point_on_sphere_and_floor(), frequency=Frequency.FLAT)
     p = pr.probe(scene, W, H, 20, 14)
     assert p is not None and len(p.vertices) == 1 and p.weights == (1.0,)
-    geometry = pr.world_geometry(scene.objects)
+    geometry = world_meshes(scene.objects)
     triangle = np.flatnonzero(
         (geometry.triangle_object == p.object_index) & (geometry.triangle_local == p.triangle)
     )[0]
@@ -363,7 +365,7 @@ def test_gpu_value_is_read_from_the_frame() -> None:
 
 def test_normal_segments_start_on_the_surface_along_the_lit_normals() -> None:
     scene = scenes.point_on_sphere_and_floor()
-    geometry = pr.world_geometry(scene.objects)
+    geometry = world_meshes(scene.objects)
     smooth = pr.normal_segments(scene, length=0.25)
     assert smooth.shape == (len(geometry.positions), 2, 3)
     np.testing.assert_allclose(smooth[:, 0], geometry.positions, atol=0)
@@ -386,7 +388,7 @@ def _glu_gl_flat() -> Scene:
 def test_gl_flat_probe_equals_reference_and_lights_the_last_vertex_with_its_normal() -> None:
     scene = _glu_gl_flat()
     image = reference.render(scene, W, H)
-    geometry = pr.world_geometry(scene.objects)
+    geometry = world_meshes(scene.objects)
     checked = 0
     for y in range(0, H, 4):
         for x in range(0, W, 4):

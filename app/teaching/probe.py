@@ -43,7 +43,6 @@ from app.arrays import RGB, Flags, FloatArray
 from app.model.scene import (
     FlatNormal,
     Frequency,
-    Light,
     LightType,
     Material,
     Scene,
@@ -52,33 +51,14 @@ from app.model.scene import (
     Terms,
     Vec3,
 )
-from app.reference.light_geometry import LightGeometry, light_geometry
 from app.reference.raycast import cast_pixel
 from app.reference.shading import LightTerms, ambient, shade
 from app.reference.surface import interpolate, surface_at
 from app.reference.terms import diffuse, specular, view_vector
-from app.reference.world_meshes import WorldMeshes, world_meshes
+from app.reference.world_meshes import world_meshes
 from app.teaching import equation
 
 CHANNEL_NAMES = equation.CHANNEL_NAMES
-
-# The names this module used to define (tests and the term views import them).
-WorldGeometry = WorldMeshes
-world_geometry = world_meshes
-LightVectors = LightGeometry
-
-
-def light_vectors(
-    scene: Scene,
-    light: Light,
-    P: npt.ArrayLike,  # noqa: N803 (the doc's symbols)
-    N: npt.ArrayLike,  # noqa: N803
-    V: npt.ArrayLike,  # noqa: N803
-    front_facing: npt.ArrayLike,
-) -> LightGeometry:
-    """app.reference.light_geometry.light_geometry under the scene's side rule."""
-    return light_geometry(light, scene.shading.sides, P, N, V, front_facing)
-
 
 def normal_segments(scene: Scene, length: float = 0.1) -> FloatArray:
     """(K, 2, 3) world-space line segments showing the normals the lighting
