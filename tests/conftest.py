@@ -9,7 +9,7 @@ from pathlib import Path
 import moderngl
 import pytest
 
-from app.render.context import headless_context
+from app.render.context import as_if_first_use, headless_context
 from app.render.renderer import Renderer
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -34,6 +34,14 @@ def renderer(session_renderer: Renderer) -> Iterator[Renderer]:
     assert ctx.error == "GL_NO_ERROR", "a GL error was pending before the test"
     yield session_renderer
     assert ctx.error == "GL_NO_ERROR", "the test left a GL error"
+
+
+@pytest.fixture
+def first_context_use() -> Iterator[None]:
+    """The test runs as if no headless context had been made yet (as in a
+    fresh process); the session's context is back for the next test."""
+    with as_if_first_use():
+        yield
 
 
 @pytest.fixture(autouse=True, scope="session")

@@ -4,8 +4,6 @@ from __future__ import annotations
 
 import dataclasses
 import re
-import shutil
-import subprocess
 from pathlib import Path
 
 import numpy as np
@@ -15,35 +13,16 @@ from app.model.scene import FlatNormal, Frequency, Sides, SpecularModel
 from app.render.renderer import Renderer
 from app.scenefiles import presets
 from app.teaching.codegen import fixed_function_c
+from tests.c_compile import compile_c, needs_cc
 from tests.conftest import PRESETS
 from tests.fixed_function import render_fixed_function_many
 from tests.scenes import with_shading
-
-CC = shutil.which("cc") or shutil.which("gcc")
-needs_cc = pytest.mark.skipif(CC is None, reason="no C compiler (apt-get install gcc)")
-
-
-REPO = Path(__file__).resolve().parents[1]
-# The original GLUT's glutSolidSphere (gluSphere): freeglut's draws another mesh.
-GLUT_SPHERE = REPO / "tests" / "glut_sphere.c"
-
-
-def _compile(source: str, folder: Path, name: str, shared: bool) -> Path:
-    c = folder / f"{name}.c"
-    c.write_text(source)
-    out = folder / (f"lib{name}.so" if shared else f"{name}.o")
-    flags = ["-shared", "-fPIC"] if shared else ["-c"]
-    extra = [str(GLUT_SPHERE), "-lGL", "-lGLU"] if shared else []
-    run = subprocess.run([CC, "-std=c99", "-Wall", "-Wextra", "-Werror", *flags, str(c), "-o",
-                          str(out), *extra], capture_output=True, text=True)
-    assert run.returncode == 0, run.stderr
-    return out
 
 
 @needs_cc
 @pytest.mark.parametrize("path", sorted(PRESETS.glob("*.toml")), ids=lambda p: p.stem)
 def test_every_preset_compiles_as_c(tmp_path: Path, path: Path) -> None:
-    _compile(fixed_function_c(presets.load(path)), tmp_path, path.stem, shared=False)
+    compile_c(fixed_function_c(presets.load(path)), tmp_path, path.stem, shared=False)
 
 
 def _fixed_function_version(scene: presets.Scene) -> presets.Scene:
@@ -79,7 +58,7 @@ def test_the_generated_code_draws_the_labs_image(tmp_path: Path, renderer: Rende
     scenes, jobs = [], []
     for name in names:
         scene = extra.get(name) or _fixed_function_version(presets.load(PRESETS / f"{name}.toml"))
-        library = _compile(fixed_function_c(scene), tmp_path, name.replace("-", "_"), True)
+        library = compile_c(fixed_function_c(scene), tmp_path, name.replace("-", "_"), True)
         scenes.append(scene)
         jobs.append((scene, w, h, str(library)))
     images = render_fixed_function_many(jobs)

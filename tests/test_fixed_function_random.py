@@ -16,7 +16,6 @@ from __future__ import annotations
 
 import dataclasses
 import math
-import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -44,6 +43,8 @@ from app.model.scene import (
 from app.render.renderer import Renderer
 from app.resources import presets_path
 from app.scenefiles import presets
+from tests.c_compile import CC, NO_CC, compile_library
+from tests.conftest import ROOT
 from tests.ff_compare import Comparison, compare, id_scene, worst_interior
 from tests.fixed_function import Job, Program, render_fixed_function_many
 
@@ -57,8 +58,6 @@ MIN_INTERIOR = 150  # pixels of a 64 x 64 frame a random scene must compare
 # the scenes it applies to (those where it changes anything at all).
 CONTROL_MIN_SHARE = 0.6
 
-REPO = Path(__file__).resolve().parents[1]
-CC = shutil.which("cc") or shutil.which("gcc")
 
 
 # ---------------------------------------------------------------- random scenes
@@ -257,13 +256,9 @@ def test_each_convention_fails_the_random_set(
 @pytest.fixture(scope="module")
 def light_c(tmp_path_factory: pytest.TempPathFactory) -> str:
     if CC is None:
-        pytest.skip("no C compiler (apt-get install gcc)")
-    library = tmp_path_factory.mktemp("light_c") / "liblight.so"
-    run = subprocess.run([CC, "-std=c99", "-Wall", "-Wextra", "-Werror", "-shared", "-fPIC",
-                          str(REPO / "tests" / "light_c.c"), str(REPO / "tests" / "glut_sphere.c"),
-                          "-o", str(library), "-lGL", "-lGLU"],
-                         capture_output=True, text=True, check=False)
-    assert run.returncode == 0, run.stderr
+        pytest.skip(NO_CC)
+    library = compile_library([ROOT / "tests" / "light_c.c"],
+                              tmp_path_factory.mktemp("light_c") / "liblight.so")
     return str(library)
 
 
@@ -282,7 +277,7 @@ def test_course_init_is_light_c_to_the_last_pixel(
     """`lightlab render course-init -o c.png --size 500x500` against light.c's display()."""
     out = tmp_path / "c.png"
     run = subprocess.run([sys.executable, "-m", "app", "render", "course-init", "-o", str(out),
-                          "--size", "500x500"], cwd=REPO, capture_output=True, text=True,
+                          "--size", "500x500"], cwd=ROOT, capture_output=True, text=True,
                          check=False)
     assert run.returncode == 0, run.stderr
     lab = iio.imread(out)[..., :3].astype(int)

@@ -274,7 +274,7 @@ def test_a_file_object_needs_a_path() -> None:
 
 def test_the_code_view_draws_a_file_mesh_from_vertex_arrays(tmp_path: Path) -> None:
     from app.teaching.codegen import fixed_function_c
-    from tests.test_codegen import CC, _compile
+    from tests.c_compile import CC, compile_c
 
     path = tmp_path / "box.stl"
     trimesh.creation.box().export(path)
@@ -284,7 +284,7 @@ def test_the_code_view_draws_a_file_mesh_from_vertex_arrays(tmp_path: Path) -> N
     assert "glDrawElements(GL_TRIANGLES" in code
     assert "box.stl, 12 triangles over 24 vertices" in code
     if CC is not None:
-        _compile(code, tmp_path, "box", shared=False)
+        compile_c(code, tmp_path, "box", shared=False)
 
 
 def test_the_probe_explains_a_pixel_of_a_file_mesh(bunny: dict[str, Path]) -> None:

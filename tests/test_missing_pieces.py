@@ -67,6 +67,7 @@ def test_a_window_below_opengl_3_3(monkeypatch: pytest.MonkeyPatch, tmp_path: Pa
     assert "OpenGL 3.3" in line and "3.1 Mesa" in line and "libgl1-mesa-dri" in line
 
 
+@pytest.mark.usefixtures("first_context_use")  # as in a fresh process
 @pytest.mark.parametrize("message", ["eglCreateContext failed (0x3009)",
                                      "The version required is not supported"])
 def test_headless_below_opengl_3_3(monkeypatch: pytest.MonkeyPatch, tmp_path: Path,
@@ -75,7 +76,6 @@ def test_headless_below_opengl_3_3(monkeypatch: pytest.MonkeyPatch, tmp_path: Pa
         raise Exception(message)  # what glcontext raises when 3.3 cannot be had
 
     monkeypatch.setattr(moderngl, "create_standalone_context", old_gl)
-    monkeypatch.setattr("app.render.context._SHARED", [])  # as in a fresh process
     assert cli.main(["render", "phong-full", "-o", str(tmp_path / "x.png")]) == 1
     line = _one_line(capsys)
     assert "OpenGL 3.3" in line and message in line and "libgl1-mesa-dri" in line

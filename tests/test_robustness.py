@@ -223,6 +223,7 @@ def test_killing_a_save_at_any_moment_leaves_a_whole_file(tmp_path: Path) -> Non
     assert target.exists(), "some save should have completed in 25 tries"
 
 
+@pytest.mark.usefixtures("first_context_use")  # as in a fresh process
 def test_no_opengl_is_one_line_naming_the_package(monkeypatch: pytest.MonkeyPatch,
                                                   tmp_path: Path,
                                                   capsys: pytest.CaptureFixture[str]) -> None:
@@ -232,7 +233,6 @@ def test_no_opengl_is_one_line_naming_the_package(monkeypatch: pytest.MonkeyPatc
         raise Exception("libEGL.so: cannot open shared object file")
 
     monkeypatch.setattr(moderngl, "create_standalone_context", no_egl)
-    monkeypatch.setattr("app.render.context._SHARED", [])  # as in a fresh process
     status = cli.main(["render", "phong-full", "-o", str(tmp_path / "x.png")])
     err = capsys.readouterr().err.strip().splitlines()
     assert status == 1

@@ -167,9 +167,9 @@ def test_non_finite_positions_are_rejected() -> None:
 # ---------------------------------------------------------------- lightlab check
 
 
-def test_check_is_a_command() -> None:
-    args = cli.parser().parse_args(["check"])
-    assert args.func is cli._cmd_check
+def test_check_is_a_command(monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setattr(check, "run_check", lambda *_: 7)
+    assert cli.main(["check"]) == 7  # `lightlab check` runs the check, with its status
 
 
 def test_check_exits_non_zero_on_a_failure(monkeypatch: pytest.MonkeyPatch,

@@ -30,6 +30,13 @@ class GlfwWindow:
         glfw.set_drop_callback(self.handle, self._drop_callback)
 
     @property
+    def drop_callback(self) -> Callable[[Any, list[str]], None] | None:
+        """The function glfw calls on a drop (None before on_drop): public so a
+        test can drop files as glfw does, without a file manager to drag from."""
+        callback: Callable[[Any, list[str]], None] | None = self._drop_callback
+        return callback
+
+    @property
     def fullscreen(self) -> bool:
         # pyglfw returns a NULL ctypes pointer, not None, for a window: test its truth.
         return bool(glfw.get_window_monitor(self.handle))

@@ -6,6 +6,9 @@ EGL and never needs a display.
 
 from __future__ import annotations
 
+from collections.abc import Iterator
+from contextlib import contextmanager
+
 import moderngl
 
 GL_REQUIRED = 330
@@ -38,6 +41,22 @@ def headless_context() -> moderngl.Context:
         ) from None
     _SHARED.append(ctx)
     return ctx
+
+
+@contextmanager
+def as_if_first_use() -> Iterator[None]:
+    """Within the block, headless_context() behaves as in a fresh process.
+
+    For tests of the first-use path (no libEGL, a Mesa below 3.3) in a process
+    that already holds its context; the held context is put back afterwards,
+    never released. A context made inside the block is dropped (not released).
+    """
+    held = list(_SHARED)
+    _SHARED.clear()
+    try:
+        yield
+    finally:
+        _SHARED[:] = held
 
 
 def window_context() -> moderngl.Context:

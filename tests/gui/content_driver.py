@@ -29,7 +29,7 @@ from app.gui.app import Lab  # noqa: E402
 from app.gui.state import AppState, load_preset  # noqa: E402
 from app.scenefiles import presets  # noqa: E402
 from tests.gui.frames import view_pixels  # noqa: E402
-from tests.gui.steps_loop import run_steps  # noqa: E402
+from tests.gui.steps_loop import drop_files, run_steps  # noqa: E402
 
 WINDOW = (1280, 720)
 Ctx = Any
@@ -59,7 +59,7 @@ def step_drop_mesh(ctx: Ctx, lab: Lab, out: Path) -> dict[str, Any]:
     path = out / "bunny.obj"
     lumpy_torus(path)
     before = len(lab.state.scene.objects)
-    lab._dropped([path])  # what the window's drop callback calls
+    dropped = drop_files(lab, [path])
     ctx.yield_(3)
     added = len(lab.state.scene.objects) - before
     status = lab.state.status
@@ -77,7 +77,8 @@ def step_drop_mesh(ctx: Ctx, lab: Lab, out: Path) -> dict[str, Any]:
     pixels = view_pixels(ctx, lab)
     np.save(out / "mesh-view.npy", pixels)
     (out / "mesh-scene.toml").write_text(presets.dumps(lab.state.scene))
-    return {"added": added, "status": status, "mesh": lab.state.scene.objects[0].mesh,
+    return {"dropped": dropped, "added": added, "status": status,
+            "mesh": lab.state.scene.objects[0].mesh,
             "path": lab.state.scene.objects[0].path, "objects": len(lab.state.scene.objects)}
 
 

@@ -31,7 +31,7 @@ from app.scenefiles import presets  # noqa: E402
 from app.scenefiles.images import load_scene_from_png  # noqa: E402
 from tests.gui.frames import view_pixels  # noqa: E402
 from tests.gui.instrument_steps import STEPS as INSTRUMENT_STEPS  # noqa: E402
-from tests.gui.steps_loop import run_steps  # noqa: E402
+from tests.gui.steps_loop import drop_files, run_steps  # noqa: E402
 
 WINDOW = (1280, 720)
 Ctx = Any  # imgui.test_engine.TestContext
@@ -193,11 +193,8 @@ def step_drop(ctx: Ctx, lab: Lab, out: Path) -> dict[str, Any]:
     expected = load_scene_from_png(shot) if shot else None
     state.edit(replace(state.scene, background=(0.5, 0.1, 0.1)))
     state.mark_saved(out / "scratch2.toml")
-    window = lab.window
-    callback = getattr(window, "_drop_callback", None)
-    if callback is None or shot is None:
+    if shot is None or not drop_files(lab, [shot]):
         return {"registered": False}
-    callback(getattr(window, "handle", None), [str(shot)])
     settle(ctx)
     return {"registered": True, "restored": state.scene == expected, "status": state.status}
 

@@ -41,3 +41,14 @@ def run_steps(lab: Lab, steps: Sequence[tuple[str, Step]], out: Path, results_pa
     results["_engine"] = {"error": error, "frames": lab.frames}
     results_path.write_text(json.dumps(results, indent=2, default=str))
     return 0
+
+
+def drop_files(lab: Lab, paths: Sequence[Path]) -> bool:
+    """Drop `paths` on the lab's window as glfw does: the callback the window
+    registered with glfw, called with glfw's arguments. False when the window
+    took no drops (no pyglfw), so the step can say so."""
+    callback = getattr(lab.window, "drop_callback", None)
+    if callback is None:
+        return False
+    callback(getattr(lab.window, "handle", None), [str(p) for p in paths])
+    return True
