@@ -1,5 +1,7 @@
 """Mechanism 1, the one write path: atomic writes, temporaries removed on any
-exception and on SIGINT/SIGTERM/SIGHUP, foreign files never replaced without force."""
+exception and on SIGINT/SIGTERM/SIGHUP, foreign files never replaced without
+force; a folder that cannot be written is one line, a full disk keeps the old
+file, and a save killed at any moment leaves a whole file."""
 
 from __future__ import annotations
 
@@ -9,17 +11,17 @@ import subprocess
 import sys
 import time
 from pathlib import Path
-from typing import BinaryIO
+from typing import Any, BinaryIO
 
 import numpy as np
 import pytest
 from PIL import Image
 
 from app import files
-from app.files import FileWriteError, ForeignFileError
+from app.files import FileWriteError, ForeignFileError, write_stream
 from app.model.scene import Scene
 from app.scenefiles import presets
-from app.scenefiles.images import save_png
+from app.scenefiles.images import ImageWriteError, load_scene_from_png, save_png
 from tests.conftest import ROOT
 from tests.files_support import temporaries
 
@@ -147,3 +149,83 @@ def test_handlers_are_put_back_after_a_write(tmp_path: Path) -> None:
     before = {s: signal.getsignal(s) for s in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP)}
     files.write_file(tmp_path / "x.csv", "a\n")
     assert {s: signal.getsignal(s) for s in before} == before
+
+
+# ---------------------------------------------------------------- failed and killed saves
+
+
+def test_save_to_read_only_folder_is_one_clear_line(tmp_path: Path,
+                                                    monkeypatch: pytest.MonkeyPatch) -> None:
+    """A folder the lab may not write into: one line, whoever runs the suite.
+    As a user, a folder chmod'ed read-only; as root (who writes into those),
+    sysfs, which refuses a new file to anyone; and, for both, a read-only
+    file system as the kernel reports it (EROFS from the temporary file)."""
+    image = np.zeros((2, 2, 3), np.uint8)
+    save_png(tmp_path / "ok.png", image, Scene())  # control: a writable folder is fine
+    assert load_scene_from_png(tmp_path / "ok.png") == Scene()
+    if os.geteuid() != 0:
+        folder = tmp_path / "ro"
+        folder.mkdir()
+        folder.chmod(0o500)
+    else:
+        folder = Path("/sys")
+    with pytest.raises(ImageWriteError, match=r"cannot write here \(") as caught:
+        save_png(folder / "x.png", image, Scene())
+    assert "\n" not in str(caught.value) and not (folder / "x.png").exists()
+    import tempfile
+
+    def read_only(*args: Any, **kwargs: Any) -> Any:
+        raise OSError(30, "Read-only file system")
+
+    monkeypatch.setattr(tempfile, "mkstemp", read_only)
+    with pytest.raises(ImageWriteError, match=r"cannot write here \(Read-only file system\)"):
+        save_png(tmp_path / "y.png", image, Scene())
+    assert not (tmp_path / "y.png").exists()
+
+
+def test_a_failed_write_keeps_the_old_file(tmp_path: Path) -> None:
+    target = tmp_path / "shot.png"
+    save_png(target, np.zeros((4, 4, 3), np.uint8), Scene(title="old"))
+    before = target.read_bytes()
+
+    def disk_full(f: Any) -> None:
+        f.write(b"partial")
+        raise OSError(28, "No space left on device")
+
+    with pytest.raises(ImageWriteError, match="No space left on device"):
+        write_stream(target, disk_full)
+    assert target.read_bytes() == before
+    assert [p.name for p in tmp_path.iterdir()] == ["shot.png"], "no temporary file left"
+
+
+SAVER = """
+import sys, numpy as np
+from pathlib import Path
+from app.scenefiles.images import ImageWriteError, load_scene_from_png, save_png
+from app.model.scene import Scene
+target = Path(sys.argv[1])
+rng = np.random.default_rng(0)
+print("ready", flush=True)
+i = 0
+while True:
+    i += 1
+    pixels = rng.integers(0, 255, (256, 256, 3), dtype=np.uint8)
+    save_png(target, pixels, Scene(title=f"save {i}"))
+"""
+
+
+def test_killing_a_save_at_any_moment_leaves_a_whole_file(tmp_path: Path) -> None:
+    target = tmp_path / "shot.png"
+    rng = np.random.default_rng(1)
+    for _ in range(25):
+        proc = subprocess.Popen([sys.executable, "-c", SAVER, str(target)], cwd=ROOT,
+                                stdout=subprocess.PIPE, text=True)
+        assert proc.stdout is not None and proc.stdout.readline().strip() == "ready"
+        time.sleep(float(rng.uniform(0.0, 0.15)))
+        proc.send_signal(signal.SIGKILL)
+        proc.wait()
+        if target.exists():
+            with Image.open(target) as image:
+                image.load()  # a truncated PNG raises here
+            assert load_scene_from_png(target).title.startswith("save ")
+    assert target.exists(), "some save should have completed in 25 tries"

@@ -1,6 +1,8 @@
 """The teaching instruments without a window: the GPU term views against
 app.teaching.termviews' CPU ones, the split view's scenes, the plots' marks, the
-OUTPUT shader option (docs/instruments.md)."""
+OUTPUT shader option (docs/instruments.md). The CPU term views themselves,
+against the reference and the probe, are tests/test_termviews.py's; the
+instruments in the real window, tests/gui/test_gui_instruments.py's."""
 
 from __future__ import annotations
 

@@ -1,7 +1,6 @@
 """Missing pieces (no display, no EGL, OpenGL older than 3.3, no imgui-bundle):
 one line saying what is missing and what provides it, a non-zero exit, no
-traceback. (The EGL library itself and headless runs without a display are
-in tests/test_robustness.py.)"""
+traceback; and the headless commands need no display."""
 
 from __future__ import annotations
 
@@ -38,6 +37,14 @@ def test_the_lab_without_a_display(tmp_path: Path) -> None:
     assert not list(tmp_path.iterdir()), "nothing autosaved by a lab that never opened"
 
 
+def test_headless_commands_need_no_display(tmp_path: Path) -> None:
+    env = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY")}
+    run = subprocess.run([sys.executable, "-m", "app", "render", "course-init", "-o",
+                          str(tmp_path / "c.png"), "--size", "32x32"],
+                         env=env, cwd=ROOT, capture_output=True, text=True, timeout=60)
+    assert run.returncode == 0, run.stderr
+
+
 class _OldContext:
     def __init__(self) -> None:
         self.version_code = 310
@@ -65,6 +72,23 @@ def test_a_window_below_opengl_3_3(monkeypatch: pytest.MonkeyPatch, tmp_path: Pa
     assert cli.main([]) == cli.EXIT_ENVIRONMENT
     line = _one_line(capsys)
     assert "OpenGL 3.3" in line and "3.1 Mesa" in line and "libgl1-mesa-dri" in line
+
+
+@pytest.mark.usefixtures("first_context_use")  # as in a fresh process
+def test_no_opengl_is_one_line_naming_the_package(monkeypatch: pytest.MonkeyPatch,
+                                                  tmp_path: Path,
+                                                  capsys: pytest.CaptureFixture[str]) -> None:
+    import moderngl
+
+    def no_egl(**_: Any) -> None:
+        raise Exception("libEGL.so: cannot open shared object file")
+
+    monkeypatch.setattr(moderngl, "create_standalone_context", no_egl)
+    status = cli.main(["render", "phong-full", "-o", str(tmp_path / "x.png")])
+    err = capsys.readouterr().err.strip().splitlines()
+    assert status == 1
+    assert len(err) == 1 and "libegl1" in err[0] and "libEGL.so" in err[0]
+    assert not (tmp_path / "x.png").exists()
 
 
 @pytest.mark.usefixtures("first_context_use")  # as in a fresh process

@@ -1,29 +1,29 @@
-"""Bad input, failed saves and missing pieces: never a traceback, never a lost file."""
+"""Bad input of any shape, fuzzed: any TOML tree, any bytes, any `--set`
+assignment, any PNG-shaped bytes, a preset cut anywhere, a huge or deeply
+nested file is a scene or one clear line, never a traceback.
+
+The neighbours: each value's own answer is tests/test_preset_values.py's;
+failed and killed saves, tests/test_files_write.py's; missing pieces (no
+display, no EGL, old OpenGL), tests/test_missing_pieces.py's; a long session
+of edits, tests/test_soak.py's.
+"""
 
 from __future__ import annotations
 
-import os
-import signal
-import subprocess
-import sys
-import time
 from pathlib import Path
 from typing import Any
 
-import numpy as np
 import pytest
 import tomli_w
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
-from PIL import Image
 
-from app import cli, files
-from app.files import write_stream
+from app import files
 from app.model.scene import Scene
 from app.scenefiles import presets
-from app.scenefiles.images import ImageWriteError, load_scene_from_png, save_png
+from app.scenefiles.images import load_scene_from_png
 from app.scenefiles.presets import PresetError
-from tests.conftest import PRESETS, ROOT
+from tests.conftest import PRESETS
 
 KEYS = ["title", "lights", "objects", "camera", "shading", "material", "type", "color",
         "position", "direction", "kd", "ks", "shininess", "mesh", "resolution", "transform",
@@ -144,105 +144,3 @@ def test_huge_and_deep_files_are_refused_quickly(tmp_path: Path,
     with pytest.raises(PresetError):
         presets.loads(deep, "deep.toml")
     assert parsed == [len(deep)], "control: a small file is parsed"
-
-
-def test_save_to_read_only_folder_is_one_clear_line(tmp_path: Path,
-                                                    monkeypatch: pytest.MonkeyPatch) -> None:
-    """A folder the lab may not write into: one line, whoever runs the suite.
-    As a user, a folder chmod'ed read-only; as root (who writes into those),
-    sysfs, which refuses a new file to anyone; and, for both, a read-only
-    file system as the kernel reports it (EROFS from the temporary file)."""
-    image = np.zeros((2, 2, 3), np.uint8)
-    save_png(tmp_path / "ok.png", image, Scene())  # control: a writable folder is fine
-    assert load_scene_from_png(tmp_path / "ok.png") == Scene()
-    if os.geteuid() != 0:
-        folder = tmp_path / "ro"
-        folder.mkdir()
-        folder.chmod(0o500)
-    else:
-        folder = Path("/sys")
-    with pytest.raises(ImageWriteError, match=r"cannot write here \(") as caught:
-        save_png(folder / "x.png", image, Scene())
-    assert "\n" not in str(caught.value) and not (folder / "x.png").exists()
-    import tempfile
-
-    def read_only(*args: Any, **kwargs: Any) -> Any:
-        raise OSError(30, "Read-only file system")
-
-    monkeypatch.setattr(tempfile, "mkstemp", read_only)
-    with pytest.raises(ImageWriteError, match=r"cannot write here \(Read-only file system\)"):
-        save_png(tmp_path / "y.png", image, Scene())
-    assert not (tmp_path / "y.png").exists()
-
-
-def test_a_failed_write_keeps_the_old_file(tmp_path: Path) -> None:
-    target = tmp_path / "shot.png"
-    save_png(target, np.zeros((4, 4, 3), np.uint8), Scene(title="old"))
-    before = target.read_bytes()
-
-    def disk_full(f: Any) -> None:
-        f.write(b"partial")
-        raise OSError(28, "No space left on device")
-
-    with pytest.raises(ImageWriteError, match="No space left on device"):
-        write_stream(target, disk_full)
-    assert target.read_bytes() == before
-    assert [p.name for p in tmp_path.iterdir()] == ["shot.png"], "no temporary file left"
-
-
-SAVER = """
-import sys, numpy as np
-from pathlib import Path
-from app.scenefiles.images import save_png
-from app.model.scene import Scene
-target = Path(sys.argv[1])
-rng = np.random.default_rng(0)
-print("ready", flush=True)
-i = 0
-while True:
-    i += 1
-    pixels = rng.integers(0, 255, (256, 256, 3), dtype=np.uint8)
-    save_png(target, pixels, Scene(title=f"save {i}"))
-"""
-
-
-def test_killing_a_save_at_any_moment_leaves_a_whole_file(tmp_path: Path) -> None:
-    target = tmp_path / "shot.png"
-    rng = np.random.default_rng(1)
-    for _ in range(25):
-        proc = subprocess.Popen([sys.executable, "-c", SAVER, str(target)], cwd=ROOT,
-                                stdout=subprocess.PIPE, text=True)
-        assert proc.stdout is not None and proc.stdout.readline().strip() == "ready"
-        time.sleep(float(rng.uniform(0.0, 0.15)))
-        proc.send_signal(signal.SIGKILL)
-        proc.wait()
-        if target.exists():
-            with Image.open(target) as image:
-                image.load()  # a truncated PNG raises here
-            assert load_scene_from_png(target).title.startswith("save ")
-    assert target.exists(), "some save should have completed in 25 tries"
-
-
-@pytest.mark.usefixtures("first_context_use")  # as in a fresh process
-def test_no_opengl_is_one_line_naming_the_package(monkeypatch: pytest.MonkeyPatch,
-                                                  tmp_path: Path,
-                                                  capsys: pytest.CaptureFixture[str]) -> None:
-    import moderngl
-
-    def no_egl(**_: Any) -> None:
-        raise Exception("libEGL.so: cannot open shared object file")
-
-    monkeypatch.setattr(moderngl, "create_standalone_context", no_egl)
-    status = cli.main(["render", "phong-full", "-o", str(tmp_path / "x.png")])
-    err = capsys.readouterr().err.strip().splitlines()
-    assert status == 1
-    assert len(err) == 1 and "libegl1" in err[0] and "libEGL.so" in err[0]
-    assert not (tmp_path / "x.png").exists()
-
-
-def test_headless_commands_need_no_display(tmp_path: Path) -> None:
-    env = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY")}
-    run = subprocess.run([sys.executable, "-m", "app", "render", "course-init", "-o",
-                          str(tmp_path / "c.png"), "--size", "32x32"],
-                         env=env, cwd=ROOT, capture_output=True, text=True, timeout=60)
-    assert run.returncode == 0, run.stderr

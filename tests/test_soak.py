@@ -1,5 +1,6 @@
 """A shorter soak than `lightlab soak` (10,000 frames): the same script, the
-same checks (app/measure/soak.py, the script in app/gui/soak_driver.py)."""
+same checks (app/measure/soak.py, the script in app/gui/soak_driver.py).
+(Bad input, one file or value at a time, is tests/test_robustness.py's.)"""
 
 from __future__ import annotations
 

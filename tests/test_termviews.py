@@ -1,5 +1,6 @@
 """Term views (app.teaching.termviews): colour maps, term and dot-product images, and
-the overexposure mask, against the reference and the probe."""
+the overexposure mask, against the reference and the probe, on the CPU. The
+GPU's term views held against these are tests/test_instruments.py's."""
 
 from __future__ import annotations
 
