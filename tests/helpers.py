@@ -2,7 +2,18 @@
 
 from __future__ import annotations
 
+import subprocess
+import sys
+from pathlib import Path
+from typing import TYPE_CHECKING
+
 import numpy as np
+
+from tests.conftest import ROOT
+
+if TYPE_CHECKING:
+    from app.geometry.meshes import MeshData
+    from app.reference.render import ReferenceImage
 
 # The pixels that must show a pixel's object for it to be interior: itself and
 # its 4 edge neighbours, or the whole 3x3 square.
@@ -28,6 +39,15 @@ def interior(ids: np.ndarray, *also: np.ndarray, neighbourhood: int = 4,
     return inner
 
 
+def face_ids(image: ReferenceImage) -> np.ndarray:
+    """One id per triangle of every object (-1 off them): interior() of it keeps
+    the pixels off the faces' edges, where two renderers may legitimately give a
+    pixel to different triangles of a flat-shaded mesh."""
+    ids: np.ndarray = np.where(image.object_id >= 0,
+                               image.object_id * 1_000_000 + image.triangle_id, -1)
+    return ids
+
+
 # u8 levels above the ambient picture (every light off) that count as lit.
 LIFT = 6
 
@@ -38,3 +58,17 @@ def lit_share(image: np.ndarray, ambient: np.ndarray, mask: np.ndarray,
     levels above `ambient` in some channel (0 for an empty mask)."""
     lifted = (image.astype(int) - ambient.astype(int)).max(axis=-1) > lift
     return float((lifted & mask).sum() / max(int(mask.sum()), 1))
+
+
+def signed_volume(mesh: MeshData) -> float:
+    """Divergence theorem: the sum of the tetrahedra (origin, a, b, c); > 0 if wound outwards."""
+    a, b, c = (mesh.positions[mesh.triangles[:, k]] for k in range(3))
+    return float(np.einsum("ij,ij->", a, np.cross(b, c)) / 6.0)
+
+
+def lightlab(*args: str, cwd: Path | None = None,
+             timeout: float = 120) -> subprocess.CompletedProcess[str]:
+    """`lightlab ARGS` as a user runs it: a child process, in the repository
+    (or `cwd`), its output as text. (In this process: tests/files_support.run_cli.)"""
+    return subprocess.run([sys.executable, "-m", "app", *args], capture_output=True, text=True,
+                          cwd=cwd or ROOT, timeout=timeout)

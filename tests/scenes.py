@@ -3,6 +3,9 @@
 from __future__ import annotations
 
 import dataclasses
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
 
 from app.model.scene import (
     Camera,
@@ -19,6 +22,9 @@ from app.model.scene import (
     Transform,
 )
 
+if TYPE_CHECKING:
+    import trimesh
+
 SHINY = Material(ka=(0.2, 0.15, 0.1), kd=(0.7, 0.5, 0.3), ks=(0.8, 0.8, 0.8), shininess=40.0)
 FLOOR = SceneObject(
     mesh="plane", resolution=24,
@@ -28,8 +34,36 @@ FLOOR = SceneObject(
 CAMERA = Camera(eye=(0.3, 1.2, 4.0), target=(0.0, -0.2, 0.0))
 
 
-def with_shading(scene: Scene, **changes: object) -> Scene:
+def with_shading(scene: Scene, **changes: Any) -> Scene:
+    """`scene` with its shading's fields changed."""
     return dataclasses.replace(scene, shading=dataclasses.replace(scene.shading, **changes))
+
+
+def with_material(scene: Scene, index: int = 0, **changes: Any) -> Scene:
+    """`scene` with object `index`'s material's fields changed."""
+    objects = list(scene.objects)
+    objects[index] = dataclasses.replace(
+        objects[index], material=dataclasses.replace(objects[index].material, **changes))
+    return dataclasses.replace(scene, objects=tuple(objects))
+
+
+def with_light(scene: Scene, index: int = 0, **changes: Any) -> Scene:
+    """`scene` with light `index`'s fields changed."""
+    lights = list(scene.lights)
+    lights[index] = dataclasses.replace(lights[index], **changes)
+    return dataclasses.replace(scene, lights=tuple(lights))
+
+
+def lumpy_torus() -> trimesh.Trimesh:
+    """70,000 triangles: a torus whose tube swells and thins three times round
+    (the mesh file of tests/test_mesh_files.py and tests/gui/content_driver.py)."""
+    import trimesh
+
+    torus = trimesh.creation.torus(major_radius=1.0, minor_radius=0.4,
+                                   major_sections=250, minor_sections=140)
+    v = np.array(torus.vertices)
+    v[:, 2] *= 1.0 + 0.5 * np.sin(3.0 * np.arctan2(v[:, 1], v[:, 0]))
+    return trimesh.Trimesh(v, torus.faces, process=False)
 
 
 def point_on_sphere_and_floor() -> Scene:

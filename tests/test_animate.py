@@ -3,8 +3,6 @@
 from __future__ import annotations
 
 import math
-import subprocess
-import sys
 from pathlib import Path
 
 import imageio.v2 as imageio
@@ -15,12 +13,9 @@ from app import files
 from app.content import animate, sweep
 from app.render.renderer import Renderer
 from app.scenefiles import presets
-from tests.conftest import ROOT
+from tests.helpers import lightlab
 
-
-def lightlab(*args: str) -> subprocess.CompletedProcess[str]:
-    return subprocess.run([sys.executable, "-m", "app", *args], capture_output=True,
-                          text=True, cwd=ROOT, timeout=180)
+CLIP_TIMEOUT_S = 180  # a clip is many renders and an encode: longer than one render
 
 
 def test_an_mp4_of_an_orbiting_light_reads_back_frame_for_frame(
@@ -28,7 +23,8 @@ def test_an_mp4_of_an_orbiting_light_reads_back_frame_for_frame(
 ) -> None:
     out = tmp_path / "o.mp4"
     run = lightlab("animate", "teapot-brass", "--orbit-light", "0", "--seconds", "1",
-                   "--fps", "12", "--size", "96x64", "--samples", "0", "-o", str(out))
+                   "--fps", "12", "--size", "96x64", "--samples", "0", "-o", str(out),
+                   timeout=CLIP_TIMEOUT_S)
     assert run.returncode == 0, run.stderr
     assert "animate [" in run.stderr, "a progress bar"
     frames = imageio.mimread(out, memtest=False)
@@ -50,7 +46,7 @@ def test_webm_and_gif(tmp_path: Path, suffix: str) -> None:
     out = tmp_path / f"clip{suffix}"
     run = lightlab("animate", "course-init", "--orbit-camera", "--vary",
                    "material.shininess=1:200:log", "--seconds", "0.5", "--fps", "10",
-                   "--size", "64x48", "-o", str(out))
+                   "--size", "64x48", "-o", str(out), timeout=CLIP_TIMEOUT_S)
     assert run.returncode == 0, run.stderr
     frames = imageio.mimread(out, memtest=False)
     assert len(frames) == 5 and frames[0].shape[:2] == (48, 64)
@@ -60,7 +56,7 @@ def test_an_existing_file_is_kept_unless_forced(tmp_path: Path) -> None:
     out = tmp_path / "mine.gif"
     out.write_bytes(b"a user's own file")
     run = lightlab("animate", "course-init", "--orbit-light", "0", "--seconds", "0.2",
-                   "--size", "32x32", "-o", str(out))
+                   "--size", "32x32", "-o", str(out), timeout=CLIP_TIMEOUT_S)
     assert run.returncode == 2 and run.stderr.count("\n") == 1, run.stderr
     assert out.read_bytes() == b"a user's own file"
 
@@ -87,7 +83,8 @@ def test_bad_requests_are_one_line_errors(tmp_path: Path) -> None:
         (["--seconds", "1"], "expected a motion"),
         (["--orbit-light", "5"], "the scene has lights 0 ... 0"),
     ]:
-        run = lightlab("animate", "course-init", *args, "-o", str(tmp_path / "x.mp4"))
+        run = lightlab("animate", "course-init", *args, "-o", str(tmp_path / "x.mp4"),
+                       timeout=CLIP_TIMEOUT_S)
         assert run.returncode == 2 and words in run.stderr, run.stderr
         assert run.stderr.count("\n") == 1
     assert not list(tmp_path.iterdir())

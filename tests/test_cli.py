@@ -14,11 +14,7 @@ from app.render.renderer import Renderer
 from app.scenefiles import presets
 from app.scenefiles.images import load_scene_from_png
 from tests.conftest import PRESETS, ROOT
-
-
-def lightlab(*args: str, cwd: Path | None = None) -> subprocess.CompletedProcess[str]:
-    return subprocess.run([sys.executable, "-m", "app", *args], capture_output=True, text=True,
-                          cwd=cwd or ROOT, timeout=120)
+from tests.helpers import lightlab
 
 
 def test_render_one_preset_is_the_renderers_image(tmp_path: Path, renderer: Renderer) -> None:

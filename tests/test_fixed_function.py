@@ -25,7 +25,6 @@ from __future__ import annotations
 import dataclasses
 import math
 from collections.abc import Callable
-from typing import Any
 
 import numpy as np
 import pytest
@@ -53,6 +52,7 @@ from app.resources import presets_path
 from app.scenefiles import presets
 from tests.ff_compare import compare, describe_worst, id_scene, worst_interior
 from tests.fixed_function import Job, MesaChange, check_supported, render_fixed_function_many
+from tests.scenes import with_light, with_material, with_shading
 
 WIDTH, HEIGHT = 160, 120
 # In 8-bit steps: |lab - fixed function| <= 1/255 per channel. Measured: 1
@@ -330,23 +330,6 @@ SCENES: dict[str, Callable[[], Scene]] = {
 }
 
 
-def _with_shading(scene: Scene, **changes: Any) -> Scene:
-    return dataclasses.replace(scene, shading=dataclasses.replace(scene.shading, **changes))
-
-
-def _with_material(scene: Scene, index: int = 0, **changes: Any) -> Scene:
-    objects = list(scene.objects)
-    objects[index] = dataclasses.replace(
-        objects[index], material=dataclasses.replace(objects[index].material, **changes))
-    return dataclasses.replace(scene, objects=tuple(objects))
-
-
-def _with_light(scene: Scene, index: int = 0, **changes: Any) -> Scene:
-    lights = list(scene.lights)
-    lights[index] = dataclasses.replace(lights[index], **changes)
-    return dataclasses.replace(scene, lights=tuple(lights))
-
-
 @dataclasses.dataclass(frozen=True)
 class Control:
     """The comparison of ``reference``'s fixed-function image with the lab
@@ -364,10 +347,10 @@ _POINT = point_over_plane()
 _COLOURED = coloured_lights()
 CONTROLS: dict[str, Control] = {
     # One per feature, each a change near the tolerance.
-    "shininess-56-for-50": Control(PRESET_NAME, _with_material(course_init_preset(),
+    "shininess-56-for-50": Control(PRESET_NAME, with_material(course_init_preset(),
                                                                shininess=56.0)),
-    "spot-cutoff-33-for-30": Control("spot-on-plane", _with_light(_SPOT, spot_cutoff=33.0)),
-    "kq-times-1.25": Control("point-over-plane", _with_light(
+    "spot-cutoff-33-for-30": Control("spot-on-plane", with_light(_SPOT, spot_cutoff=33.0)),
+    "kq-times-1.25": Control("point-over-plane", with_light(
         _POINT, attenuation=(*_POINT.lights[0].attenuation[:2],
                              1.25 * _POINT.lights[0].attenuation[2]))),
     "first-provoking-vertex": Control("glu-flat", mesa=MesaChange(provoking_first=True)),
@@ -375,16 +358,16 @@ CONTROLS: dict[str, Control] = {
                                              mesa=MesaChange(provoking_first=True)),
     # A light's own GL_AMBIENT and GL_SPECULAR: light 0's (0.1, 0, 0) ambient
     # and (1, 0.6, 0.6) specular, each taken as OpenGL's default for it.
-    "light-ambient": Control("coloured-lights", _with_light(_COLOURED, ambient=(0.0, 0.0, 0.0))),
-    "light-specular": Control("coloured-lights", _with_light(_COLOURED, specular=None)),
-    "emission": Control("coloured-lights", _with_material(_COLOURED, 1, emission=(0.0, 0.0, 0.0))),
+    "light-ambient": Control("coloured-lights", with_light(_COLOURED, ambient=(0.0, 0.0, 0.0))),
+    "light-specular": Control("coloured-lights", with_light(_COLOURED, specular=None)),
+    "emission": Control("coloured-lights", with_material(_COLOURED, 1, emission=(0.0, 0.0, 0.0))),
     "model-matrix-normals": Control("torus", mesa=MesaChange(model_normals=True)),
     # Far changes: the local-viewer and two-sided scenes exercise what they are named for.
-    "infinite-viewer": Control("local-viewer", _with_shading(local_viewer(), local_viewer=False),
+    "infinite-viewer": Control("local-viewer", with_shading(local_viewer(), local_viewer=False),
                                miss=FAR_MISS),
-    "one-sided": Control("two-sided", _with_shading(two_sided(), sides=Sides.ONE),
+    "one-sided": Control("two-sided", with_shading(two_sided(), sides=Sides.ONE),
                          miss=FAR_MISS),
-    "flat-face-for-vertex": Control("glu-flat", _with_shading(glu_flat(),
+    "flat-face-for-vertex": Control("glu-flat", with_shading(glu_flat(),
                                                               flat_normal=FlatNormal.FACE)),
 }
 

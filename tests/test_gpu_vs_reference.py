@@ -13,6 +13,7 @@ from app.model.variants import Output
 from app.reference import render as reference
 from app.render.renderer import Renderer, TermView
 from app.teaching import termviews
+from tests.helpers import face_ids, interior
 from tests.scenes import ALL, point_on_sphere_and_floor, with_shading
 
 W, H = 160, 120
@@ -143,11 +144,7 @@ def test_gl_flat_term_view_uses_the_provoking_vertexs_normal(renderer: Renderer)
     dots = termviews.dot_images(scene, W, H, 0)
     image = reference.render(scene, W, H)
     # Face by face: on an edge the two may give a pixel to different triangles.
-    ids = np.where(image.object_id >= 0, image.object_id * 1_000_000 + image.triangle_id, -1)
-    inner = ids >= 0
-    for dy in (-1, 0, 1):
-        for dx in (-1, 0, 1):
-            inner &= np.roll(np.roll(ids, dy, 0), dx, 1) == ids
+    inner = interior(face_ids(image), neighbourhood=8)
     assert inner.sum() > 1000
     gpu = renderer.render_image(scene, W, H, dtype="f32",
                                 term=TermView(Output.N_DOT_L, scene.lights[0]))

@@ -22,7 +22,7 @@ from app.render.renderer import Renderer, TermView
 from app.teaching import curves as teaching
 from app.teaching import probe as probing
 from app.teaching import termviews
-from tests.helpers import interior
+from tests.helpers import face_ids, interior
 
 W, H = 120, 90
 
@@ -41,8 +41,7 @@ def test_gpu_dot_views_match_termviews(renderer: Renderer, name: str) -> None:
         # Face by face: on an edge between two faces GPU and reference may
         # give the pixel to different triangles, legitimately.
         image = reference.render(scene, W, H)
-        inner &= interior(np.where(image.object_id >= 0,
-                                    image.object_id * 1_000_000 + image.triangle_id, -1))
+        inner &= interior(face_ids(image))
     for output, values in ((Output.N_DOT_L, dots.n_dot_l), (Output.R_DOT_V, dots.r_dot_v),
                            (Output.N_DOT_H, dots.n_dot_h)):
         gpu = renderer.render_image(scene, W, H, dtype="f32",

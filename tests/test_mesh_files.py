@@ -10,8 +10,6 @@ from __future__ import annotations
 
 import dataclasses
 import shutil
-import subprocess
-import sys
 import warnings
 from pathlib import Path
 
@@ -22,27 +20,19 @@ from PIL import Image
 from scipy.spatial import cKDTree
 
 from app.geometry import mesh_files
-from app.geometry.meshes import MeshData, MeshInputWarning
+from app.geometry.meshes import MeshInputWarning
 from app.model.scene import Frequency, Material, Scene, Transform
 from app.reference import render as reference
 from app.reference.compare import frame_error
 from app.render.renderer import Renderer
 from app.scenefiles import presets
 from app.scenefiles.images import load_scene_from_png
-from tests.conftest import ROOT
+from tests.helpers import lightlab, signed_volume
+from tests.scenes import lumpy_torus
 
 FORMATS = ("obj", "ply", "stl", "glb")
 W, H = 120, 90
 FLOAT_TOLERANCE = 2e-4  # the core's: tests/test_gpu_vs_reference.py
-
-
-def lumpy_torus() -> trimesh.Trimesh:
-    """70,000 triangles: a torus whose tube swells and thins three times round."""
-    torus = trimesh.creation.torus(major_radius=1.0, minor_radius=0.4,
-                                   major_sections=250, minor_sections=140)
-    v = np.array(torus.vertices)
-    v[:, 2] *= 1.0 + 0.5 * np.sin(3.0 * np.arctan2(v[:, 1], v[:, 0]))
-    return trimesh.Trimesh(v, torus.faces, process=False)
 
 
 @pytest.fixture(scope="module")
@@ -61,11 +51,6 @@ def _load(path: Path, **options: object) -> mesh_files.LoadedMesh:
     return mesh_files.load(mesh_files.file_object(path, **options))
 
 
-def _signed_volume(mesh: MeshData) -> float:
-    a, b, c = (mesh.positions[mesh.triangles[:, k]] for k in range(3))
-    return float(np.einsum("ij,ij->i", a, np.cross(b, c)).sum() / 6.0)
-
-
 def _scene(path: Path, frequency: Frequency = Frequency.PHONG) -> Scene:
     base = presets.load(presets.find("course-init"))
     obj = mesh_files.file_object(
@@ -82,7 +67,7 @@ def test_every_format_reads_back_fitted_and_outward(bunny: dict[str, Path], ext:
     assert len(mesh.triangles) == 70_000
     radius = np.linalg.norm(mesh.positions, axis=1)
     assert radius.max() == pytest.approx(1.0), "fitted into the unit sphere"
-    assert _signed_volume(mesh) > 0.0, "wound counter-clockwise seen from outside"
+    assert signed_volume(mesh) > 0.0, "wound counter-clockwise seen from outside"
     # Normals against trimesh's own (area-weighted) vertex normals of the same
     # surface, matched by position: the file's own where it has them (STL has
     # none, so the lab's crease-split smooth normals stand in).
@@ -116,7 +101,7 @@ def test_inconsistent_winding_is_repaired_in_one_line(tmp_path: Path) -> None:
     trimesh.Trimesh(sphere.vertices, faces, process=False).export(path)
     with pytest.warns(MeshInputWarning, match=r"mixed.off: reversed the winding of 7 of 320"):
         mesh = _load(path).mesh
-    assert _signed_volume(mesh) == pytest.approx(_signed_volume_of(sphere), rel=1e-9)
+    assert signed_volume(mesh) == pytest.approx(_signed_volume_of(sphere), rel=1e-9)
 
 
 def test_each_piece_is_wound_outward_on_its_own() -> None:
@@ -139,7 +124,7 @@ def test_an_inside_out_file_is_turned_outward(tmp_path: Path) -> None:
     trimesh.Trimesh(sphere.vertices, np.array(sphere.faces)[:, ::-1], process=False).export(path)
     with pytest.warns(MeshInputWarning, match="reversed the winding of 320 of 320"):
         mesh = _load(path).mesh
-    assert _signed_volume(mesh) > 0.0
+    assert signed_volume(mesh) > 0.0
 
 
 def _signed_volume_of(mesh: trimesh.Trimesh) -> float:
@@ -204,11 +189,6 @@ def test_measure_says_exact_geometry_is_not_applicable(
     assert error.max_abs <= 2.0 / 255.0
 
 
-def _lightlab(*args: str) -> subprocess.CompletedProcess[str]:
-    return subprocess.run([sys.executable, "-m", "app", *args], capture_output=True,
-                          text=True, cwd=ROOT, timeout=120)
-
-
 def test_render_a_file_mesh_and_reopen_it_from_its_png(
     tmp_path: Path, bunny: dict[str, Path]
 ) -> None:
@@ -217,7 +197,7 @@ def test_render_a_file_mesh_and_reopen_it_from_its_png(
     mesh = own / "bunny.glb"
     shutil.copy(bunny["glb"], mesh)
     out = own / "shot.png"
-    run = _lightlab("render", "course-init", "--set", f"objects[0].path={mesh}",
+    run = lightlab("render", "course-init", "--set", f"objects[0].path={mesh}",
                     "-o", str(out), "--size", "64x48")
     assert run.returncode == 0, run.stderr
     obj = load_scene_from_png(out).objects[0]
@@ -239,7 +219,7 @@ def test_render_a_file_mesh_and_reopen_it_from_its_png(
 
     # Missing: a one-line error on the command line.
     (moved / "bunny.glb").unlink()
-    run = _lightlab("render", str(moved / "shot.png"), "-o", str(tmp_path / "again.png"))
+    run = lightlab("render", str(moved / "shot.png"), "-o", str(tmp_path / "again.png"))
     assert run.returncode == 2
     assert run.stderr.count("\n") == 1 and "bunny.glb is missing" in run.stderr, run.stderr
 
@@ -255,7 +235,7 @@ def test_lightlab_render_draws_every_format_and_each_png_reopens(
         (folder / f"{ext}.toml").write_text(
             f'[[objects]]\nmesh = "file"\npath = "meshes/{path.name}"\n'
             '[objects.transform]\nrotation = [-60.0, 20.0, 0.0]\n')
-    run = _lightlab("render", str(folder), "-o", str(tmp_path / "out"), "--size", "64x48")
+    run = lightlab("render", str(folder), "-o", str(tmp_path / "out"), "--size", "64x48")
     assert run.returncode == 0, run.stderr
     for ext, path in bunny.items():
         png = tmp_path / "out" / f"{ext}.png"

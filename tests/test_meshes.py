@@ -10,6 +10,7 @@ import pytest
 
 from app.geometry import meshes, teapot, teapot_data
 from app.geometry.meshes import MeshData, build_mesh
+from tests.helpers import signed_volume
 
 # (kind, resolution) pairs exercised by the invariants every mesh must hold:
 # the coarsest allowed and something finer.
@@ -39,12 +40,6 @@ def triangle_areas(mesh: MeshData) -> np.ndarray:
     a, b, c = corners(mesh)
     areas: np.ndarray = 0.5 * np.linalg.norm(np.cross(b - a, c - a), axis=1)
     return areas
-
-
-def signed_volume(mesh: MeshData) -> float:
-    """Divergence theorem: the sum of the tetrahedra (origin, a, b, c); > 0 if wound outwards."""
-    a, b, c = corners(mesh)
-    return float(np.einsum("ij,ij->", a, np.cross(b, c)) / 6.0)
 
 
 def corner_agreement(mesh: MeshData) -> np.ndarray:

@@ -3,8 +3,6 @@
 from __future__ import annotations
 
 import itertools
-import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -15,12 +13,7 @@ from app.content import sweep
 from app.render.renderer import Renderer
 from app.scenefiles import presets
 from app.scenefiles.images import load_scene_from_png
-from tests.conftest import ROOT
-
-
-def lightlab(*args: str) -> subprocess.CompletedProcess[str]:
-    return subprocess.run([sys.executable, "-m", "app", *args], capture_output=True,
-                          text=True, cwd=ROOT, timeout=120)
+from tests.helpers import lightlab
 
 
 def test_a_log_sweep_writes_seven_labelled_tiles(tmp_path: Path, renderer: Renderer) -> None:

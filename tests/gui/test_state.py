@@ -16,24 +16,19 @@ from app.gui.panel_lights import ATTENUATION_TABLE
 from app.gui.state import load_preset, preset_names
 from app.model.limits import range_of
 from app.model.materials import BY_NAME, LIBRARY, energy_excess
-from app.model.scene import Camera, Light, LightType, Material, Scene
+from app.model.scene import Camera, Light, LightType, Material
 from app.scenefiles import presets
 from tests.gui.conftest import StateFactory
-
-
-def _with_shininess(scene: Scene, n: float) -> Scene:
-    obj = scene.objects[0]
-    return replace(scene, objects=(replace(obj, material=replace(obj.material, shininess=n)),
-                                   *scene.objects[1:]))
+from tests.scenes import with_material
 
 
 def test_one_drag_is_one_undo_step(new_state: StateFactory) -> None:
     state = new_state()
     start = state.scene
     for n in (70.0, 80.0, 90.0):
-        state.edit(_with_shininess(state.scene, n), key="shininess")
+        state.edit(with_material(state.scene, shininess=n), key="shininess")
     state.history.close()
-    state.edit(_with_shininess(state.scene, 5.0), key="shininess")
+    state.edit(with_material(state.scene, shininess=5.0), key="shininess")
     assert state.dirty
     state.undo()
     assert state.scene.objects[0].material.shininess == 90.0
@@ -45,7 +40,7 @@ def test_one_drag_is_one_undo_step(new_state: StateFactory) -> None:
 
 def test_opening_a_preset_is_undoable(new_state: StateFactory) -> None:
     state = new_state()
-    edited = _with_shininess(state.scene, 3.0)
+    edited = with_material(state.scene, shininess=3.0)
     state.edit(edited)
     assert documents.open_preset(state, "sides-two")
     assert state.preset_name == "sides-two" and not state.dirty
@@ -70,7 +65,7 @@ def test_a_bad_file_keeps_the_scene(new_state: StateFactory, tmp_path: Path) -> 
 
 def test_save_round_trips_and_clears_dirty(new_state: StateFactory, tmp_path: Path) -> None:
     state = new_state()
-    state.edit(_with_shininess(state.scene, 123.0))
+    state.edit(with_material(state.scene, shininess=123.0))
     target = tmp_path / "mine.toml"
     assert documents.save_to(state, target)
     assert not state.dirty and state.path == target
