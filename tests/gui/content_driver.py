@@ -9,7 +9,6 @@ a mesh file dropped on the window, the Sweep... dialog, Record.
 
 from __future__ import annotations
 
-import os
 import shutil
 import subprocess
 import sys
@@ -21,29 +20,16 @@ ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT))
 
 import numpy as np  # noqa: E402
-import trimesh  # noqa: E402
 from imgui_bundle import imgui  # noqa: E402
 
 from app.gui import panel_sweep  # noqa: E402
 from app.gui.app import Lab  # noqa: E402
-from app.gui.state import AppState, load_preset  # noqa: E402
 from app.scenefiles import presets  # noqa: E402
 from tests.gui.frames import view_pixels  # noqa: E402
-from tests.gui.steps_loop import drop_files, run_steps  # noqa: E402
+from tests.gui.steps_loop import Ctx, drop_files, run_steps, start_lab  # noqa: E402
+from tests.scenes import lumpy_torus  # noqa: E402
 
 WINDOW = (1280, 720)
-Ctx = Any
-
-
-def lumpy_torus(path: Path) -> None:
-    """The 70,000-triangle test mesh of tests/test_mesh_files.py, as an OBJ with normals."""
-    torus = trimesh.creation.torus(major_radius=1.0, minor_radius=0.4,
-                                   major_sections=250, minor_sections=140)
-    v = np.array(torus.vertices)
-    v[:, 2] *= 1.0 + 0.5 * np.sin(3.0 * np.arctan2(v[:, 1], v[:, 0]))
-    mesh = trimesh.Trimesh(v, torus.faces, process=False)
-    mesh.vertex_normals  # noqa: B018 - so the export carries them
-    mesh.export(path)
 
 
 def wait(ctx: Ctx, done: Any, frames: int = 600) -> bool:
@@ -57,7 +43,9 @@ def wait(ctx: Ctx, done: Any, frames: int = 600) -> bool:
 def step_drop_mesh(ctx: Ctx, lab: Lab, out: Path) -> dict[str, Any]:
     lab.state.show_glyphs = False
     path = out / "bunny.obj"
-    lumpy_torus(path)
+    mesh = lumpy_torus()
+    mesh.vertex_normals  # noqa: B018 - so the export carries them
+    mesh.export(path)
     before = len(lab.state.scene.objects)
     dropped = drop_files(lab, [path])
     ctx.yield_(3)
@@ -140,12 +128,7 @@ STEPS = [("drop_mesh", step_drop_mesh), ("sweep_dialog", step_sweep_dialog),
 
 
 def main(out: Path, shots: bool) -> int:
-    out.mkdir(parents=True, exist_ok=True)
-    os.chdir(out)
-    state = AppState.from_scene(load_preset("course-init"), preset_name="course-init")
-    lab = Lab(state, screenshot_dir=out / "screenshots")
-    lab.dialogs.native = False
-    lab.strict = True
+    lab = start_lab(out, "course-init", chdir=True)
     steps = STEPS + ([("shots", step_shots)] if shots else [])
     return run_steps(lab, steps, out, out / "results.json", WINDOW)
 

@@ -13,9 +13,7 @@ the comparisons that need a second, headless renderer.
 
 from __future__ import annotations
 
-import os
 import sys
-from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -26,16 +24,14 @@ import numpy as np  # noqa: E402
 from imgui_bundle import imgui  # noqa: E402
 
 from app.gui.app import Lab  # noqa: E402
-from app.gui.state import AppState, load_preset  # noqa: E402
+from app.gui.state import load_preset  # noqa: E402
 from app.scenefiles import presets  # noqa: E402
 from app.scenefiles.images import load_scene_from_png  # noqa: E402
 from tests.gui.frames import view_pixels  # noqa: E402
 from tests.gui.instrument_steps import STEPS as INSTRUMENT_STEPS  # noqa: E402
-from tests.gui.steps_loop import drop_files, run_steps  # noqa: E402
+from tests.gui.steps_loop import Ctx, Step, drop_files, run_steps, settle, start_lab  # noqa: E402
 
 WINDOW = (1280, 720)
-Ctx = Any  # imgui.test_engine.TestContext
-Step = Callable[[Ctx, Lab, Path], dict[str, Any]]
 
 
 def highlight_pixels(ctx: Ctx, lab: Lab, save: Path | None = None) -> int:
@@ -46,10 +42,6 @@ def highlight_pixels(ctx: Ctx, lab: Lab, save: Path | None = None) -> int:
         np.save(save, px)
     p = px.astype(int)
     return int(((p[..., 0] > 200) & (p[..., 1] > 60) & (p[..., 2] < p[..., 0] - 20)).sum())
-
-
-def settle(ctx: Ctx, frames: int = 3) -> None:
-    ctx.yield_(frames)
 
 
 # ---------------------------------------------------------------- steps
@@ -403,13 +395,7 @@ STEPS: tuple[tuple[str, Step], ...] = (
 
 
 def main(out: Path) -> int:
-    out.mkdir(parents=True, exist_ok=True)
-    os.chdir(out)  # screenshots/ goes into the working directory
-    scene = load_preset("phong-full")
-    state = AppState.from_scene(scene, preset_name="phong-full")
-    lab = Lab(state, screenshot_dir=out / "screenshots")
-    lab.dialogs.native = False  # type the paths: no zenity under Xvfb
-    lab.strict = True  # a panel's exception fails the run
+    lab = start_lab(out, "phong-full", chdir=True)
     return run_steps(lab, STEPS, out, out / "results.json", WINDOW)
 
 

@@ -6,7 +6,7 @@ reference, app.teaching.probe, app.teaching.termviews and app.teaching.codegen."
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import asdict, replace
+from dataclasses import asdict
 from pathlib import Path
 from typing import Any
 
@@ -18,10 +18,9 @@ from app.gui.instruments import SplitMode, TermMode
 from app.gui.state import load_preset
 from app.scenefiles import presets
 from app.teaching import probe as probing
-from tests.gui.frames import view_pixels
+from tests.gui.frames import Ctx, view_pixels
 from tests.gui.screen import shown_text
-
-Ctx = Any
+from tests.scenes import with_material
 
 
 def clean_scene(ctx: Ctx, lab: Lab, name: str = "phong-full") -> None:
@@ -224,11 +223,7 @@ def step_code_view(ctx: Ctx, lab: Lab, out: Path) -> dict[str, Any]:
 
 def _with_material(ctx: Ctx, lab: Lab, kd: tuple[float, float, float],
                    ks: tuple[float, float, float]) -> None:
-    state = lab.state
-    m = state.scene.objects[0].material
-    objects = (replace(state.scene.objects[0], material=replace(m, kd=kd, ks=ks)),
-               *state.scene.objects[1:])
-    state.edit(replace(state.scene, objects=objects))
+    lab.state.edit(with_material(lab.state.scene, kd=kd, ks=ks))
     ctx.yield_(3)
 
 

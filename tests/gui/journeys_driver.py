@@ -10,7 +10,6 @@ renderer, which the window's code did not draw.
 
 from __future__ import annotations
 
-import os
 import sys
 from pathlib import Path
 from typing import Any
@@ -22,13 +21,11 @@ import numpy as np  # noqa: E402
 from imgui_bundle import imgui  # noqa: E402
 
 from app.gui.app import Lab  # noqa: E402
-from app.gui.state import AppState, load_preset  # noqa: E402
 from app.scenefiles import presets  # noqa: E402
-from tests.gui.frames import view_pixels  # noqa: E402
-from tests.gui.steps_loop import run_steps  # noqa: E402
+from tests.gui.frames import Ctx, view_pixels  # noqa: E402
+from tests.gui.steps_loop import run_steps, start_lab  # noqa: E402
 
 WINDOW = (1280, 720)
-Ctx = Any
 
 
 def _save(ctx: Ctx, lab: Lab, out: Path, name: str) -> dict[str, Any]:
@@ -114,13 +111,7 @@ JOURNEYS = (("lights", lights_journey), ("press", press_journey), ("zoom", zoom_
 
 
 def main(out: Path, scale: float) -> int:
-    out.mkdir(parents=True, exist_ok=True)
-    os.chdir(out)
-    state = AppState.from_scene(load_preset("phong-full"), preset_name="phong-full")
-    state.ui_scale = scale
-    lab = Lab(state, screenshot_dir=out / "screenshots")
-    lab.dialogs.native = False
-    lab.strict = True
+    lab = start_lab(out, "phong-full", chdir=True, ui_scale=scale)
     return run_steps(lab, JOURNEYS, out, out / "results.json", WINDOW)
 
 

@@ -35,11 +35,10 @@ from app.gui import fonts, shortcuts, tooltips  # noqa: E402
 from app.gui.app import PANEL_WINDOW, Lab  # noqa: E402
 from app.gui.state import AppState, load_preset  # noqa: E402
 from app.model.scene import Camera, Light, LightType, Material, SceneObject  # noqa: E402
-from tests.gui.frames import view_pixels  # noqa: E402
-from tests.gui.steps_loop import run_steps  # noqa: E402
+from tests.gui.frames import Ctx, view_pixels  # noqa: E402
+from tests.gui.steps_loop import run_steps, settle, start_lab  # noqa: E402
 
 WINDOW = (1280, 720)
-Ctx = Any
 HEADERS = ("Scene", "Lights", "Objects", "Material", "Shading", "Camera", "View and classroom",
            "Pixel probe", "Plots", "Split and term views", "Energy budget", "Code view",
            "Stats", "Help")
@@ -121,10 +120,6 @@ class Recorder:
 
 
 RECORDER = Recorder()
-
-
-def settle(ctx: Ctx, frames: int = 3) -> None:
-    ctx.yield_(frames)
 
 
 def in_frame(ctx: Ctx, lab: Lab, fn: Callable[[], Any]) -> Any:
@@ -455,13 +450,8 @@ STEPS: tuple[tuple[str, Callable[[Ctx, Lab, Path], dict[str, Any]]], ...] = (
 
 
 def main(out: Path) -> int:
-    out.mkdir(parents=True, exist_ok=True)
     RECORDER.install()
-    state = AppState.from_scene(load_preset("phong-full"), preset_name="phong-full")
-    lab = Lab(state, screenshot_dir=out / "screenshots")
-    lab.dialogs.native = False
-    lab.strict = True
-    lab.warm_up = False  # keep the two cores for the steps
+    lab = start_lab(out, "phong-full", warm_up=False)  # keep the two cores for the steps
     return run_steps(lab, STEPS, out, out / "look.json", WINDOW)
 
 

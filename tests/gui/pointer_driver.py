@@ -23,19 +23,16 @@ sys.path.insert(0, str(ROOT))
 import numpy as np  # noqa: E402
 from imgui_bundle import immapp  # noqa: E402
 
-from app.gui.app import Lab  # noqa: E402
 from app.gui.runner import runner_params  # noqa: E402
-from app.gui.state import AppState, load_preset  # noqa: E402
+from app.gui.state import load_preset  # noqa: E402
+from tests.gui.steps_loop import start_lab  # noqa: E402
 
 WINDOW = (1280, 720)
 
 
 def main(out: Path) -> int:
-    out.mkdir(parents=True, exist_ok=True)
-    state = AppState.from_scene(load_preset("phong-full"), preset_name="phong-full")
-    state.selected_object = 1  # the floor: a click on the sphere must select it
-    lab = Lab(state)
-    lab.warm_up = False
+    lab = start_lab(out, "phong-full", warm_up=False)
+    lab.state.selected_object = 1  # the floor: a click on the sphere must select it
     params = runner_params(lab, WINDOW)
     inner = lab.gui
 

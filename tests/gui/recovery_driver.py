@@ -31,24 +31,20 @@ from app.gui.app import Lab  # noqa: E402
 from app.gui.panel_shader_log import WINDOW as LOG_WINDOW  # noqa: E402
 from app.gui.recovery import POPUP, Recovery  # noqa: E402
 from app.gui.runner import run_with_test  # noqa: E402
-from app.gui.state import AppState, load_preset  # noqa: E402
+from app.gui.state import load_preset  # noqa: E402
 from app.resources import shaders_path  # noqa: E402
 from app.scenefiles import presets  # noqa: E402
-from tests.gui.driver import settle, view_pixels  # noqa: E402
+from tests.gui.frames import Ctx, view_pixels  # noqa: E402
+from tests.gui.steps_loop import settle, start_lab  # noqa: E402
 
 WINDOW = (960, 600)
 AUTOSAVE_S = 0.2
-Ctx = Any
 
 
 def make_lab(out: Path, state_dir: Path) -> Lab:
-    state = AppState.from_scene(load_preset("phong-full"), preset_name="phong-full")
-    lab = Lab(state, screenshot_dir=out / "screenshots",
-              recovery=Recovery(state_dir, interval_s=AUTOSAVE_S))
-    lab.dialogs.native = False
-    lab.strict = True
-    lab.warm_up = False  # fewer compiles: the shader steps count programs
-    return lab
+    # No warm-up: fewer compiles, and the shader steps count programs.
+    return start_lab(out, "phong-full", warm_up=False,
+                     recovery=Recovery(state_dir, interval_s=AUTOSAVE_S))
 
 
 def crash(out: Path, state_dir: Path) -> int:

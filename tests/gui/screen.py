@@ -17,8 +17,8 @@ from PIL import ImageGrab
 
 from app.gui import viewport as viewport_module
 from app.gui.app import STATUS_WINDOW, VIEW_WINDOW, Lab
+from tests.gui.frames import Ctx
 
-Ctx = Any
 SETTLE = 6  # frames: a still frame after any reduced one, drawn and presented
 
 

@@ -1,20 +1,53 @@
 """The one loop every GUI driver runs inside the lab's window: its steps in
 order through the ImGui Test Engine, each step's record (or its traceback)
 kept by name, stopping at the first engine error, and the records written as
-JSON for the pytest side (tests/gui/runner.py) to read."""
+JSON for the pytest side (tests/gui/runner.py) to read. Beside it, what every
+driver does the same way: start the lab (start_lab), let frames pass (settle),
+drop files on the window (drop_files)."""
 
 from __future__ import annotations
 
 import json
+import os
 import traceback
 from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
 from app.gui.app import Lab
+from app.gui.recovery import Recovery
 from app.gui.runner import run_with_test
+from app.gui.state import AppState, load_preset
+from tests.gui.frames import Ctx
 
-Step = Callable[[Any, Lab, Path], dict[str, Any]]
+Step = Callable[[Ctx, Lab, Path], dict[str, Any]]
+
+
+def start_lab(out: Path, preset: str = "phong-full", *, chdir: bool = False,
+              warm_up: bool = True, ui_scale: float | None = None,
+              recovery: Recovery | None = None) -> Lab:
+    """The lab as the GUI drivers start it: `preset` open as the picker opens
+    it, screenshots into OUT/screenshots (OUT made first; with `chdir` it is
+    also the working folder, where the relative paths a step types land), file
+    dialogs typed in the lab (no zenity under Xvfb), and strict: a panel's
+    exception fails the run instead of becoming a status line. `warm_up` False
+    precompiles nothing, keeping the two cores for the steps."""
+    out.mkdir(parents=True, exist_ok=True)
+    if chdir:
+        os.chdir(out)
+    state = AppState.from_scene(load_preset(preset), preset_name=preset)
+    if ui_scale is not None:
+        state.ui_scale = ui_scale
+    lab = Lab(state, screenshot_dir=out / "screenshots", recovery=recovery)
+    lab.dialogs.native = False
+    lab.strict = True
+    lab.warm_up = warm_up
+    return lab
+
+
+def settle(ctx: Ctx, frames: int = 3) -> None:
+    """Let `frames` frames pass, so that what a step did is drawn."""
+    ctx.yield_(frames)
 
 
 def run_steps(lab: Lab, steps: Sequence[tuple[str, Step]], out: Path, results_path: Path,

@@ -11,7 +11,6 @@ float64 reference's pixels.
 from __future__ import annotations
 
 import json
-import os
 import shutil
 import subprocess
 import sys
@@ -41,15 +40,10 @@ def _drive(out: Path) -> int:
     sys.path.insert(0, str(ROOT))
     from imgui_bundle import imgui
 
-    from app.gui.app import Lab
     from app.gui.runner import run_with_test
-    from app.gui.state import AppState, load_preset
+    from tests.gui.steps_loop import start_lab
 
-    os.chdir(out)
-    state = AppState.from_scene(load_preset("phong-full"), preset_name="phong-full")
-    lab = Lab(state, screenshot_dir=out / "screenshots")
-    lab.strict = True
-    lab.warm_up = False
+    lab = start_lab(out, "phong-full", chdir=True, warm_up=False)
     panel = lab.exercise
     results: dict[str, Any] = {}
     target = out / "diffuse.glsl"

@@ -19,10 +19,10 @@ from imgui_bundle import imgui
 
 from app.gui.app import Lab
 from app.scenefiles import presets
+from tests.gui.frames import Ctx
 from tests.gui.instrument_steps import clean_scene
 from tests.gui.screen import cursor_at, flipped_blit, view_on_screen, view_rect, window_pixels
 
-Ctx = Any
 
 def _measure(ctx: Ctx, lab: Lab) -> None:
     ctx.set_ref("//Controls")
