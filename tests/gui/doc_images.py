@@ -19,20 +19,17 @@ sys.path.insert(0, str(ROOT))
 from imgui_bundle import imgui  # noqa: E402
 from imgui_bundle.immapp import testing  # noqa: E402
 
-from app.gui.app import Lab  # noqa: E402
 from app.gui.runner import run_with_test  # noqa: E402
-from app.gui.state import AppState, load_preset  # noqa: E402
+from app.gui.state import load_preset  # noqa: E402
 from app.gui.xvfb import some_display  # noqa: E402
+from tests.gui.steps_loop import start_lab  # noqa: E402
 
 WINDOW = (1400, 860)
 
 
 def main(out: Path) -> None:
     out = out.resolve()
-    out.mkdir(parents=True, exist_ok=True)
-    state = AppState.from_scene(load_preset("rgb-lights"), preset_name="rgb-lights")
-    lab = Lab(state)
-    lab.dialogs.native = False
+    lab = start_lab(out, "rgb-lights")
 
     def test(ctx: Any) -> None:
         ctx.yield_(10)
@@ -73,10 +70,8 @@ def instruments(out: Path) -> None:
     from tests.gui.instrument_steps import ctrl_click, highlight_pixel
 
     out = out.resolve()
-    out.mkdir(parents=True, exist_ok=True)
-    state = AppState.from_scene(load_preset("phong-full"), preset_name="phong-full")
-    lab = Lab(state)
-    lab.dialogs.native = False
+    lab = start_lab(out, "phong-full")
+    state = lab.state
 
     def only(ctx: Any, *headers: str) -> None:
         """Close the everyday panels; open the instruments' ones asked for."""
