@@ -60,10 +60,45 @@ def lit_share(image: np.ndarray, ambient: np.ndarray, mask: np.ndarray,
     return float((lifted & mask).sum() / max(int(mask.sum()), 1))
 
 
+# ---------------------------------------------------------------- mesh geometry
+
+
+def corners(mesh: MeshData) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Each triangle's three corner positions, as three (T, 3) arrays."""
+    t = mesh.triangles
+    return mesh.positions[t[:, 0]], mesh.positions[t[:, 1]], mesh.positions[t[:, 2]]
+
+
+def triangle_areas(mesh: MeshData) -> np.ndarray:
+    """(T,): each triangle's area."""
+    a, b, c = corners(mesh)
+    areas: np.ndarray = 0.5 * np.linalg.norm(np.cross(b - a, c - a), axis=1)
+    return areas
+
+
 def signed_volume(mesh: MeshData) -> float:
     """Divergence theorem: the sum of the tetrahedra (origin, a, b, c); > 0 if wound outwards."""
-    a, b, c = (mesh.positions[mesh.triangles[:, k]] for k in range(3))
+    a, b, c = corners(mesh)
     return float(np.einsum("ij,ij->", a, np.cross(b, c)) / 6.0)
+
+
+def crossings(origins: np.ndarray, direction: np.ndarray, mesh: MeshData) -> np.ndarray:
+    """How many triangles of ``mesh`` each ray from ``origins`` along ``direction`` crosses.
+
+    Where the ray meets each triangle's plane, then whether that point is inside
+    all three edges; written as matrix products so that it is quick.
+    """
+    a, b, c = corners(mesh)
+    n = np.cross(b - a, c - a)
+    towards = n @ direction
+    ok = np.abs(towards) > 1e-15
+    t = (np.einsum("ij,ij->i", n, a) - origins @ n.T) / np.where(ok, towards, 1.0)
+    inside = ok & (t > 1e-9)
+    for p, q in ((a, b), (b, c), (c, a)):
+        into = np.cross(n, q - p)  # points into the triangle from its edge pq
+        inside &= origins @ into.T + t * (into @ direction) >= np.einsum("ij,ij->i", p, into)
+    counts: np.ndarray = inside.sum(axis=1)
+    return counts
 
 
 def lightlab(*args: str, cwd: Path | None = None,
