@@ -19,6 +19,7 @@ from imgui_bundle import imgui
 
 from app.gui.app import Lab
 from app.scenefiles import presets
+from tests.gui.frames import Ctx
 from tests.gui.instrument_steps import clean_scene
 from tests.gui.screen import (
     SETTLE,
@@ -29,7 +30,6 @@ from tests.gui.screen import (
     window_pixels,
 )
 
-Ctx = Any
 
 def _measure(ctx: Ctx, lab: Lab) -> None:
     ctx.set_ref("//Controls")
