@@ -2,6 +2,7 @@
 
     python tests/gui/doc_images.py docs/images     # under Xvfb when DISPLAY is unset
     python tests/gui/doc_images.py --instruments docs/images   # docs/instruments.md's
+    python tests/gui/doc_images.py --exercise docs/images      # docs/exercises.md's
 
 Drives the app with the ImGui Test Engine as driver.py does, and captures the
 whole window with the engine's screenshot (the same pixels a user sees).
@@ -151,14 +152,52 @@ def instruments(out: Path) -> None:
     run_with_test(lab, test, WINDOW)
 
 
+def exercise(out: Path) -> None:
+    """docs/exercises.md's picture: the Exercise window on the diffuse exercise,
+    a correct answer graded, a pixel of the picture probed."""
+    import tempfile
+    import time
+
+    out = out.resolve()
+    lab = start_lab(out, "phong-full", warm_up=False)
+    panel = lab.exercise
+    folder = Path(tempfile.mkdtemp(prefix="lightlab-doc-"))
+    answer = folder / "diffuse.glsl"
+    answer.write_text("// lightlab exercise: diffuse\n"
+                      "float diffuse(vec3 N, vec3 L) {\n    return max(dot(N, L), 0.0);\n}\n")
+
+    def test(ctx: Any) -> None:
+        ctx.yield_(5)
+        ctx.set_ref("//Controls")
+        ctx.item_open("Exercise")
+        ctx.combo_click("Exercise##pick/###diffuse")
+        panel.open(answer)
+        panel.check()
+        start = time.monotonic()
+        while (panel.busy or panel.grade is None) and time.monotonic() - start < 60:
+            ctx.yield_()
+        ctx.yield_(5)
+        assert panel.picture_rect is not None
+        x, y, side = panel.picture_rect
+        ctx.mouse_move_to_pos(imgui.ImVec2(x + side * 0.62, y + side * 0.4))
+        ctx.mouse_click(0)
+        ctx.mouse_move_to_pos(imgui.ImVec2(x + side + 40, y + side + 60))  # off the cross
+        ctx.yield_(5)
+        testing.capture(ctx, str(out / "exercise-panel.png"))
+
+    run_with_test(lab, test, (1280, 760))
+
+
 if __name__ == "__main__":
     import os
 
-    args = [a for a in sys.argv[1:] if a != "--instruments"]
+    args = [a for a in sys.argv[1:] if not a.startswith("--")]
     target = Path(args[0] if args else ROOT / "docs" / "images")
     with some_display() as display:
         os.environ["DISPLAY"] = display
         if "--instruments" in sys.argv:
             instruments(target)
+        elif "--exercise" in sys.argv:
+            exercise(target)
         else:
             main(target)
