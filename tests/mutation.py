@@ -58,7 +58,7 @@ EDGES = "tests/test_properties.py::test_the_equations_edges_match_the_reference"
 TESTS = {
     "glsl": [EDGES, "tests/test_gpu_vs_reference.py"],
     "reference": [EDGES, "tests/test_terms.py", "tests/test_reference.py",
-                  "tests/test_gpu_vs_reference.py"],
+                  "tests/test_reference_images.py", "tests/test_gpu_vs_reference.py"],
 }
 TIMEOUT_S = 300
 IGNORE = shutil.ignore_patterns(".git", ".venv", "__pycache__", "*.pyc", ".pytest_cache",
