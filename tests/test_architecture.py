@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import ast
 import itertools
+import re
 from collections.abc import Iterator
 from pathlib import Path
 
@@ -171,3 +172,42 @@ def test_no_private_name_is_imported_across_modules() -> None:
              for alias in node.names
              if alias.name.startswith("_") and not alias.name.startswith("__")]
     assert not found, "\n".join(sorted(set(found)))
+
+
+TESTS = APP.parent / "tests"
+# Underscored names of the standard library's own public API.
+PUBLIC_UNDERSCORED = {"_replace", "_asdict", "_fields", "_make", "_repr_png_"}
+_PRIVATE_PATH = re.compile(r"^app(\.\w+)*\._[A-Za-z]\w*")
+
+
+def private_uses(tree: ast.AST) -> Iterator[tuple[int, str]]:
+    """Where code reaches a private name of another object or module: `x._y`
+    (not self's or cls's), `from app... import _y`, or a dotted string
+    `"app.m._y"` (monkeypatch.setattr's form)."""
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Attribute) and node.attr.startswith("_") \
+                and not node.attr.startswith("__") and node.attr not in PUBLIC_UNDERSCORED \
+                and not (isinstance(node.value, ast.Name) and node.value.id in ("self", "cls")):
+            yield node.lineno, ast.unparse(node)
+        elif isinstance(node, ast.ImportFrom) and (node.module or "").startswith("app"):
+            yield from ((node.lineno, f"import {a.name}") for a in node.names
+                        if a.name.startswith("_") and not a.name.startswith("__"))
+        elif isinstance(node, ast.Constant) and isinstance(node.value, str) \
+                and _PRIVATE_PATH.match(node.value):
+            yield node.lineno, repr(node.value)
+
+
+def test_no_test_reaches_a_private_name() -> None:
+    """Where a test needs a way in, app gives it a public seam."""
+    found = [f"{path.relative_to(TESTS.parent)}:{line} {what}"
+             for path in sorted(TESTS.rglob("*.py"))
+             for line, what in private_uses(ast.parse(path.read_text(encoding="utf-8")))]
+    assert not found, "\n".join(found)
+
+
+def test_the_private_use_check_sees_each_form() -> None:
+    code = ('import app.cli as cli\nfrom app.render.context import _SHARED\n'
+            'cli._cmd_check\nself._fine\nrow._replace(a=1)\n'
+            'monkeypatch.setattr("app.render.context._SHARED", [])\n')
+    assert sorted(private_uses(ast.parse(code))) == [
+        (2, "import _SHARED"), (3, "cli._cmd_check"), (6, "'app.render.context._SHARED'")]
