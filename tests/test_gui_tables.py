@@ -26,6 +26,12 @@ def test_every_tooltip_a_panel_asks_for_exists() -> None:
     assert {"light.color", "light.position", "light.spot_cutoff", "material.library"} <= asked
     missing = asked - set(tooltips.TIPS)
     assert not missing, missing
+    # Each radio row of the Shading panel asks for shading.choice.<its field>
+    # (a missing one raised KeyError in the panel as soon as Flat was chosen).
+    rows = re.findall(r'_radio_row\(state, "(\w+)"', (GUI / "panel_shading.py").read_text())
+    assert {"frequency", "flat_normal", "sides"} <= set(rows), rows
+    for field in rows:
+        assert f"shading.choice.{field}" in tooltips.TIPS, field
     for family, names in (("material", ("ka", "kd", "ks", "emission", "transmission")),
                           ("light", ("kc", "kl", "kq")),
                           ("shading", ("ambient", "diffuse", "specular", "emission")),

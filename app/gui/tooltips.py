@@ -57,6 +57,8 @@ TIPS: dict[str, str] = {
     "shading.choice.frequency": "Where the equation is evaluated: once per face (flat), at the "
                                 "vertices with the colours interpolated (Gouraud), or per pixel "
                                 "with N interpolated (Phong)",
+    "shading.choice.flat_normal": "The one normal a flat face is lit with: the face's own "
+                                  "(textbook), or its last vertex's (GL_FLAT's provoking vertex)",
     "shading.choice.specular": "The specular factor: max(R·V, 0)ⁿ with R the mirror of L "
                                "(Phong), or max(N·H, 0)ⁿ with H = normalize(L + V) (Blinn)",
     "shading.choice.sides": "N·L on back faces: max(N·L, 0) on the front side only (one), the "
