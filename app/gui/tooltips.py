@@ -11,7 +11,7 @@ its control, so the text shows on hover.
 
 from __future__ import annotations
 
-from imgui_bundle import imgui
+from imgui_bundle import hello_imgui, imgui
 
 EQUATION = "I = ke + Ia·ka + Σ att·spot·(La·ka + Ld·kd·max(N·L, 0) + Ls·ks·max(R·V, 0)ⁿ)"
 
@@ -72,6 +72,22 @@ def text(key: str) -> str:
     return TIPS[key]
 
 
+TIP_EM = 24.0  # a tooltip's widest line, in font heights: a little narrower than the panel
+
+
 def tip(key: str) -> None:
     """The tooltip of the control just drawn (on hover, also when disabled)."""
-    imgui.set_item_tooltip(TIPS[key])
+    show(TIPS[key])
+
+
+def show(text: str) -> None:
+    """`text` as the hovered item's tooltip, wrapped: on one line, the longer
+    tips ran past the window's right edge at 2x and were cut off mid-word."""
+    if not imgui.begin_item_tooltip():
+        return
+    margin = 4 * imgui.get_style().window_padding.x
+    width = min(hello_imgui.em_size(TIP_EM), imgui.get_io().display_size.x - margin)
+    imgui.push_text_wrap_pos(max(width, hello_imgui.em_size(4.0)))
+    imgui.text_unformatted(text)
+    imgui.pop_text_wrap_pos()
+    imgui.end_tooltip()

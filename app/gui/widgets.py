@@ -10,6 +10,7 @@ from typing import Any, TypeVar
 
 from imgui_bundle import imgui
 
+from app.gui import tooltips
 from app.gui.state import AppState
 from app.model.limits import clamp, control_range
 from app.model.scene import Light, Material, SceneObject, Vec3
@@ -108,7 +109,7 @@ def enum_combo(label: str, value: E, choices: type[E],
 def help_marker(text: str) -> None:
     imgui.same_line()
     imgui.text_disabled("(?)")
-    imgui.set_item_tooltip(text)
+    tooltips.show(text)
 
 
 # ---------------------------------------------------------------- edits

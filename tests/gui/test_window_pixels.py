@@ -232,3 +232,22 @@ def test_f12_while_presenting_shows_its_news_and_saves_the_view_alone(
     saved = np.asarray(Image.open(news["file"]).convert("RGB")).astype(int)
     assert saved.shape == expected.shape
     assert int(np.abs(saved - expected).max()) <= 1, "the screenshot file is not the view alone"
+
+
+def test_flat_keeps_the_shading_panel_and_a_long_tooltip_fits_the_window_at_2x(
+        run: dict[str, Any]) -> None:
+    """Flat shows its flat-normal row (a missing tooltip key broke the panel
+    there); a long tooltip at 2x is wrapped inside the window, its right edge
+    on screen, instead of one line cut off at the window's edge mid-word."""
+    data = step(run, "window_tooltip")
+    assert "Flat normal" in data["panel_text"] and "Face (textbook)" in data["panel_text"]
+    assert data["tooltip_shown"], "no tooltip over Gouraud"
+    shot = _shot(run, "window_tooltip", "tooltip")
+    x, y, w, h = shot["tip"]
+    width = shot["image"].shape[1]
+    assert x >= 0 and x + w <= width, f"the tooltip spans x {x}..{x + w}, the window {width}"
+    # Its background is on screen up to its own right edge, and its text wrapped
+    # onto more than one line (taller than two lines of text at 2x).
+    inside = shot["image"][y + 4:y + h - 4, x + w - 6]
+    assert (np.abs(inside - np.asarray(shot["tip_bg"])).max(axis=-1) <= 12).mean() > 0.8
+    assert h > 3 * 26, f"the tooltip is {h} px tall: one line"

@@ -192,6 +192,46 @@ def step_window_news(ctx: Ctx, lab: Lab, out: Path) -> dict[str, Any]:
     return {"shots": shots.saved}
 
 
+def step_window_tooltip(ctx: Ctx, lab: Lab, out: Path) -> dict[str, Any]:
+    """At 2x: Flat chosen in the Shading panel (its flat-normal row once broke
+    the panel), then a long tooltip hovered, read off the window's pixels."""
+    from tests.gui.screen import shown_text
+
+    clean_scene(ctx, lab)
+    shots = Shots(out, lab)
+    lab.state.ui_scale = 2.0
+    ctx.yield_(3)
+    ctx.set_ref("//Controls")
+    ctx.item_open("Shading")
+    ctx.item_click("**/Flat")
+    panel_text = shown_text(ctx)
+    ctx.mouse_move("**/Gouraud")
+    tip = None
+    for _ in range(240):  # the tooltip waits for the mouse to rest a moment
+        ctx.yield_()
+        tip = _shown_tooltip()
+        if tip is not None:
+            break
+    found = tip is not None
+    rect = [round(tip.pos.x), round(tip.pos.y), round(tip.size.x), round(tip.size.y)] \
+        if tip is not None else None
+    bg = [round(255 * c) for c in imgui.get_style_color_vec4(imgui.Col_.popup_bg)][:3]
+    shots.keep("tooltip", window_pixels(ctx, lab, frames=2), tip=rect, tip_bg=bg)
+    _off_the_panels(ctx, lab)
+    lab.state.ui_scale = 1.0
+    ctx.yield_(3)
+    return {"shots": shots.saved, "panel_text": panel_text, "tooltip_shown": found}
+
+
+def _shown_tooltip() -> Any:
+    """The tooltip window drawn this frame (ImGui numbers them ##Tooltip_00, _01...)."""
+    for i in range(16):
+        window = imgui.internal.find_window_by_name(f"##Tooltip_{i:02d}")
+        if window is not None and window.active and window.size.x > 64:
+            return window
+    return None
+
+
 def _screen_size() -> tuple[int, int]:
     import glfw
 
@@ -204,4 +244,5 @@ STEPS: tuple[tuple[str, Callable[[Ctx, Lab, Path], dict[str, Any]]], ...] = (
     ("window_gestures", step_window_gestures),
     ("window_plot_marks", step_window_plot_marks),
     ("window_news", step_window_news),
+    ("window_tooltip", step_window_tooltip),
 )
