@@ -71,10 +71,13 @@ def _measure(state: AppState, measurer: Measurer, view_size: tuple[int, int]) ->
     imgui.end_disabled()
     imgui.set_item_tooltip("The current frame's error against the float64 reference "
                            "(about a second at 1280x720; the lab stays live meanwhile)")
-    imgui.same_line()
+    # Beside the button only when there is something to say: a bare same_line()
+    # put the next section's header (Exercise) on the button's line.
     if measurer.busy:
+        imgui.same_line()
         imgui.text("measuring...")
     elif measurer.failure:
+        imgui.same_line()
         imgui.text(measurer.failure)
     m = measurer.result
     if m is None:

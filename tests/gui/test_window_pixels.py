@@ -251,3 +251,15 @@ def test_flat_keeps_the_shading_panel_and_a_long_tooltip_fits_the_window_at_2x(
     inside = shot["image"][y + 4:y + h - 4, x + w - 6]
     assert (np.abs(inside - np.asarray(shot["tip_bg"])).max(axis=-1) <= 12).mean() > 0.8
     assert h > 3 * 26, f"the tooltip is {h} px tall: one line"
+
+
+def test_the_section_after_stats_starts_on_its_own_line(run: dict[str, Any]) -> None:
+    """Before the first Measure the button stood alone on its line with a
+    same_line() after it, and the Exercise header was drawn beside it."""
+    shot = _shot(run, "window_stats_layout", "stats")
+    mx0, my0, mx1, my1 = shot["measure"]
+    ex0, ey0, _, _ = shot["exercise"]
+    assert ey0 >= my1 and abs(ex0 - mx0) < 8, (shot["measure"], shot["exercise"])
+    # On screen: right of the button, along its middle, only the panel's background.
+    row = shot["image"][round((my0 + my1) / 2), round(mx1) + 8:round(mx1) + 150]
+    assert int(np.ptp(row, axis=0).max()) <= 12, "something drawn beside Measure"

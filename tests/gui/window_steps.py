@@ -223,6 +223,36 @@ def step_window_tooltip(ctx: Ctx, lab: Lab, out: Path) -> dict[str, Any]:
     return {"shots": shots.saved, "panel_text": panel_text, "tooltip_shown": found}
 
 
+def step_window_stats_layout(ctx: Ctx, lab: Lab, out: Path) -> dict[str, Any]:
+    """The Stats panel before anything was measured: the Measure button, and
+    the Exercise header below it (not beside it)."""
+    clean_scene(ctx, lab)
+    shots = Shots(out, lab)
+    measured, lab.measurer.result = lab.measurer.result, None  # as at start-up
+    ctx.set_ref("//Controls")
+    for section in ("Scene", "Lights", "Objects", "Material", "Shading"):
+        ctx.item_close(section)
+    ctx.item_open("Stats")
+    ctx.item_close("Exercise")
+    ctx.scroll_to_bottom("//Controls")
+    _off_the_panels(ctx, lab)
+    ctx.yield_(3)
+
+    def rect(ref: str) -> list[float]:
+        r = ctx.item_info(ref).rect_full
+        return [r.min.x, r.min.y, r.max.x, r.max.y]
+
+    shots.keep("stats", window_pixels(ctx, lab), measure=rect("**/Measure"),
+               exercise=rect("Exercise"))
+    lab.measurer.result = measured
+    ctx.item_close("Stats")
+    for section in ("Scene", "Lights", "Objects", "Material", "Shading"):
+        ctx.item_open(section)
+    ctx.scroll_to_top("//Controls")
+    ctx.yield_(3)
+    return {"shots": shots.saved}
+
+
 def _shown_tooltip() -> Any:
     """The tooltip window drawn this frame (ImGui numbers them ##Tooltip_00, _01...)."""
     for i in range(16):
@@ -245,4 +275,5 @@ STEPS: tuple[tuple[str, Callable[[Ctx, Lab, Path], dict[str, Any]]], ...] = (
     ("window_plot_marks", step_window_plot_marks),
     ("window_news", step_window_news),
     ("window_tooltip", step_window_tooltip),
+    ("window_stats_layout", step_window_stats_layout),
 )
