@@ -54,6 +54,16 @@ def projector_style() -> None:
     for col in (imgui.Col_.popup_bg, imgui.Col_.window_bg):
         c = style.color_(col)
         style.set_color_(col, imgui.ImVec4(c.x, c.y, c.z, 1.0))
+    # Title bars too: hello_imgui's theme has a half-transparent active one
+    # (black at 0.47), and the side panel's controls read through the title
+    # of the Exercise window or a dialog lying over it. Each is blended once
+    # over the window background, so it looks as before over a plain window.
+    bg = style.color_(imgui.Col_.window_bg)
+    for col in (imgui.Col_.title_bg, imgui.Col_.title_bg_active, imgui.Col_.title_bg_collapsed):
+        c = style.color_(col)
+        a = c.w
+        style.set_color_(col, imgui.ImVec4(c.x * a + bg.x * (1 - a), c.y * a + bg.y * (1 - a),
+                                           c.z * a + bg.z * (1 - a), 1.0))
     for col in (imgui.Col_.slider_grab, imgui.Col_.slider_grab_active):
         c = style.color_(col)
         style.set_color_(col, imgui.ImVec4(c.x, c.y, c.z, GRAB_ALPHA))

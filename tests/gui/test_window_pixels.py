@@ -263,3 +263,16 @@ def test_the_section_after_stats_starts_on_its_own_line(run: dict[str, Any]) -> 
     # On screen: right of the button, along its middle, only the panel's background.
     row = shot["image"][round((my0 + my1) / 2), round(mx1) + 8:round(mx1) + 150]
     assert int(np.ptp(row, axis=0).max()) <= 12, "something drawn beside Measure"
+
+
+def test_a_dialog_title_bar_hides_what_lies_behind_it(run: dict[str, Any]) -> None:
+    """The path dialog lies over the 3D view and the side panel. Its title
+    bar, right of the title's text, is one colour: the theme's active title
+    was half-transparent, and the panel's controls read through it."""
+    shot = _shot(run, "window_dialog_title", "dialog")
+    x, y, w, h = shot["title"]
+    panel_x = shot["rect"][2]  # the view ends where the panel begins
+    assert x < panel_x < x + w, "the dialog spans the view and the panel"
+    band = shot["image"][y + 2:y + h - 2, x + w // 2:x + w - 4]
+    spread = int(np.ptp(band.reshape(-1, 3), axis=0).max())
+    assert spread <= 4, f"the title bar shows what is behind it ({spread} levels apart)"

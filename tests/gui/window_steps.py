@@ -253,6 +253,25 @@ def step_window_stats_layout(ctx: Ctx, lab: Lab, out: Path) -> dict[str, Any]:
     return {"shots": shots.saved}
 
 
+def step_window_dialog_title(ctx: Ctx, lab: Lab, out: Path) -> dict[str, Any]:
+    """Save As's path dialog, over the view and the side panel both: its title
+    bar, read off the window's pixels, must hide what lies behind it."""
+    from app.gui.dialogs import PATH_POPUP
+
+    clean_scene(ctx, lab)
+    shots = Shots(out, lab)
+    ctx.set_ref("//Controls")
+    ctx.item_click("**/Save As...")
+    ctx.yield_(SETTLE)
+    popup = imgui.internal.find_window_by_name(PATH_POPUP)
+    rect = [round(popup.pos.x), round(popup.pos.y), round(popup.size.x),
+            round(popup.title_bar_height)] if popup is not None else None
+    shots.keep("dialog", window_pixels(ctx, lab, frames=2), title=rect)
+    ctx.item_click(f"//{PATH_POPUP}/Cancel")
+    ctx.yield_(3)
+    return {"shots": shots.saved}
+
+
 def _shown_tooltip() -> Any:
     """The tooltip window drawn this frame (ImGui numbers them ##Tooltip_00, _01...)."""
     for i in range(16):
@@ -276,4 +295,5 @@ STEPS: tuple[tuple[str, Callable[[Ctx, Lab, Path], dict[str, Any]]], ...] = (
     ("window_news", step_window_news),
     ("window_tooltip", step_window_tooltip),
     ("window_stats_layout", step_window_stats_layout),
+    ("window_dialog_title", step_window_dialog_title),
 )
