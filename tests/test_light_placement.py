@@ -99,6 +99,36 @@ def test_attenuation_is_compensated_in_the_intensity() -> None:
     assert kept == pytest.approx(sun.intensity)
 
 
+def test_a_round_trip_through_directional_gives_the_same_light_back() -> None:
+    """Point -> directional -> point, and spot -> directional -> spot, as a
+    teacher flips the type to show the difference: the light returns where it
+    stood, as bright, a spot with its own cone (it used to move further out
+    and grow brighter on the first trip, lighting the floor near it far more)."""
+    for name, kind in (("phong-full", LightType.POINT), ("rgb-lights", LightType.POINT),
+                       ("warn-spotlight", LightType.SPOT)):
+        scene = _preset(name)
+        original = scene.lights[0]
+        sun = change_type(scene, 0, LightType.DIRECTIONAL, 0, ASPECT)
+        back = change_type(replace(scene, lights=(sun,)), 0, kind, 0, ASPECT)
+        assert back.position == original.position, name
+        assert back.intensity == pytest.approx(original.intensity, rel=1e-12), name
+        if kind is LightType.SPOT:
+            # Its cone kept; its axis (a sun keeps no axis) aimed at the object.
+            assert (back.spot_cutoff, back.spot_exponent) == \
+                (original.spot_cutoff, original.spot_exponent), name
+            target, _ = target_of(scene, 0)
+            aim = target - np.asarray(original.position)
+            assert np.allclose(back.direction, aim / np.linalg.norm(aim), atol=1e-9), name
+    # An edited direction means a new place: along the new ray, not the old spot.
+    scene = _preset("phong-full")
+    sun = replace(change_type(scene, 0, LightType.DIRECTIONAL, 0, ASPECT),
+                  direction=(0.0, -1.0, 0.0))
+    moved = change_type(replace(scene, lights=(sun,)), 0, LightType.POINT, 0, ASPECT)
+    target, _ = target_of(scene, 0)
+    up = np.asarray(moved.position) - target
+    assert np.allclose(up / np.linalg.norm(up), (0.0, 1.0, 0.0), atol=1e-9)
+
+
 def test_a_new_light_is_free_in_view_and_on_the_cameras_side() -> None:
     for name in ("course-init", "phong-full", "teapot-brass"):
         scene = _preset(name)

@@ -173,7 +173,12 @@ def change_type(scene: Scene, index: int, kind: LightType, selected_object: int 
         moved = replace(light, type=kind, position=vec3(position))
     else:
         # Directional (or ambient) to positional: where its rays came from.
-        position = place_along(scene, -_unit(light.direction), target, radius, aspect)
+        # A light keeps its position while directional: when it still lies on
+        # that ray (the direction was not edited since), it goes back there,
+        # so point -> directional -> point (or spot) returns the same light.
+        position = _came_from(scene, light, target)
+        if position is None:
+            position = place_along(scene, -_unit(light.direction), target, radius, aspect)
         distance = float(np.linalg.norm(position - target))
         moved = replace(light, type=kind, position=vec3(position),
                         intensity=light.intensity * _attenuation_at(light, distance, radius))
@@ -181,6 +186,16 @@ def change_type(scene: Scene, index: int, kind: LightType, selected_object: int 
         return moved
     # A cone of its own is kept only where the light stayed put (point to spot).
     return aim_spot(moved, target, radius, keep_cone=moved.position == light.position)
+
+
+def _came_from(scene: Scene, light: Light, target: np.ndarray) -> np.ndarray | None:
+    """The light's kept position, if its rays come from there onto `target`."""
+    kept = np.asarray(light.position, dtype=float)
+    offset = kept - target
+    distance = float(np.linalg.norm(offset))
+    if distance < 1e-9 or _inside_any(kept, object_bounds(scene)):
+        return None
+    return kept if float(offset / distance @ -_unit(light.direction)) > 1.0 - 1e-9 else None
 
 
 def aim_spot(light: Light, target: np.ndarray, radius: float, *, keep_cone: bool = False) -> Light:
