@@ -176,9 +176,9 @@ def change_type(scene: Scene, index: int, kind: LightType, selected_object: int 
         # A light keeps its position while directional: when it still lies on
         # that ray (the direction was not edited since), it goes back there,
         # so point -> directional -> point (or spot) returns the same light.
-        position = _came_from(scene, light, target)
-        if position is None:
-            position = place_along(scene, -_unit(light.direction), target, radius, aspect)
+        kept = _came_from(scene, light, target)
+        position = kept if kept is not None else \
+            place_along(scene, -_unit(light.direction), target, radius, aspect)
         distance = float(np.linalg.norm(position - target))
         moved = replace(light, type=kind, position=vec3(position),
                         intensity=light.intensity * _attenuation_at(light, distance, radius))
