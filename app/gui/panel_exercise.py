@@ -113,9 +113,18 @@ class ExercisePanel:
 
     def new_from_template(self) -> None:
         """Write the template to the path, never over an existing file."""
+        # Each click says what it did: a silent button reads as a broken one.
         if self.exercise is None:
+            self.message = "Choose an exercise first, in the Exercise list above"
             return
-        path = Path(self.path_text).expanduser()
+        if not self.path_text.strip():
+            self.message = "Type the file to write the template to, in File above"
+            return
+        path = Path(self.path_text.strip()).expanduser()
+        if path.is_dir():
+            self.message = f"{path} is a folder: type a file name in it, such as " \
+                           f"{path / (self.exercise.name + '.glsl')}"
+            return
         if path.exists():
             self.message = f"{path} exists; opened it instead of writing the template"
             self.open(path)
@@ -287,7 +296,7 @@ class ExercisePanel:
                     self.choose(name)
             imgui.end_combo()
         _, self.path_text = imgui.input_text("File##exercise", self.path_text)
-        if imgui.button("New from template") and self.exercise is not None:
+        if imgui.button("New from template"):
             self.new_from_template()
         imgui.same_line()
         if imgui.button("Open##exercise-file") and self.path_text:
