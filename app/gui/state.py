@@ -171,6 +171,8 @@ class AppState:
         if previous is None:
             self.status = "Nothing to undo"
             return
+        # Say so: the news of the change undone would stay up, no longer true.
+        self.status = f"Undone: {changed_parts(self.scene, previous)}"
         self.scene = previous
         self._clamp_selection()
 
@@ -179,6 +181,7 @@ class AppState:
         if following is None:
             self.status = "Nothing to redo"
             return
+        self.status = f"Redone: {changed_parts(self.scene, following)}"
         self.scene = following
         self._clamp_selection()
 
@@ -211,6 +214,21 @@ class AppState:
     def _clamp_selection(self) -> None:
         self.selected_object = min(self.selected_object, max(len(self.scene.objects) - 1, 0))
         self.selected_light = min(self.selected_light, max(len(self.scene.lights) - 1, 0))
+
+
+def changed_parts(before: Scene, after: Scene) -> str:
+    """Which parts of the scene differ, in words: "the lights and the camera"."""
+    if before.title != after.title:  # another document: an open or a preset undone
+        return f"back to {after.title}"
+    parts = [words for name, words in (("lights", "the lights"), ("objects", "the objects"),
+                                        ("shading", "the shading"), ("camera", "the camera"),
+                                        ("background", "the background"))
+             if getattr(before, name) != getattr(after, name)]
+    if before.description != after.description:
+        parts.append("the description")
+    if not parts:
+        return "a change"
+    return parts[0] if len(parts) == 1 else ", ".join(parts[:-1]) + " and " + parts[-1]
 
 
 def load_preset(name: str) -> Scene:

@@ -177,3 +177,28 @@ def test_dragging_handles_moves_and_turns_lights() -> None:
         else:
             assert moved.direction != before.direction and moved.position == before.position
             assert math.isclose(float(np.linalg.norm(moved.direction)), 1.0)
+
+
+def test_undo_and_redo_replace_the_news_of_the_change(new_state: StateFactory) -> None:
+    """After Ctrl+Z the status line said "Light 0 is now directional" over a
+    point light again: undo and redo now say what they put back."""
+    from app.gui.panel_lights import change_light_type
+
+    state = new_state("phong-full")
+    change_light_type(state, 0, LightType.DIRECTIONAL)
+    assert state.status_line().startswith("Light 0 is now directional")
+    state.history.close()
+    state.undo()
+    assert state.scene.lights[0].type is LightType.POINT
+    assert state.status_line() == "Undone: the lights"
+    state.redo()
+    assert state.status_line() == "Redone: the lights"
+    state.edit(replace(state.scene, camera=replace(state.scene.camera, fov_y=30.0)))
+    state.edit(with_material(state.scene, shininess=9.0))
+    state.history.close()
+    state.undo()
+    assert state.status_line() == "Undone: the objects"
+    state.replace_document(load_preset("teapot-brass"), preset_name="teapot-brass", path=None,
+                           status="Preset teapot-brass")
+    state.undo()  # opening is undone too: back to the scene before it
+    assert state.status_line() == "Undone: back to Full Phong: ambient + diffuse + specular"
