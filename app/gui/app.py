@@ -24,6 +24,7 @@ from imgui_bundle import hello_imgui, imgui
 
 from app.gui import (
     documents,
+    elide,
     news,
     panel_camera,
     panel_code,
@@ -46,6 +47,7 @@ from app.gui import (
     settings,
     shortcuts,
     titles,
+    tooltips,
 )
 from app.gui.camera_control import orbit_light
 from app.gui.dialogs import Dialogs
@@ -313,7 +315,14 @@ class Lab:
                              imgui.ImVec2(imgui.get_style().item_spacing.x, 2))
         imgui.begin(STATUS_WINDOW, None, NO_DECORATION)
         mark = "* " if self.state.unsaved_work else ""
-        imgui.text(f"{mark}{self.state.status_line()}")
+        line = f"{mark}{self.state.status_line()}"
+        # A long line (a saved file's path at 2x) loses its middle, not its
+        # end, and shows whole on hover.
+        room = imgui.get_content_region_avail().x
+        shown = elide.middle(line, lambda s: imgui.calc_text_size(s).x <= room)
+        imgui.text(shown)
+        if shown != line:
+            tooltips.show(line)
         imgui.end()
         imgui.pop_style_var()
 

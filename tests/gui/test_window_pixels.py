@@ -276,3 +276,14 @@ def test_a_dialog_title_bar_hides_what_lies_behind_it(run: dict[str, Any]) -> No
     band = shot["image"][y + 2:y + h - 2, x + w // 2:x + w - 4]
     spread = int(np.ptp(band.reshape(-1, 3), axis=0).max())
     assert spread <= 4, f"the title bar shows what is behind it ({spread} levels apart)"
+
+
+def test_a_status_line_too_long_at_2x_keeps_its_start_and_its_file_name(
+        run: dict[str, Any]) -> None:
+    """At 2x in a small window a saved file's path ran off the status bar's
+    right edge, its file name cut; now the middle is left out, shown as '...'."""
+    data = step(run, "window_tooltip")
+    text = data["status_text"]
+    drawn = text[text.rindex("Screenshot 1280x720 saved"):].splitlines()[0].strip()
+    assert "..." in drawn and drawn.endswith("lightlab-20261215-070722-001.png"), drawn
+    assert len(drawn) < len(data["long_status"])

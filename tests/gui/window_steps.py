@@ -195,6 +195,8 @@ def step_window_news(ctx: Ctx, lab: Lab, out: Path) -> dict[str, Any]:
 def step_window_tooltip(ctx: Ctx, lab: Lab, out: Path) -> dict[str, Any]:
     """At 2x: Flat chosen in the Shading panel (its flat-normal row once broke
     the panel), then a long tooltip hovered, read off the window's pixels."""
+    import time
+
     from tests.gui.screen import shown_text
 
     clean_scene(ctx, lab)
@@ -218,9 +220,16 @@ def step_window_tooltip(ctx: Ctx, lab: Lab, out: Path) -> dict[str, Any]:
     bg = [round(255 * c) for c in imgui.get_style_color_vec4(imgui.Col_.popup_bg)][:3]
     shots.keep("tooltip", window_pixels(ctx, lab, frames=2), tip=rect, tip_bg=bg)
     _off_the_panels(ctx, lab)
+    # A status line longer than the window at 2x (a screenshot's path).
+    long_status = ("Screenshot 1280x720 saved to /home/teacher/.local/share/lightlab/"
+                   "screenshots/lightlab-20261215-070722-001.png")
+    lab.state.status, lab.state.status_at = long_status, time.monotonic()
+    ctx.yield_(2)
+    status_text = shown_text(ctx)
     lab.state.ui_scale = 1.0
     ctx.yield_(3)
-    return {"shots": shots.saved, "panel_text": panel_text, "tooltip_shown": found}
+    return {"shots": shots.saved, "panel_text": panel_text, "tooltip_shown": found,
+            "long_status": long_status, "status_text": status_text}
 
 
 def step_window_stats_layout(ctx: Ctx, lab: Lab, out: Path) -> dict[str, Any]:
