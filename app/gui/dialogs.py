@@ -149,8 +149,12 @@ class Dialogs:
         imgui.set_next_item_width(hello_imgui.em_size(30))
         if imgui.is_window_appearing():
             imgui.set_keyboard_focus_here()
+        # Selected whole on appearing, so typing replaces it: without the flag
+        # ImGui kept the last dialog's caret when the text was the same (Open
+        # after a Save As), and a typed path was appended to the old one.
         entered, self._path_text = imgui.input_text(
-            "##path", self._path_text, imgui.InputTextFlags_.enter_returns_true)
+            "##path", self._path_text,
+            imgui.InputTextFlags_.enter_returns_true | imgui.InputTextFlags_.auto_select_all)
         if (imgui.button("OK") or entered) and self._path_text.strip():
             action, self._path_action = self._path_action, None
             imgui.close_current_popup()

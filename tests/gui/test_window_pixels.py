@@ -287,3 +287,11 @@ def test_a_status_line_too_long_at_2x_keeps_its_start_and_its_file_name(
     drawn = text[text.rindex("Screenshot 1280x720 saved"):].splitlines()[0].strip()
     assert "..." in drawn and drawn.endswith("lightlab-20261215-070722-001.png"), drawn
     assert len(drawn) < len(data["long_status"])
+
+
+def test_typing_in_the_path_dialog_replaces_what_it_shows(run: dict[str, Any]) -> None:
+    """Open... after a Save As showed the path just saved with the caret at
+    its end: typed, a file name was appended to it ("first.tomlother.toml")."""
+    data = step(run, "window_dialog_title")
+    assert data["saved_as"].endswith("first.toml")
+    assert data["typed_in_open"] == "other.toml"

@@ -276,9 +276,19 @@ def step_window_dialog_title(ctx: Ctx, lab: Lab, out: Path) -> dict[str, Any]:
     rect = [round(popup.pos.x), round(popup.pos.y), round(popup.size.x),
             round(popup.title_bar_height)] if popup is not None else None
     shots.keep("dialog", window_pixels(ctx, lab, frames=2), title=rect)
+    ctx.key_chars(str(out / "first.toml"))  # typed over the proposed path
+    ctx.key_press(imgui.Key.enter)
+    ctx.yield_(3)
+    # Open... next: the field shows the path just typed, and typing replaces it.
+    ctx.set_ref("//Controls")
+    ctx.item_click("**/Open...")
+    ctx.yield_(3)
+    ctx.key_chars("other.toml")
+    ctx.yield_(2)
+    typed = lab.dialogs._path_text
     ctx.item_click(f"//{PATH_POPUP}/Cancel")
     ctx.yield_(3)
-    return {"shots": shots.saved}
+    return {"shots": shots.saved, "saved_as": str(lab.state.path), "typed_in_open": typed}
 
 
 def _shown_tooltip() -> Any:
