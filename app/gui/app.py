@@ -55,6 +55,7 @@ from app.gui.measure import Measurement, Measurer
 from app.gui.recent import RecentFiles
 from app.gui.recorder import Recorder
 from app.gui.recovery import Recovery, RecoveryPrompt, leftovers
+from app.gui.section_scroll import SectionScroll
 from app.gui.state import SHOT_SIZES, AppState
 from app.gui.viewport import Viewport
 from app.render.context import GL_REQUIRED, NoOpenGLError, window_context
@@ -89,6 +90,7 @@ class Lab:
                                 if recovery is not None else None)
         self.shader_log = panel_shader_log.ShaderLog()
         self.news = news.News()  # the status line's news while presenting (app/gui/news.py)
+        self.sections = SectionScroll()  # a section opened is scrolled into view
         self.exercise = panel_exercise.ExercisePanel()  # docs/exercises.md
         self.dialogs = Dialogs()
         self.screenshot_dir = screenshot_dir
@@ -304,7 +306,10 @@ class Lab:
             ("Help", panel_help.draw),
         )
         for name, draw in panels:
+            top = self.sections.before()
             self._guarded(name, draw)
+            self.sections.after(name, top)
+        self.sections.end_frame()
         imgui.pop_item_width()
         imgui.end()
 

@@ -295,3 +295,13 @@ def test_typing_in_the_path_dialog_replaces_what_it_shows(run: dict[str, Any]) -
     data = step(run, "window_dialog_title")
     assert data["saved_as"].endswith("first.toml")
     assert data["typed_in_open"] == "other.toml"
+
+
+def test_a_section_clicked_open_at_2x_is_scrolled_into_view(run: dict[str, Any]) -> None:
+    """At 2x a header near the panel's bottom opened out of sight: clicked,
+    Stats showed nothing until the panel was scrolled by hand."""
+    s = step(run, "window_section_scroll")
+    assert s["stats"] is not None, s
+    shown_whole = s["exercise"] is not None and s["exercise"] <= s["height"] - s["header"] / 2
+    header_on_top = s["stats"] <= s["header"]
+    assert shown_whole or header_on_top, f"Stats opened out of sight: {s}"

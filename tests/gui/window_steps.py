@@ -291,6 +291,42 @@ def step_window_dialog_title(ctx: Ctx, lab: Lab, out: Path) -> dict[str, Any]:
     return {"shots": shots.saved, "saved_as": str(lab.state.path), "typed_in_open": typed}
 
 
+def step_window_section_scroll(ctx: Ctx, lab: Lab, out: Path) -> dict[str, Any]:
+    """At 2x, every section closed, the panel at its top: Stats clicked open
+    near the bottom. Where its contents lie against the panel's visible part."""
+    from app.gui.app import PANEL_WINDOW
+
+    clean_scene(ctx, lab)
+    lab.state.ui_scale = 2.0
+    ctx.yield_(3)
+    ctx.set_ref("//Controls")
+    for section in ("Scene", "Lights", "Objects", "Material", "Shading", "Camera",
+                    "View and classroom", "Pixel probe", "Stats", "Exercise"):
+        ctx.item_close(section)
+    ctx.scroll_to_top("//Controls")
+    ctx.yield_(3)
+    ctx.item_click("Stats")  # the header, as a click opens it
+    ctx.yield_(4)
+    panel = imgui.internal.find_window_by_name(PANEL_WINDOW)
+    # Where the engine finds the Stats header and the next one (Exercise), in
+    # the panel's own pixels from its top edge; a header out of sight has no rect.
+    def header_y(name: str) -> float | None:
+        info = ctx.item_info(name)
+        if info is None or not info.id_:
+            return None
+        return float(info.rect_full.min.y - panel.pos.y)
+
+    seen = {"stats": header_y("Stats"), "exercise": header_y("Exercise"),
+            "height": panel.size.y, "header": imgui.get_frame_height_with_spacing()}
+    ctx.item_close("Stats")
+    for section in ("Scene", "Lights", "Objects", "Material", "Shading"):
+        ctx.item_open(section)
+    lab.state.ui_scale = 1.0
+    ctx.scroll_to_top("//Controls")
+    ctx.yield_(3)
+    return seen
+
+
 def _shown_tooltip() -> Any:
     """The tooltip window drawn this frame (ImGui numbers them ##Tooltip_00, _01...)."""
     for i in range(16):
@@ -315,4 +351,5 @@ STEPS: tuple[tuple[str, Callable[[Ctx, Lab, Path], dict[str, Any]]], ...] = (
     ("window_tooltip", step_window_tooltip),
     ("window_stats_layout", step_window_stats_layout),
     ("window_dialog_title", step_window_dialog_title),
+    ("window_section_scroll", step_window_section_scroll),
 )
