@@ -24,6 +24,7 @@ from imgui_bundle import hello_imgui, imgui
 
 from app.gui import (
     documents,
+    elide,
     news,
     panel_camera,
     panel_code,
@@ -46,6 +47,7 @@ from app.gui import (
     settings,
     shortcuts,
     titles,
+    tooltips,
 )
 from app.gui.camera_control import orbit_light
 from app.gui.dialogs import Dialogs
@@ -53,6 +55,7 @@ from app.gui.measure import Measurement, Measurer
 from app.gui.recent import RecentFiles
 from app.gui.recorder import Recorder
 from app.gui.recovery import Recovery, RecoveryPrompt, leftovers
+from app.gui.section_scroll import SectionScroll
 from app.gui.state import SHOT_SIZES, AppState
 from app.gui.viewport import Viewport
 from app.render.context import GL_REQUIRED, NoOpenGLError, window_context
@@ -87,6 +90,7 @@ class Lab:
                                 if recovery is not None else None)
         self.shader_log = panel_shader_log.ShaderLog()
         self.news = news.News()  # the status line's news while presenting (app/gui/news.py)
+        self.sections = SectionScroll()  # a section opened is scrolled into view
         self.exercise = panel_exercise.ExercisePanel()  # docs/exercises.md
         self.dialogs = Dialogs()
         self.screenshot_dir = screenshot_dir
@@ -302,7 +306,10 @@ class Lab:
             ("Help", panel_help.draw),
         )
         for name, draw in panels:
+            top = self.sections.before()
             self._guarded(name, draw)
+            self.sections.after(name, top)
+        self.sections.end_frame()
         imgui.pop_item_width()
         imgui.end()
 
@@ -313,7 +320,14 @@ class Lab:
                              imgui.ImVec2(imgui.get_style().item_spacing.x, 2))
         imgui.begin(STATUS_WINDOW, None, NO_DECORATION)
         mark = "* " if self.state.unsaved_work else ""
-        imgui.text(f"{mark}{self.state.status_line()}")
+        line = f"{mark}{self.state.status_line()}"
+        # A long line (a saved file's path at 2x) loses its middle, not its
+        # end, and shows whole on hover.
+        room = imgui.get_content_region_avail().x
+        shown = elide.middle(line, lambda s: imgui.calc_text_size(s).x <= room)
+        imgui.text(shown)
+        if shown != line:
+            tooltips.show(line)
         imgui.end()
         imgui.pop_style_var()
 

@@ -11,7 +11,7 @@ its control, so the text shows on hover.
 
 from __future__ import annotations
 
-from imgui_bundle import imgui
+from imgui_bundle import hello_imgui, imgui
 
 EQUATION = "I = ke + Ia·ka + Σ att·spot·(La·ka + Ld·kd·max(N·L, 0) + Ls·ks·max(R·V, 0)ⁿ)"
 
@@ -57,6 +57,8 @@ TIPS: dict[str, str] = {
     "shading.choice.frequency": "Where the equation is evaluated: once per face (flat), at the "
                                 "vertices with the colours interpolated (Gouraud), or per pixel "
                                 "with N interpolated (Phong)",
+    "shading.choice.flat_normal": "The one normal a flat face is lit with: the face's own "
+                                  "(textbook), or its last vertex's (GL_FLAT's provoking vertex)",
     "shading.choice.specular": "The specular factor: max(R·V, 0)ⁿ with R the mirror of L "
                                "(Phong), or max(N·H, 0)ⁿ with H = normalize(L + V) (Blinn)",
     "shading.choice.sides": "N·L on back faces: max(N·L, 0) on the front side only (one), the "
@@ -70,6 +72,22 @@ def text(key: str) -> str:
     return TIPS[key]
 
 
+TIP_EM = 24.0  # a tooltip's widest line, in font heights: a little narrower than the panel
+
+
 def tip(key: str) -> None:
     """The tooltip of the control just drawn (on hover, also when disabled)."""
-    imgui.set_item_tooltip(TIPS[key])
+    show(TIPS[key])
+
+
+def show(text: str) -> None:
+    """`text` as the hovered item's tooltip, wrapped: on one line, the longer
+    tips ran past the window's right edge at 2x and were cut off mid-word."""
+    if not imgui.begin_item_tooltip():
+        return
+    margin = 4 * imgui.get_style().window_padding.x
+    width = min(hello_imgui.em_size(TIP_EM), imgui.get_io().display_size.x - margin)
+    imgui.push_text_wrap_pos(max(width, hello_imgui.em_size(4.0)))
+    imgui.text_unformatted(text)
+    imgui.pop_text_wrap_pos()
+    imgui.end_tooltip()

@@ -232,3 +232,76 @@ def test_f12_while_presenting_shows_its_news_and_saves_the_view_alone(
     saved = np.asarray(Image.open(news["file"]).convert("RGB")).astype(int)
     assert saved.shape == expected.shape
     assert int(np.abs(saved - expected).max()) <= 1, "the screenshot file is not the view alone"
+
+
+def test_flat_keeps_the_shading_panel_and_a_long_tooltip_fits_the_window_at_2x(
+        run: dict[str, Any]) -> None:
+    """Flat shows its flat-normal row (a missing tooltip key broke the panel
+    there); a long tooltip at 2x is wrapped inside the window, its right edge
+    on screen, instead of one line cut off at the window's edge mid-word."""
+    data = step(run, "window_tooltip")
+    assert "Flat normal" in data["panel_text"] and "Face (textbook)" in data["panel_text"]
+    assert data["tooltip_shown"], "no tooltip over Gouraud"
+    shot = _shot(run, "window_tooltip", "tooltip")
+    x, y, w, h = shot["tip"]
+    width = shot["image"].shape[1]
+    assert x >= 0 and x + w <= width, f"the tooltip spans x {x}..{x + w}, the window {width}"
+    # Its background is on screen up to its own right edge, and its text wrapped
+    # onto more than one line (taller than two lines of text at 2x).
+    inside = shot["image"][y + 4:y + h - 4, x + w - 6]
+    assert (np.abs(inside - np.asarray(shot["tip_bg"])).max(axis=-1) <= 12).mean() > 0.8
+    assert h > 3 * 26, f"the tooltip is {h} px tall: one line"
+
+
+def test_the_section_after_stats_starts_on_its_own_line(run: dict[str, Any]) -> None:
+    """Before the first Measure the button stood alone on its line with a
+    same_line() after it, and the Exercise header was drawn beside it."""
+    shot = _shot(run, "window_stats_layout", "stats")
+    mx0, my0, mx1, my1 = shot["measure"]
+    ex0, ey0, _, _ = shot["exercise"]
+    assert ey0 >= my1 and abs(ex0 - mx0) < 8, (shot["measure"], shot["exercise"])
+    # On screen: right of the button, along its middle, only the panel's background.
+    row = shot["image"][round((my0 + my1) / 2), round(mx1) + 8:round(mx1) + 150]
+    assert int(np.ptp(row, axis=0).max()) <= 12, "something drawn beside Measure"
+
+
+def test_a_dialog_title_bar_hides_what_lies_behind_it(run: dict[str, Any]) -> None:
+    """The path dialog lies over the 3D view and the side panel. Its title
+    bar, right of the title's text, is one colour: the theme's active title
+    was half-transparent, and the panel's controls read through it."""
+    shot = _shot(run, "window_dialog_title", "dialog")
+    x, y, w, h = shot["title"]
+    panel_x = shot["rect"][2]  # the view ends where the panel begins
+    assert x < panel_x < x + w, "the dialog spans the view and the panel"
+    band = shot["image"][y + 2:y + h - 2, x + w // 2:x + w - 4]
+    spread = int(np.ptp(band.reshape(-1, 3), axis=0).max())
+    assert spread <= 4, f"the title bar shows what is behind it ({spread} levels apart)"
+
+
+def test_a_status_line_too_long_at_2x_keeps_its_start_and_its_file_name(
+        run: dict[str, Any]) -> None:
+    """At 2x in a small window a saved file's path ran off the status bar's
+    right edge, its file name cut; now the middle is left out, shown as '...'."""
+    data = step(run, "window_tooltip")
+    text = data["status_text"]
+    drawn = text[text.rindex("Screenshot 1280x720 saved"):].splitlines()[0].strip()
+    assert "..." in drawn and drawn.endswith("lightlab-20261215-070722-001.png"), drawn
+    assert len(drawn) < len(data["long_status"])
+
+
+def test_typing_in_the_path_dialog_replaces_what_it_shows(run: dict[str, Any]) -> None:
+    """Open... after a Save As showed the path just saved with the caret at
+    its end: typed, a file name was appended to it ("first.tomlother.toml")."""
+    data = step(run, "window_dialog_title")
+    assert data["saved_as"].endswith("first.toml")
+    assert data["typed_in_open"] == "other.toml"
+
+
+def test_a_section_clicked_open_at_2x_is_scrolled_into_view(run: dict[str, Any]) -> None:
+    """At 2x a header near the panel's bottom opened out of sight: clicked,
+    Stats showed nothing until the panel was scrolled by hand."""
+    s = step(run, "window_section_scroll")
+    assert s["stats"] is not None, s
+    shown_whole = s["exercise"] is not None and s["exercise"] <= s["height"] - s["header"] / 2
+    header_on_top = s["stats"] <= s["header"]
+    assert shown_whole or header_on_top, f"Stats opened out of sight: {s}"

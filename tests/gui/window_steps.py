@@ -192,6 +192,150 @@ def step_window_news(ctx: Ctx, lab: Lab, out: Path) -> dict[str, Any]:
     return {"shots": shots.saved}
 
 
+def step_window_tooltip(ctx: Ctx, lab: Lab, out: Path) -> dict[str, Any]:
+    """At 2x: Flat chosen in the Shading panel (its flat-normal row once broke
+    the panel), then a long tooltip hovered, read off the window's pixels."""
+    import time
+
+    from tests.gui.screen import shown_text
+
+    clean_scene(ctx, lab)
+    shots = Shots(out, lab)
+    lab.state.ui_scale = 2.0
+    ctx.yield_(3)
+    ctx.set_ref("//Controls")
+    ctx.item_open("Shading")
+    ctx.item_click("**/Flat")
+    panel_text = shown_text(ctx)
+    ctx.mouse_move("**/Gouraud")
+    tip = None
+    for _ in range(240):  # the tooltip waits for the mouse to rest a moment
+        ctx.yield_()
+        tip = _shown_tooltip()
+        if tip is not None:
+            break
+    found = tip is not None
+    rect = [round(tip.pos.x), round(tip.pos.y), round(tip.size.x), round(tip.size.y)] \
+        if tip is not None else None
+    bg = [round(255 * c) for c in imgui.get_style_color_vec4(imgui.Col_.popup_bg)][:3]
+    shots.keep("tooltip", window_pixels(ctx, lab, frames=2), tip=rect, tip_bg=bg)
+    _off_the_panels(ctx, lab)
+    # A status line longer than the window at 2x (a screenshot's path).
+    long_status = ("Screenshot 1280x720 saved to /home/teacher/.local/share/lightlab/"
+                   "screenshots/lightlab-20261215-070722-001.png")
+    lab.state.status, lab.state.status_at = long_status, time.monotonic()
+    ctx.yield_(2)
+    status_text = shown_text(ctx)
+    lab.state.ui_scale = 1.0
+    ctx.yield_(3)
+    return {"shots": shots.saved, "panel_text": panel_text, "tooltip_shown": found,
+            "long_status": long_status, "status_text": status_text}
+
+
+def step_window_stats_layout(ctx: Ctx, lab: Lab, out: Path) -> dict[str, Any]:
+    """The Stats panel before anything was measured: the Measure button, and
+    the Exercise header below it (not beside it)."""
+    clean_scene(ctx, lab)
+    shots = Shots(out, lab)
+    measured, lab.measurer.result = lab.measurer.result, None  # as at start-up
+    ctx.set_ref("//Controls")
+    for section in ("Scene", "Lights", "Objects", "Material", "Shading"):
+        ctx.item_close(section)
+    ctx.item_open("Stats")
+    ctx.item_close("Exercise")
+    ctx.scroll_to_bottom("//Controls")
+    _off_the_panels(ctx, lab)
+    ctx.yield_(3)
+
+    def rect(ref: str) -> list[float]:
+        r = ctx.item_info(ref).rect_full
+        return [r.min.x, r.min.y, r.max.x, r.max.y]
+
+    shots.keep("stats", window_pixels(ctx, lab), measure=rect("**/Measure"),
+               exercise=rect("Exercise"))
+    lab.measurer.result = measured
+    ctx.item_close("Stats")
+    for section in ("Scene", "Lights", "Objects", "Material", "Shading"):
+        ctx.item_open(section)
+    ctx.scroll_to_top("//Controls")
+    ctx.yield_(3)
+    return {"shots": shots.saved}
+
+
+def step_window_dialog_title(ctx: Ctx, lab: Lab, out: Path) -> dict[str, Any]:
+    """Save As's path dialog, over the view and the side panel both: its title
+    bar, read off the window's pixels, must hide what lies behind it."""
+    from app.gui.dialogs import PATH_POPUP
+
+    clean_scene(ctx, lab)
+    shots = Shots(out, lab)
+    ctx.set_ref("//Controls")
+    ctx.item_click("**/Save As...")
+    ctx.yield_(SETTLE)
+    popup = imgui.internal.find_window_by_name(PATH_POPUP)
+    rect = [round(popup.pos.x), round(popup.pos.y), round(popup.size.x),
+            round(popup.title_bar_height)] if popup is not None else None
+    shots.keep("dialog", window_pixels(ctx, lab, frames=2), title=rect)
+    ctx.key_chars(str(out / "first.toml"))  # typed over the proposed path
+    ctx.key_press(imgui.Key.enter)
+    ctx.yield_(3)
+    # Open... next: the field shows the path just typed, and typing replaces it.
+    ctx.set_ref("//Controls")
+    ctx.item_click("**/Open...")
+    ctx.yield_(3)
+    ctx.key_chars("other.toml")
+    ctx.yield_(2)
+    typed = lab.dialogs._path_text
+    ctx.item_click(f"//{PATH_POPUP}/Cancel")
+    ctx.yield_(3)
+    return {"shots": shots.saved, "saved_as": str(lab.state.path), "typed_in_open": typed}
+
+
+def step_window_section_scroll(ctx: Ctx, lab: Lab, out: Path) -> dict[str, Any]:
+    """At 2x, every section closed, the panel at its top: Stats clicked open
+    near the bottom. Where its contents lie against the panel's visible part."""
+    from app.gui.app import PANEL_WINDOW
+
+    clean_scene(ctx, lab)
+    lab.state.ui_scale = 2.0
+    ctx.yield_(3)
+    ctx.set_ref("//Controls")
+    for section in ("Scene", "Lights", "Objects", "Material", "Shading", "Camera",
+                    "View and classroom", "Pixel probe", "Stats", "Exercise"):
+        ctx.item_close(section)
+    ctx.scroll_to_top("//Controls")
+    ctx.yield_(3)
+    ctx.item_click("Stats")  # the header, as a click opens it
+    ctx.yield_(4)
+    panel = imgui.internal.find_window_by_name(PANEL_WINDOW)
+    # Where the engine finds the Stats header and the next one (Exercise), in
+    # the panel's own pixels from its top edge; a header out of sight has no rect.
+    def header_y(name: str) -> float | None:
+        info = ctx.item_info(name)
+        if info is None or not info.id_:
+            return None
+        return float(info.rect_full.min.y - panel.pos.y)
+
+    seen = {"stats": header_y("Stats"), "exercise": header_y("Exercise"),
+            "height": panel.size.y, "header": imgui.get_frame_height_with_spacing()}
+    ctx.item_close("Stats")
+    for section in ("Scene", "Lights", "Objects", "Material", "Shading"):
+        ctx.item_open(section)
+    lab.state.ui_scale = 1.0
+    ctx.scroll_to_top("//Controls")
+    ctx.yield_(3)
+    return seen
+
+
+def _shown_tooltip() -> Any:
+    """The tooltip window drawn this frame (ImGui numbers them ##Tooltip_00, _01...)."""
+    for i in range(16):
+        window = imgui.internal.find_window_by_name(f"##Tooltip_{i:02d}")
+        if window is not None and window.active and window.size.x > 64:
+            return window
+    return None
+
+
 def _screen_size() -> tuple[int, int]:
     import glfw
 
@@ -204,4 +348,8 @@ STEPS: tuple[tuple[str, Callable[[Ctx, Lab, Path], dict[str, Any]]], ...] = (
     ("window_gestures", step_window_gestures),
     ("window_plot_marks", step_window_plot_marks),
     ("window_news", step_window_news),
+    ("window_tooltip", step_window_tooltip),
+    ("window_stats_layout", step_window_stats_layout),
+    ("window_dialog_title", step_window_dialog_title),
+    ("window_section_scroll", step_window_section_scroll),
 )
