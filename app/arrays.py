@@ -46,3 +46,8 @@ def unit_or(v: npt.ArrayLike, fallback: npt.ArrayLike) -> FloatArray:
 def vec3(v: Sequence[float] | npt.NDArray[np.floating]) -> Vec3:
     """A 3-vector as the plain float triple the model's frozen dataclasses hold."""
     return (float(v[0]), float(v[1]), float(v[2]))
+
+
+def vec_text(v: Sequence[float] | npt.NDArray[np.floating], digits: int = 3) -> str:
+    """A vector as the lab prints it in a grade or a probe: "(0.254, 0.210, 0.944)"."""
+    return "(" + ", ".join(f"{float(c):.{digits}f}" for c in v) + ")"

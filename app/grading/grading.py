@@ -19,6 +19,7 @@ from typing import Any
 import moderngl
 import numpy as np
 
+from app.arrays import vec_text
 from app.grading import submission
 from app.grading.catalogue import Check, Exercise
 from app.model.scene import Scene
@@ -245,14 +246,10 @@ def describe_failure(g: Grade) -> str:
     text = f"wrong: {', '.join(failing)}"
     if worst.example is not None:
         e = worst.example
-        text += (f" (e.g. {worst.scene} pixel {e.x},{e.y}: N={_vec(e.N)} L={_vec(e.L)} "
-                 f"V={_vec(e.V)} expected {_vec(e.expected)} got {_vec(e.actual)})")
+        text += (f" (e.g. {worst.scene} pixel {e.x},{e.y}: N={vec_text(e.N)} L={vec_text(e.L)} "
+                 f"V={vec_text(e.V)} expected {vec_text(e.expected)} got {vec_text(e.actual)})")
     return text
 
 
 def _round(v: Any) -> list[float]:
     return [round(float(c), 4) if math.isfinite(float(c)) else float(c) for c in v]
-
-
-def _vec(v: list[float]) -> str:
-    return "(" + ", ".join(f"{c:.3f}" for c in v) + ")"

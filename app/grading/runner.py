@@ -24,6 +24,7 @@ from pathlib import Path
 
 import numpy as np
 
+from app.arrays import vec_text
 from app.grading.catalogue import DEFAULT_TIME_LIMIT, Exercise
 from app.grading.grading import Grade, SceneResult
 from app.grading.submission import MAX_SUBMISSION_BYTES
@@ -142,8 +143,8 @@ def text_report(g: Grade) -> str:
         e = r.example
         assert e is not None
         lines += [f"  example ({r.check}, {r.scene}, pixel {e.x},{e.y}):",
-                  f"    N = {_vec(e.N)}  L = {_vec(e.L)}  V = {_vec(e.V)}",
-                  f"    expected {_vec(e.expected)}  got {_vec(e.actual)}"]
+                  f"    N = {vec_text(e.N)}  L = {vec_text(e.L)}  V = {vec_text(e.V)}",
+                  f"    expected {vec_text(e.expected)}  got {vec_text(e.actual)}"]
     return "\n".join(lines)
 
 
@@ -195,7 +196,3 @@ def _relative(path: str) -> str:
 
 def _num(x: float) -> str:
     return "inf" if x == float("inf") else f"{x:.3g}"
-
-
-def _vec(v: list[float]) -> str:
-    return "(" + ", ".join(f"{c:.3f}" for c in v) + ")"

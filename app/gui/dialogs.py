@@ -56,6 +56,11 @@ class Dialogs:
 
     # ------------------------------------------------------------ requests
 
+    @property
+    def path_text(self) -> str:
+        """What the path dialog's field holds now (typed, or offered)."""
+        return self._path_text
+
     def ask_open(self, state: AppState) -> None:
         def on_path(p: Path) -> None:
             documents.open_path(state, p)

@@ -26,6 +26,7 @@ import numpy as np
 from imgui_bundle import hello_imgui, imgui
 from imgui_bundle import imgui_color_text_edit as ed
 
+from app.arrays import vec_text
 from app.files import FileWriteError, write_file
 from app.grading import catalogue, runner
 from app.grading.catalogue import Exercise, ExerciseError
@@ -461,11 +462,12 @@ class ExercisePanel:
         if p is None:
             return PixelReport(x, y, [*lines, "background"])
         at = p.at_pixel
-        lines.append(f"N = {_vec(at.normal)}   V = {_vec(at.view)}")
+        lines.append(f"N = {vec_text(at.normal)}   V = {vec_text(at.view)}")
         for light in at.lights:
-            lines.append(f"L ({light.type.value}) = {_vec(light.L)}   N·L = {light.n_dot_l:.3f}")
-        lines.append(f"reference {_vec(expected[y, x])}")
-        lines.append(f"student   {_vec(student[y, x])}")
+            lines.append(f"L ({light.type.value}) = {vec_text(light.L)}"
+                         f"   N·L = {light.n_dot_l:.3f}")
+        lines.append(f"reference {vec_text(expected[y, x])}")
+        lines.append(f"student   {vec_text(student[y, x])}")
         lines.append(f"difference {255 * float(np.abs(student[y, x] - expected[y, x]).max()):.2f}"
                      " levels")
         return PixelReport(x, y, lines)
@@ -495,7 +497,3 @@ def _stamp(path: Path) -> tuple[float, int] | None:
     except OSError:
         return None
     return (st.st_mtime, st.st_size)
-
-
-def _vec(v: object) -> str:
-    return "(" + ", ".join(f"{float(c):.3f}" for c in v) + ")"  # type: ignore[attr-defined]

@@ -285,7 +285,7 @@ def step_window_dialog_title(ctx: Ctx, lab: Lab, out: Path) -> dict[str, Any]:
     ctx.yield_(3)
     ctx.key_chars("other.toml")
     ctx.yield_(2)
-    typed = lab.dialogs._path_text
+    typed = lab.dialogs.path_text
     ctx.item_click(f"//{PATH_POPUP}/Cancel")
     ctx.yield_(3)
     return {"shots": shots.saved, "saved_as": str(lab.state.path), "typed_in_open": typed}
