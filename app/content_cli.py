@@ -61,11 +61,14 @@ def cmd_sweep(args: argparse.Namespace) -> int:
         raise PresetError(str(args.output), "", "the sheet is a .png file")
     scene = load_scene(args.preset, args.overrides)
     varies = [sweep.parse_vary(v) for v in args.vary]
+    # Every output checked before the first tile is drawn.
+    batch = sweep.plan(args.output, sweep.tiles(scene, varies), args.tiles, force=args.force)
     renderer = Renderer(headless_context())
     sheet, layout, images = sweep.run_sweep(
         scene, varies, args.size,
         lambda s, w, h: renderer.render_image(s, w, h, samples=args.samples))
-    sweep.write(args.output, sheet, scene, layout, images, args.tiles, force=args.force)
+    sweep.write(args.output, sheet, scene, layout, images, args.tiles, force=args.force,
+                checked=batch)
     print(args.output)
     return 0
 

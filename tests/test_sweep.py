@@ -81,3 +81,30 @@ def test_an_unknown_key_fails_before_anything_is_written(tmp_path: Path) -> None
     assert run.returncode == 2 and run.stderr.count("\n") == 1, run.stderr
     assert "material.glossiness" in run.stderr
     assert not list(tmp_path.iterdir())
+
+
+def test_outputs_are_checked_before_drawing_and_a_failed_sweep_replaces_nothing(
+        tmp_path: Path) -> None:
+    sheet = tmp_path / "s.png"
+    first = lightlab("sweep", "course-init", "--vary", "material.shininess=1:9:2",
+                     "-o", str(sheet), "--size", "16x16")
+    assert first.returncode == 0, first.stderr
+    before = sheet.read_bytes()
+    # --tiles names a file, not a folder: refused before any tile is drawn,
+    # and the earlier sheet (the lab's own, so replaceable) is kept as it was.
+    (tmp_path / "notes.txt").write_text("mine")
+    run = lightlab("sweep", "course-init", "--vary", "material.shininess=3:5:2",
+                   "-o", str(sheet), "--tiles", str(tmp_path / "notes.txt"), "--size", "16x16")
+    assert run.returncode == 2 and run.stderr.count("\n") == 1, run.stderr
+    assert "notes.txt" in run.stderr and "sweep [" not in run.stderr, run.stderr
+    assert sheet.read_bytes() == before
+    # A file of the user's where a tile would go: the same, and no tile written.
+    tiles = tmp_path / "tiles"
+    tiles.mkdir()
+    (tiles / "001-shininess-5.png").write_bytes(b"my drawing")
+    run = lightlab("sweep", "course-init", "--vary", "material.shininess=3:5:2",
+                   "-o", str(sheet), "--tiles", str(tiles), "--size", "16x16")
+    assert run.returncode == 2 and "001-shininess-5.png" in run.stderr, run.stderr
+    assert sheet.read_bytes() == before
+    assert sorted(p.name for p in tiles.iterdir()) == ["001-shininess-5.png"]
+    assert (tiles / "001-shininess-5.png").read_bytes() == b"my drawing"

@@ -13,6 +13,7 @@ import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 from PIL import Image, ImageDraw, ImageFont
@@ -20,6 +21,9 @@ from PIL import Image, ImageDraw, ImageFont
 from app.model.scene import Scene
 from app.scenefiles import presets
 from app.scenefiles.presets import PresetError
+
+if TYPE_CHECKING:
+    from app.files import Plan
 
 DEFAULT_STEPS = 5
 MAX_STEPS = 64
@@ -190,13 +194,33 @@ def _check_files(scene: Scene) -> None:
     check_files(scene)
 
 
+def plan(sheet_path: Path, layout: Sequence[Tile], tiles_dir: Path | None = None, *,
+         force: bool = False) -> Plan:
+    """Every file the sweep will write, checked (foreign files in the way,
+    folders that cannot be written) before a tile is drawn: a sweep that
+    cannot finish writes nothing and replaces nothing."""
+    from app.files import Plan
+
+    batch = Plan(force=force)
+    batch.add(sheet_path, source="the sheet")
+    if tiles_dir is not None:
+        for tile in layout:
+            batch.add(tiles_dir / f"{tile.stem}.png", source=f"tile {tile.stem}")
+    batch.check()
+    return batch
+
+
 def write(sheet_path: Path, sheet: np.ndarray, base: Scene, layout: Sequence[Tile],
           images: Sequence[np.ndarray], tiles_dir: Path | None = None, *,
-          force: bool = False) -> None:
-    """The sheet as a lab PNG carrying the base scene, and each tile as its own."""
-    from app.scenefiles.images import save_png
+          force: bool = False, checked: Plan | None = None) -> None:
+    """The sheet as a lab PNG carrying the base scene, and each tile as its own,
+    as one batch (app.files.Plan): if any write fails, no file that existed is
+    replaced. `checked`: the plan made (and checked) before the work."""
+    from app.scenefiles.images import png_data
 
-    save_png(sheet_path, sheet, base, replace_foreign=force)
-    if tiles_dir is not None:
-        for tile, pixels in zip(layout, images, strict=True):
-            save_png(tiles_dir / f"{tile.stem}.png", pixels, tile.scene, replace_foreign=force)
+    batch = checked if checked is not None else plan(sheet_path, layout, tiles_dir, force=force)
+    with batch:
+        batch.write_file(sheet_path, png_data(sheet, base))
+        if tiles_dir is not None:
+            for tile, pixels in zip(layout, images, strict=True):
+                batch.write_file(tiles_dir / f"{tile.stem}.png", png_data(pixels, tile.scene))
