@@ -92,6 +92,8 @@ def test_grade_exit_statuses_and_one_line_errors(
     ("struct S { float x; };", "'struct' declarations"),
     ("float g = 1.0;", "only function definitions"),
     ("// nothing", "does not define diffuse()"),
+    ("float diffuse(vec3 N, vec3 L) {\n  return 1.0;\x00 }",
+     "s.glsl:2: a control character (\\x00)"),
 ])
 def test_a_forbidden_construct_is_refused_with_its_reason(text: str, reason: str) -> None:
     with pytest.raises(submission.SubmissionError) as e:
@@ -141,3 +143,33 @@ def test_the_class_batch_writes_one_row_per_file(tmp_path: Path) -> None:
     foreign.write_text("my own notes\n")
     assert main(["grade", paths[0], "--exercise", "diffuse", "--report", str(foreign)]) == 2
     assert foreign.read_text() == "my own notes\n"
+
+
+def test_a_submission_that_cannot_be_read_says_so_and_never_blocks(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    from tests.helpers import lightlab
+
+    # Before: the missing, the folder and the oversized file were "the file's first
+    # line does not name one" (the read error swallowed), and a FIFO hung the grader.
+    big = tmp_path / "big.glsl"
+    big.write_bytes(b"// lightlab exercise: diffuse\n" + b" " * (submission.MAX_SUBMISSION_BYTES))
+    cases = {tmp_path / "missing.glsl": "no such file", tmp_path: "is a folder; not reading it",
+             big: f"is {big.stat().st_size} bytes; at most 64 KiB"}
+    for path, reason in cases.items():
+        assert main(["grade", str(path)]) == 2
+        err = capsys.readouterr().err
+        assert f"{path}: cannot read it ({reason})" in err and err.count("\n") == 1, err
+    fifo = tmp_path / "pipe.glsl"
+    os.mkfifo(fifo)
+    run = lightlab("grade", str(fifo), timeout=60)
+    assert run.returncode == 2 and "pipe.glsl: cannot read it (is not a regular file" \
+        in run.stderr, run.stderr
+    run = lightlab("grade", str(fifo), "--exercise", "diffuse", timeout=60)
+    assert run.returncode == 2 and "cannot read it (is not a regular file" in run.stdout
+    # A FIFO where the report goes is not the lab's report: refused, unread.
+    good = tmp_path / "good.glsl"
+    good.write_text(solution("diffuse"))
+    report = tmp_path / "r.md"
+    os.mkfifo(report)
+    run = lightlab("grade", str(good), "--report", str(report), timeout=60)
+    assert run.returncode == 2 and "r.md: exists and was not written by the lab" in run.stderr

@@ -16,7 +16,7 @@ from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from app.files import write_file
+from app.files import printable, write_file
 from app.grading import catalogue
 from app.grading.catalogue import DEFAULT_TIME_LIMIT, ExerciseError
 
@@ -27,6 +27,7 @@ if TYPE_CHECKING:
 
 EXIT_FAIL = 1
 EXIT_BAD_INPUT = 2
+MAX_REPORT_BYTES = 64 << 20  # a class's report is far smaller; a bigger file is not the lab's
 
 
 def add_commands(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
@@ -101,7 +102,14 @@ def _cmd_grade(args: argparse.Namespace) -> int:
         return _error(f"{report}: a report is .md or .csv")
     if report is not None and report.exists() and not _written_by_lab(report):
         return _error(f"{report}: exists and was not written by the lab; not replacing it")
-    name = args.exercise or _named_in(files[0])
+    name = args.exercise
+    if name is None:
+        from app.grading.runner import read_error, read_submission
+
+        try:  # the exercise named in the first file's first line
+            name = catalogue.named_in(read_submission(files[0]))
+        except (OSError, ValueError) as e:
+            return _error(f"{printable(str(files[0]))}: cannot read it ({read_error(e)})")
     if name is None:
         return _error(f"{files[0]}: no --exercise given and the file's first line does not "
                       "name one (// lightlab exercise: NAME)")
@@ -141,22 +149,16 @@ def _cmd_grade(args: argparse.Namespace) -> int:
 
 
 def _written_by_lab(path: Path) -> bool:
-    try:
-        first = path.read_text(encoding="utf-8").split("\n", 1)[0]
+    from app.files import read_limited
+
+    try:  # a FIFO or a huge file in the report's place is not the lab's: never read it
+        first = read_limited(path, MAX_REPORT_BYTES).decode("utf-8").split("\n", 1)[0]
     except (OSError, UnicodeDecodeError):
         return False
     return first.startswith("# Grading:") or first == ",".join(
         ("file", "exercise", "status", "failing", "max_error", "seconds", "message"))
 
 
-def _named_in(path: Path) -> str | None:
-    from app.grading.runner import read_submission
-
-    try:
-        text = read_submission(path)
-    except (OSError, ValueError):
-        return None
-    return catalogue.named_in(text)
 
 
 def _load(name: str) -> catalogue.Exercise | None:

@@ -32,11 +32,27 @@ MAX_PICTURE_BYTES = 64 << 20
 
 
 def read_submission(path: Path) -> str:
-    """The file's text; OSError or ValueError with a one-line reason."""
-    size = path.stat().st_size
-    if size > MAX_SUBMISSION_BYTES:
-        raise ValueError(f"larger than {MAX_SUBMISSION_BYTES // 1024} KiB")
-    return path.read_bytes().decode("utf-8")
+    """The file's text; OSError or ValueError with a one-line reason (read_error).
+    Through files.read_limited: a FIFO, a device or a folder is refused without
+    blocking, and the size is checked before a byte is read."""
+    from app.files import read_limited
+
+    raw = read_limited(path, MAX_SUBMISSION_BYTES)
+    try:
+        return raw.decode("utf-8")
+    except UnicodeDecodeError as e:
+        raise ValueError(f"not UTF-8 text (byte {e.start})") from None
+
+
+def read_error(error: OSError | ValueError) -> str:
+    """Why read_submission failed, without the path (the caller names it)."""
+    from app.files import FileReadError
+
+    if isinstance(error, FileReadError):
+        return error.reason
+    if isinstance(error, OSError) and error.strerror:
+        return error.strerror
+    return str(error)
 
 
 def grade_file(path: Path, exercise: Exercise, *, time_limit: float = DEFAULT_TIME_LIMIT,
@@ -44,8 +60,8 @@ def grade_file(path: Path, exercise: Exercise, *, time_limit: float = DEFAULT_TI
     try:
         text = read_submission(path)
     except (OSError, ValueError) as e:
-        reason = e.strerror if isinstance(e, OSError) and e.strerror else str(e)
-        return Grade(str(path), exercise.name, "refused", f"{path}: cannot read it ({reason})")
+        return Grade(str(path), exercise.name, "refused",
+                     f"{path}: cannot read it ({read_error(e)})")
     return grade_text(text, str(path), exercise, time_limit=time_limit, heatmaps=heatmaps,
                       seed=seed)
 

@@ -22,6 +22,7 @@ _STORAGE = {"uniform", "in", "out", "inout", "attribute", "varying", "buffer", "
             "layout", "const", "struct", "precision", "flat", "smooth", "noperspective",
             "invariant", "centroid", "sample", "patch", "subroutine"}
 _RESERVED_NAMES = {"main"}
+_CONTROL = re.compile(r"[\x00-\x08\x0e-\x1f\x7f]")  # not tab, newline, vt, ff, cr
 
 
 class SubmissionError(ValueError):
@@ -61,6 +62,14 @@ def check(text: str, file: str, expected: dict[str, str]) -> list[Definition]:
     that is not allowed. `expected`: function name -> the exercise's signature."""
     if len(text.encode("utf-8")) > MAX_SUBMISSION_BYTES:
         raise SubmissionError(f"{file}: larger than {MAX_SUBMISSION_BYTES // 1024} KiB")
+    # The driver reads the source as a C string: a NUL ends it there, and the
+    # error would be "unexpected end of file" lines later. Control characters
+    # are not GLSL either; both are named with their line.
+    bad = _CONTROL.search(text)
+    if bad is not None:
+        line = text.count("\n", 0, bad.start()) + 1
+        raise SubmissionError(f"{file}:{line}: a control character "
+                              f"(\\x{ord(bad.group()):02x}) is not GLSL text")
     code = strip_comments(text)
     for number, text_line in enumerate(code.splitlines(), start=1):
         stripped = text_line.strip()

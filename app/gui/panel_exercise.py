@@ -132,8 +132,7 @@ class ExercisePanel:
         try:
             text = runner.read_submission(path)
         except (OSError, ValueError) as e:
-            reason = e.strerror if isinstance(e, OSError) and e.strerror else str(e)
-            self.message = f"{path}: cannot open it ({reason})"
+            self.message = f"{path}: cannot open it ({runner.read_error(e)})"
             return
         named = catalogue.named_in(text)
         if named in self.names and (self.exercise is None or self.exercise.name != named):
