@@ -163,6 +163,35 @@ def test_bad_files_are_one_line_errors(tmp_path: Path, monkeypatch: pytest.Monke
         _load(box)
 
 
+def test_a_path_that_is_not_a_regular_file_is_one_line(tmp_path: Path) -> None:
+    import os
+
+    loop = tmp_path / "loop.obj"
+    loop.symlink_to(tmp_path / "other.obj")
+    (tmp_path / "other.obj").symlink_to(loop)
+    folder = tmp_path / "folder.obj"
+    folder.mkdir()
+    fifo = tmp_path / "pipe.obj"
+    os.mkfifo(fifo)
+    # Before: the loop was pathlib's RuntimeError (a traceback, exit 1), the
+    # FIFO "is empty", the folder trimesh's "string is not a file".
+    cases = {loop: "loop.obj: cannot be followed (Symlink loop",
+             folder: "folder.obj: is a folder, not a mesh file",
+             fifo: "pipe.obj: is not a regular file; not reading it"}
+    for path, words in cases.items():
+        with pytest.raises(presets.PresetError) as caught:
+            _load(path)
+        assert words in str(caught.value) and "\n" not in str(caught.value), caught.value
+    # A preset naming the loop, and --set naming it: one line, exit status 2.
+    preset = tmp_path / "scene.toml"
+    preset.write_text('[[objects]]\nmesh = "file"\npath = "loop.obj"\n')
+    for args in (["show", str(preset)], ["show", "course-init", "--set",
+                                          f"objects[0].path={loop}"]):
+        run = lightlab(*args)
+        assert run.returncode == 2 and run.stderr.count("\n") == 1, run.stderr
+        assert "cannot be followed" in run.stderr
+
+
 @pytest.mark.parametrize("ext, frequency", [
     ("obj", Frequency.GOURAUD), ("obj", Frequency.PHONG), ("ply", Frequency.PHONG),
     ("stl", Frequency.GOURAUD), ("glb", Frequency.PHONG)], ids=str)

@@ -25,6 +25,7 @@ import dataclasses
 import functools
 import hashlib
 import math
+import stat
 import warnings
 from dataclasses import dataclass
 from pathlib import Path
@@ -32,6 +33,7 @@ from typing import Any
 
 import numpy as np
 
+from app.disk.messages import printable
 from app.geometry.meshes import MeshData, MeshInputWarning, repair
 from app.model.errors import PresetError
 from app.model.scene import Scene, SceneObject
@@ -66,7 +68,16 @@ def is_mesh_file(path: str | Path) -> bool:
 
 def file_object(path: str | Path, **changes: Any) -> SceneObject:
     """A scene object drawing the mesh at `path` with the default material."""
-    return SceneObject(mesh=FILE_KIND, path=str(Path(path).resolve()), **changes)
+    return SceneObject(mesh=FILE_KIND, path=absolute(path), **changes)
+
+
+def absolute(path: str | Path) -> str:
+    """The path made absolute, symbolic links followed; a loop of links (which
+    pathlib raises as RuntimeError) is a MeshFileError naming the path."""
+    try:
+        return str(Path(path).expanduser().resolve())
+    except (RuntimeError, OSError) as e:
+        raise MeshFileError(path, f"cannot be followed ({printable(str(e))})") from None
 
 
 def mesh_of(obj: SceneObject) -> MeshData:
@@ -94,7 +105,7 @@ def load(obj: SceneObject) -> LoadedMesh:
     path = Path(obj.path).expanduser()
     if not obj.path:
         raise MeshFileError("<scene>", 'expected a path for mesh = "file"', "path")
-    options = (str(path.resolve()), float(obj.crease_angle), bool(obj.keep_size))
+    options = (absolute(path), float(obj.crease_angle), bool(obj.keep_size))
     try:
         info = path.stat()
     except OSError as e:
@@ -104,6 +115,9 @@ def load(obj: SceneObject) -> LoadedMesh:
         why = "no such file" if isinstance(e, FileNotFoundError) else \
             f"cannot be read ({e.strerror})"
         raise MeshFileError(path, why) from None
+    if not stat.S_ISREG(info.st_mode):  # a FIFO would block the reader; its size says 0
+        raise MeshFileError(path, "is a folder, not a mesh file" if stat.S_ISDIR(info.st_mode)
+                            else "is not a regular file; not reading it")
     loaded = _load(options[0], info.st_mtime_ns, info.st_size, options[1], options[2])
     _LAST[options] = (_identity(options, info.st_mtime_ns, info.st_size), loaded)
     return loaded
@@ -116,7 +130,10 @@ _LAST: dict[tuple[str, float, bool], tuple[str, LoadedMesh]] = {}
 def identity(obj: SceneObject) -> str:
     """What a cached GPU copy of the object's mesh depends on."""
     path = Path(obj.path).expanduser()
-    options = (str(path.resolve()), float(obj.crease_angle), bool(obj.keep_size))
+    try:
+        options = (absolute(path), float(obj.crease_angle), bool(obj.keep_size))
+    except MeshFileError:
+        return f"file:{obj.path}:unresolvable"
     try:
         info = path.stat()
     except OSError:
@@ -142,7 +159,7 @@ def content_hash(path: Path) -> str:
 def resolved(scene: Scene, folder: Path) -> Scene:
     """A preset's relative mesh paths made absolute against its own folder."""
     return _map_files(scene, lambda i, o: dataclasses.replace(
-        o, path=str((folder / Path(o.path).expanduser()).resolve())))
+        o, path=absolute(folder / Path(o.path).expanduser())))
 
 
 def stamped(scene: Scene) -> Scene:
@@ -152,8 +169,11 @@ def stamped(scene: Scene) -> Scene:
             digest = load(obj).sha256
         except PresetError:
             digest = obj.hash  # unreadable now: keep what the scene knew
-        return dataclasses.replace(obj, path=str(Path(obj.path).expanduser().resolve()),
-                                   hash=digest)
+        try:
+            path = absolute(obj.path)
+        except MeshFileError:
+            path = obj.path  # as the scene knew it
+        return dataclasses.replace(obj, path=path, hash=digest)
 
     return _map_files(scene, stamp)
 
