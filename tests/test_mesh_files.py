@@ -192,6 +192,31 @@ def test_a_path_that_is_not_a_regular_file_is_one_line(tmp_path: Path) -> None:
         assert "cannot be followed" in run.stderr
 
 
+def test_the_files_a_mesh_names_are_read_within_the_budget(
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    import json
+
+    # A glTF whose buffer is a valid triangle padded past the budget (before:
+    # trimesh read any buffer whole; an 8 GiB sparse one took 44 s and 8 GiB).
+    buffer = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0]], dtype="<f4").tobytes()
+    (tmp_path / "big.bin").write_bytes(buffer + bytes(4000))
+    gltf = {"asset": {"version": "2.0"},
+            "buffers": [{"byteLength": len(buffer), "uri": "big.bin"}],
+            "bufferViews": [{"buffer": 0, "byteLength": len(buffer)}],
+            "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3,
+                           "type": "VEC3", "min": [0, 0, 0], "max": [1, 1, 0]}],
+            "meshes": [{"primitives": [{"attributes": {"POSITION": 0}}]}],
+            "nodes": [{"mesh": 0}], "scenes": [{"nodes": [0]}]}
+    path = tmp_path / "tri.gltf"
+    path.write_text(json.dumps(gltf))
+    assert len(_load(path).mesh.triangles) == 1, "within the budget it loads"
+    mesh_files._load.cache_clear()
+    monkeypatch.setattr(mesh_files, "MAX_FILE_BYTES", 4000)
+    with pytest.raises(presets.PresetError) as caught:
+        _load(path)
+    assert "tri.gltf: names big.bin, which is 4036 bytes; at most" in str(caught.value)
+
+
 @pytest.mark.parametrize("ext, frequency", [
     ("obj", Frequency.GOURAUD), ("obj", Frequency.PHONG), ("ply", Frequency.PHONG),
     ("stl", Frequency.GOURAUD), ("glb", Frequency.PHONG)], ids=str)

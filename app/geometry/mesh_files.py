@@ -269,7 +269,9 @@ def _read(path: Path) -> tuple[np.ndarray, np.ndarray | None, np.ndarray]:
     try:
         # process=False: the file's vertices as they are, so its normals (and
         # the seams they need) survive; welding is the lab's own choice below.
-        loaded = trimesh.load(str(path), process=False)
+        loaded = trimesh.load(str(path), process=False, resolver=_limited_resolver(path))
+    except MeshFileError:
+        raise
     except Exception as e:  # trimesh raises anything from a broken file
         first = (str(e).splitlines() or [""])[0][:120]
         raise MeshFileError(path, f"is not a mesh trimesh can read "
@@ -312,6 +314,40 @@ def _read(path: Path) -> tuple[np.ndarray, np.ndarray | None, np.ndarray]:
     if triangles.min() < 0 or triangles.max() >= len(positions):
         raise MeshFileError(path, "has triangles that refer to vertices it does not have")
     return positions, normals, triangles
+
+
+def _limited_resolver(path: Path) -> Any:
+    """trimesh's resolver for the files a mesh names (an OBJ's mtllib and
+    textures, a glTF's buffers and images), each read through
+    files.read_limited: a regular file inside the mesh's folder, its size
+    checked before a byte is read, all of them together within
+    MAX_FILE_BYTES. trimesh's own reads whatever it is pointed at: an OBJ
+    naming a 4 GiB sparse .mtl took 29 s and 8 GiB of memory."""
+    from trimesh.resolvers import FilePathResolver
+
+    from app.files import FileReadError, read_limited
+
+    class Limited(FilePathResolver):
+        used = 0
+
+        def get(self, name: str) -> bytes:
+            for candidate in (name.strip(), name.strip().lstrip("/"), Path(name).name):
+                try:
+                    target = self.absolute(candidate)
+                except ValueError:
+                    continue
+                if not target.exists():
+                    continue
+                try:
+                    data = read_limited(target, MAX_FILE_BYTES - Limited.used)
+                except FileReadError as e:
+                    raise MeshFileError(path, f"names {printable(name)}, which {e.reason}"
+                                        " (for all the files of one mesh)") from None
+                Limited.used += len(data)
+                return data
+            return bytes(super().get(name))  # trimesh's own error for a missing file
+
+    return Limited(str(path))
 
 
 def _agree_with_normals(positions: np.ndarray, normals: np.ndarray,
