@@ -55,6 +55,7 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     from app.cli import load_scene
     from app.content import sweep
     from app.render.context import headless_context
+    from app.render.gl_limits import check_render
     from app.render.renderer import Renderer
 
     if args.output.suffix.lower() != ".png":
@@ -63,7 +64,9 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     varies = [sweep.parse_vary(v) for v in args.vary]
     # Every output checked before the first tile is drawn.
     batch = sweep.plan(args.output, sweep.tiles(scene, varies), args.tiles, force=args.force)
-    renderer = Renderer(headless_context())
+    ctx = headless_context()
+    check_render(ctx, args.size[0], args.size[1], args.samples)  # against the machine
+    renderer = Renderer(ctx)
     sheet, layout, images = sweep.run_sweep(
         scene, varies, args.size,
         lambda s, w, h: renderer.render_image(s, w, h, samples=args.samples))
@@ -78,6 +81,7 @@ def cmd_animate(args: argparse.Namespace) -> int:
     from app.content import animate, sweep
     from app.progress import progress
     from app.render.context import headless_context
+    from app.render.gl_limits import check_render
     from app.render.renderer import Renderer
 
     scene = load_scene(args.preset, args.overrides)
@@ -94,7 +98,9 @@ def cmd_animate(args: argparse.Namespace) -> int:
     # Every frame's scene is valid before the first is drawn.
     for index in {0, frames // 2, frames - 1}:
         animate.frame_scene(scene, motions, index, frames)
-    renderer = Renderer(headless_context())
+    ctx = headless_context()
+    check_render(ctx, args.size[0], args.size[1], args.samples)
+    renderer = Renderer(ctx)
     width, height = args.size
     pixels = animate.render_frames(
         scene, motions, frames,

@@ -51,6 +51,8 @@ class _FakeContext:
     ((16384, 16), 8, None), ((8192, 8192), 0, None), ((16385, 16), 0, "at most 16384x8192"),
     ((16, 8193), 0, "GL_MAX_VIEWPORT_DIMS"), ((16, 16), 9, "GL_MAX_SAMPLES"),
     ((16, 16), -1, "0 ... 8"), ((8192, 8192), 2, "budget for one render is 1024 MiB"),
+    ((16, 16), 3, "--samples 3: expected 0, 1 or a power of two"), ((16, 16), 6, "power of two"),
+    ((16, 16), 1, None),
 ])
 def test_each_limit_is_named(size: tuple[int, int], samples: int, says: str | None) -> None:
     if says is None:
@@ -58,3 +60,22 @@ def test_each_limit_is_named(size: tuple[int, int], samples: int, says: str | No
         return
     with pytest.raises(OptionError, match=says):
         check_render(_FakeContext(), *size, samples)
+
+
+@pytest.mark.parametrize("command", [
+    ["sweep", "--vary", "material.shininess=1:9:2"], ["animate", "--orbit-camera", "--seconds",
+                                                      "0.1"]], ids=lambda c: c[0])
+def test_sweep_and_animate_check_samples_against_the_context_too(
+        tmp_path: Path, gl_context: moderngl.Context, command: list[str]) -> None:
+    # Before: moderngl's "the number of samples is invalid" as a traceback.
+    most = int(gl_context.info["GL_MAX_SAMPLES"])
+    if most * 2 not in (2, 4, 8):
+        pytest.skip(f"GL_MAX_SAMPLES is {most}: every choice of --samples is supported")
+    suffix = ".png" if command[0] == "sweep" else ".gif"
+    code, _, err = run_cli(command[0], "phong-full", *command[1:], "-o",
+                           str(tmp_path / f"x{suffix}"), "--size", "16x16",
+                           "--samples", str(most * 2))
+    assert code == 2
+    line = one_line_error(err)
+    assert f"--samples {most * 2}" in line and "GL_MAX_SAMPLES" in line
+    assert digests(tmp_path) == {}

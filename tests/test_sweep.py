@@ -108,3 +108,19 @@ def test_outputs_are_checked_before_drawing_and_a_failed_sweep_replaces_nothing(
     assert sheet.read_bytes() == before
     assert sorted(p.name for p in tiles.iterdir()) == ["001-shininess-5.png"]
     assert (tiles / "001-shininess-5.png").read_bytes() == b"my drawing"
+
+
+def test_a_sheet_over_the_memory_budget_is_refused_before_drawing(tmp_path: Path) -> None:
+    # Before: 400 tiles of 4096x4096 went past 14 GiB and kept growing.
+    run = lightlab("sweep", "course-init", "--vary", "material.shininess=1:9:20",
+                   "--vary", "material.ks=0:1:20", "-o", str(tmp_path / "s.png"),
+                   "--size", "4096x4096")
+    assert run.returncode == 2 and run.stderr.count("\n") == 1, run.stderr
+    assert "400 tiles make a sheet over 81920x81920 pixels" in run.stderr
+    assert "sweep [" not in run.stderr and not list(tmp_path.iterdir())
+    base = presets.load(presets.find("course-init"))
+    row = sweep.tiles(base, [sweep.parse_vary("material.shininess=1:9:3")])
+    sweep.check_size(row, (4096, 4096))  # 3 tiles: 288 MiB, a 12288-pixel row
+    with pytest.raises(presets.PresetError, match="65536 pixels a side"):
+        sweep.check_size(sweep.tiles(base, [sweep.parse_vary("material.shininess=1:9:17")]),
+                         (4096, 16))

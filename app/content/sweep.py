@@ -171,6 +171,27 @@ def contact_sheet(images: Sequence[np.ndarray], layout: Sequence[Tile],
     return np.asarray(sheet)
 
 
+def check_size(layout: Sequence[Tile], size: tuple[int, int]) -> None:
+    """The sheet fits before a tile is drawn: every tile is kept in memory and
+    pasted into the sheet, so both count against MEMORY_BUDGET, and each side
+    stays within what the lab's PNG reader opens (a sheet reopens as its scene).
+    Before: 400 tiles of 4096x4096 went past 14 GiB of memory and kept growing."""
+    from app.disk.pngfile import MAX_SIDE
+    from app.render.gl_limits import MEMORY_BUDGET
+
+    width, height = size
+    columns = max(t.column for t in layout) + 1
+    rows = max(t.row for t in layout) + 1
+    need = 2 * len(layout) * width * height * 3  # the tiles, then the sheet
+    wide, tall = columns * width, rows * height
+    if need > MEMORY_BUDGET or max(wide, tall) > MAX_SIDE:
+        raise PresetError("--size", f"{width}x{height}",
+                          f"{len(layout)} tiles make a sheet over {wide}x{tall} pixels "
+                          f"({need / (1 << 20):,.0f} MiB with its tiles); at most "
+                          f"{MEMORY_BUDGET >> 20} MiB and {MAX_SIDE} pixels a side "
+                          "(smaller tiles or fewer steps)")
+
+
 def run_sweep(scene: Scene, varies: Sequence[Vary], size: tuple[int, int],
               render: Callable[[Scene, int, int], np.ndarray],
               progress_label: str | None = "sweep") -> tuple[np.ndarray, list[Tile],
@@ -180,6 +201,7 @@ def run_sweep(scene: Scene, varies: Sequence[Vary], size: tuple[int, int],
     from app.progress import progress
 
     layout = tiles(scene, varies)
+    check_size(layout, size)
     for tile in layout:
         _check_files(tile.scene)
     width, height = size

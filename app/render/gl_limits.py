@@ -39,6 +39,9 @@ def check_render(ctx: _Context, width: int, height: int, samples: int) -> None:
     if samples < 0 or samples > max(max_samples, 1):
         raise OptionError(f"--samples {samples}: {renderer} supports 0 ... {max_samples} "
                           "(GL_MAX_SAMPLES)")
+    if samples > 1 and samples & (samples - 1):  # moderngl refuses others: "invalid"
+        raise OptionError(f"--samples {samples}: expected 0, 1 or a power of two "
+                          f"(2, 4, ... up to {max_samples})")
     largest = int(str(info.get("GL_MAX_RENDERBUFFER_SIZE", 0)))
     viewport = info.get("GL_MAX_VIEWPORT_DIMS", (largest, largest))
     vw, vh = viewport if isinstance(viewport, tuple) else (largest, largest)
