@@ -217,6 +217,26 @@ def test_the_files_a_mesh_names_are_read_within_the_budget(
     assert "tri.gltf: names big.bin, which is 4036 bytes; at most" in str(caught.value)
 
 
+def test_reopening_a_picture_never_hashes_a_mesh_over_the_budget(
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    from app.model.scene import SceneObject
+
+    big = tmp_path / "big.obj"
+    big.write_bytes(b"v 0 0 0\n" * 20)
+    monkeypatch.setattr(mesh_files, "MAX_FILE_BYTES", 100)
+
+    def whole_read(path: Path) -> str:
+        raise AssertionError(f"{path} was read whole to hash it")
+
+    monkeypatch.setattr(mesh_files, "content_hash", whole_read)
+    scene = Scene(objects=(SceneObject(mesh="file", path=str(big), hash="0" * 64),))
+    with pytest.warns(MeshInputWarning, match="changed since pic.png was made"):
+        found = mesh_files.relocated(scene, tmp_path / "pic.png")
+    assert found.objects[0].path == str(big) and found.objects[0].hash == ""
+    with pytest.raises(presets.PresetError, match="a mesh file is at most"):
+        mesh_files.check_files(found)
+
+
 @pytest.mark.parametrize("ext, frequency", [
     ("obj", Frequency.GOURAUD), ("obj", Frequency.PHONG), ("ply", Frequency.PHONG),
     ("stl", Frequency.GOURAUD), ("glb", Frequency.PHONG)], ids=str)

@@ -191,7 +191,7 @@ def relocated(scene: Scene, picture: Path) -> Scene:
                 picture, f"the mesh file {recorded} is missing (looked at its path "
                 f"and beside the picture)", f"objects[{index}].path")
         for p in existing:
-            if not obj.hash or content_hash(p) == obj.hash:
+            if not obj.hash or _has_content(p, obj.hash):
                 return dataclasses.replace(obj, path=str(p.resolve()))
         chosen = existing[0]
         warnings.warn(f"{chosen}: changed since {picture.name} was made "
@@ -200,6 +200,18 @@ def relocated(scene: Scene, picture: Path) -> Scene:
         return dataclasses.replace(obj, path=str(chosen.resolve()), hash="")
 
     return _map_files(scene, find)
+
+
+def _has_content(path: Path, digest: str) -> bool:
+    """Whether the file's sha256 is `digest`; one over the size budget is not
+    read at all (it cannot be drawn, and hashing 3 GiB took 9 s before load
+    refused it)."""
+    try:
+        if path.stat().st_size > MAX_FILE_BYTES:
+            return False
+        return content_hash(path) == digest
+    except OSError:
+        return False
 
 
 def check_files(scene: Scene) -> None:
