@@ -229,9 +229,9 @@ def _cmd_render(args: argparse.Namespace) -> int:
             pixels = renderer.render_image(scene, width, height, samples=args.samples)
             plan.write_file(target, png_data(pixels, scene))
     if len(scenes) == 1:
-        print(targets[0])
+        print(printable(targets[0]))  # a name with a newline stays one line
     else:
-        print(f"{len(scenes)} images in {out}")
+        print(f"{len(scenes)} images in {printable(out)}")
     return 0
 
 

@@ -6,6 +6,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from app.files import printable
 from app.scenefiles.presets import PresetError
 
 
@@ -72,7 +73,7 @@ def cmd_sweep(args: argparse.Namespace) -> int:
         lambda s, w, h: renderer.render_image(s, w, h, samples=args.samples))
     sweep.write(args.output, sheet, scene, layout, images, args.tiles, force=args.force,
                 checked=batch)
-    print(args.output)
+    print(printable(args.output))
     return 0
 
 
@@ -107,5 +108,5 @@ def cmd_animate(args: argparse.Namespace) -> int:
         lambda s, _: renderer.render_image(s, width, height, samples=args.samples))
     written = animate.encode(args.output, progress(pixels, frames, "animate"), args.size,
                              args.fps)
-    print(f"{args.output}: {written} frames, {width}x{height}, {args.fps:g} fps")
+    print(f"{printable(args.output)}: {written} frames, {width}x{height}, {args.fps:g} fps")
     return 0

@@ -48,3 +48,20 @@ def test_a_preset_error_is_escaped_wherever_it_is_shown(tmp_path: Path) -> None:
     with pytest.raises(PresetError) as caught:
         presets.loads(raw.replace("\\", "\\\\"), FORGED)
     assert not files.has_control(str(caught.value))
+
+
+def test_the_names_a_command_prints_on_success_are_one_line_each(tmp_path: Path) -> None:
+    # Before: `render -o $'a\nb.png'` printed two lines, and an ESC in a name
+    # reached the terminal as an escape sequence.
+    for name in ("a\nb.png", "c\x1b[31m.png"):
+        code, out, err = run_cli("render", "phong-full", "-o", str(tmp_path / name),
+                                 "--size", "8x8")
+        assert code == 0, err
+        assert out.count("\n") == 1 and not files.has_control(out[:-1]), repr(out)
+        assert (tmp_path / name).is_file()
+    template = tmp_path / "new\rline.glsl"
+    code, out, err = run_cli("exercise", "new", "diffuse", "-o", str(template))
+    assert code == 0 and out == printable(template) + "\n", repr(out)
+    code, out, err = run_cli("grade", str(template))
+    first = out.splitlines()[0]
+    assert first.startswith(printable(template) + ": diffuse: FAIL"), repr(out)

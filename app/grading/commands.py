@@ -81,7 +81,7 @@ def _cmd_new(args: argparse.Namespace) -> int:
         if not same:
             return _error(f"{out}: exists; not replacing it (choose another name)")
     write_file(out, text)
-    print(out)
+    print(printable(out))
     return 0
 
 
@@ -138,7 +138,7 @@ def _cmd_grade(args: argparse.Namespace) -> int:
         body = markdown_report(grades, ex) if heatmaps else csv_report(grades)
         write_file(report, body)
         if not args.json:
-            print(f"report: {report}")
+            print(f"report: {printable(report)}")
     if len(files) > 1:
         passed = sum(g.passed for g in grades)
         if not args.json:

@@ -24,6 +24,7 @@ from pathlib import Path
 
 import numpy as np
 
+from app.disk.messages import printable
 from app.grading.catalogue import DEFAULT_TIME_LIMIT, Exercise
 from app.grading.grading import Grade, SceneResult
 from app.grading.submission import MAX_SUBMISSION_BYTES
@@ -61,7 +62,7 @@ def grade_file(path: Path, exercise: Exercise, *, time_limit: float = DEFAULT_TI
         text = read_submission(path)
     except (OSError, ValueError) as e:
         return Grade(str(path), exercise.name, "refused",
-                     f"{path}: cannot read it ({read_error(e)})")
+                     f"{printable(path)}: cannot read it ({read_error(e)})")
     return grade_text(text, str(path), exercise, time_limit=time_limit, heatmaps=heatmaps,
                       seed=seed)
 
@@ -136,7 +137,7 @@ def _kill(child: subprocess.Popen[str]) -> None:
 
 def text_report(g: Grade) -> str:
     """What the terminal shows for one file."""
-    lines = [f"{g.file}: {g.exercise}: {g.status.upper()}"]
+    lines = [f"{printable(g.file)}: {g.exercise}: {g.status.upper()}"]
     if g.status in ("refused", "timed out", "crashed"):
         lines.append(f"  {g.message}")
         return "\n".join(lines)
