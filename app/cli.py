@@ -42,7 +42,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     except (NoOpenGLError, ShaderCompileError) as e:
         print(f"lightlab: error: {printable(e)}", file=sys.stderr)
         return EXIT_ENVIRONMENT
-    except KeyboardInterrupt:
+    except KeyboardInterrupt as e:  # a batch (files.Interrupted) says what it wrote
+        print(f"lightlab: interrupted{'; ' + printable(e) if str(e) else ''}", file=sys.stderr)
         return 130
     finally:
         with _suppress_pipe():

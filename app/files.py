@@ -120,6 +120,10 @@ class ForeignFileError(FileWriteError):
     """The target exists and the lab did not write it."""
 
 
+class Interrupted(KeyboardInterrupt):
+    """Ctrl-C during a batch; its text says what was written before it stopped."""
+
+
 class BatchError(FileWriteError):
     """A batch stopped midway; the message lists what was written."""
 
@@ -358,6 +362,8 @@ class Plan:
         cause = error if error is not None else failed
         if isinstance(cause, Exception):
             raise BatchError(f"{printable(cause)}; {self.summary()}") from cause
+        if isinstance(cause, KeyboardInterrupt):  # Ctrl-C: say what is on disk now
+            raise Interrupted(self.summary()) from cause
 
     def summary(self) -> str:
         if not self.written:

@@ -172,3 +172,34 @@ def test_a_rename_that_fails_at_the_end_leaves_no_temporary(
         for name in ("one", "two", "three"):
             plan.write_file(tmp_path / f"{name}.csv", "x\n")
     assert sorted(p.name for p in tmp_path.iterdir()) == ["one.csv"]
+
+
+def test_ctrl_c_midway_says_what_was_written_and_replaces_nothing(
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    out = tmp_path / "o"
+    code, _, err = run_cli("render", "course-init", "-o", str(out / "course-init.png"),
+                           "--size", "8x8")
+    assert code == 0, err
+    before = digests(tmp_path)
+    calls = {"n": 0}
+    real = files.os.fsync
+
+    def ctrl_c_on_third(fd: int) -> None:  # the third file's save, as SIGINT would
+        calls["n"] += 1
+        if calls["n"] == 3:
+            raise KeyboardInterrupt
+        real(fd)
+
+    monkeypatch.setattr(files.os, "fsync", ctrl_c_on_third)
+    code, _, err = run_cli("render", "course-init", "phong-full", "warn-spotlight",
+                           "-o", str(out), *SMALL)
+    # Before: exit 130 and not a word about which files were on disk.
+    assert code == 130
+    lines = [line for line in err.splitlines() if " [" not in line]
+    assert len(lines) == 1 and lines[0].startswith("lightlab: interrupted; written before it "
+                                                   "stopped: "), err
+    assert "phong-full.png" in lines[0] and lines[0].endswith("nothing else changed")
+    after = digests(tmp_path)
+    assert after["o/course-init.png"] == before["o/course-init.png"]
+    assert set(after) == {"o/course-init.png", "o/phong-full.png"}
+    assert temporaries(tmp_path) == []
