@@ -11,6 +11,7 @@ from collections.abc import Iterator, Sequence
 from pathlib import Path
 from typing import TextIO
 
+from app.disk.file_kinds import BY_SUFFIX
 from app.files import FileWriteError, printable, silence
 from app.model.scene import Scene
 from app.render.context import NoOpenGLError
@@ -191,6 +192,11 @@ def load_scene(name: str | Path, overrides: Sequence[str] = ()) -> Scene:
     return scene
 
 
+# Suffixes that name a file, never a folder of renders (app.disk.file_kinds, and the lab's own).
+_FILE_SUFFIXES = {**BY_SUFFIX, ".toml": "a preset", ".md": "a Markdown file",
+                  ".csv": "a CSV file", ".mp4": "a video", ".webm": "a video"}
+
+
 def _cmd_render(args: argparse.Namespace) -> int:
     from app.files import Plan
     from app.progress import progress
@@ -207,6 +213,10 @@ def _cmd_render(args: argparse.Namespace) -> int:
     # Validate everything before writing anything: a bad preset leaves no file.
     scenes = [(p, load_scene(p, args.overrides)) for p in paths]
     out: Path = args.output
+    if out.suffix.lower() in _FILE_SUFFIXES and not out.is_dir():
+        # `-o picture.jpg` would otherwise make a folder called picture.jpg.
+        raise PresetError(str(out), "", f"-o is a .png file or a folder, not "
+                          f"{_FILE_SUFFIXES[out.suffix.lower()]}")
     if len(scenes) == 1 and out.suffix.lower() == ".png":
         targets = [out]
     elif out.suffix.lower() == ".png":

@@ -118,3 +118,19 @@ def test_open_without_a_display_says_so_in_one_line() -> None:
 def test_open_a_missing_preset_is_a_user_error() -> None:
     run = lightlab("open", "no-such-preset")
     assert run.returncode == 2 and "no-such-preset.toml: no such file" in run.stderr
+
+
+def test_an_output_named_like_a_file_is_not_made_a_folder(tmp_path: Path) -> None:
+    # Before: `-o picture.jpg` rendered into a new folder called picture.jpg.
+    from tests.files_support import run_cli
+
+    for name, what in (("picture.jpg", "a JPEG image"), ("scene.toml", "a preset")):
+        code, _, err = run_cli("render", "phong-full", "-o", str(tmp_path / name),
+                               "--size", "8x8")
+        assert code == 2 and f"{name}: -o is a .png file or a folder, not {what}" in err, err
+    assert not list(tmp_path.iterdir())
+    # A folder that exists is a folder, whatever its name.
+    (tmp_path / "v1.obj").mkdir()
+    code, _, err = run_cli("render", "phong-full", "-o", str(tmp_path / "v1.obj"),
+                             "--size", "8x8")
+    assert code == 0 and (tmp_path / "v1.obj" / "phong-full.png").is_file(), err
