@@ -159,7 +159,8 @@ def test_bad_files_are_one_line_errors(tmp_path: Path, monkeypatch: pytest.Monke
     box = tmp_path / "box.obj"
     trimesh.creation.box().export(box)
     monkeypatch.setattr(mesh_files, "MAX_TRIANGLES", 10)
-    with pytest.raises(presets.PresetError, match="has 12 triangles; the lab draws at most 10"):
+    with pytest.raises(presets.PresetError,
+                       match=r"has 12 (faces|triangles); the lab draws at most 10"):
         _load(box)
 
 
@@ -235,6 +236,42 @@ def test_reopening_a_picture_never_hashes_a_mesh_over_the_budget(
     assert found.objects[0].path == str(big) and found.objects[0].hash == ""
     with pytest.raises(presets.PresetError, match="a mesh file is at most"):
         mesh_files.check_files(found)
+
+
+def test_face_counts_are_checked_before_trimesh_parses(
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    import struct
+
+    def unparsed(*args: object, **kwargs: object) -> None:
+        raise AssertionError("trimesh was asked to parse it")
+
+    # Before: trimesh built every array first (3 million OBJ faces: 3 s and
+    # 640 MB to be refused); a PLY declaring 10^12 faces but holding one loaded.
+    monkeypatch.setattr(mesh_files, "MAX_TRIANGLES", 5)
+    monkeypatch.setattr(trimesh, "load", unparsed)
+    tri = "v 0 0 0\nv 1 0 0\nv 0 1 0\n"
+    ply_head = ("ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n"
+                "property float y\nproperty float z\nelement face {}\n"
+                "property list uchar int vertex_indices\nend_header\n")
+    files = {
+        "many.obj": (("f 1 2 3\n" + tri) * 2 + "f 1 2 3\n" * 6, "has 8 faces"),
+        "lying.ply": (ply_head.format(10**12) + "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n",
+                      "declares 1,000,000,000,000 faces"),
+        "minus.ply": (ply_head.format(-1), "its header declares -1 face elements"),
+        "big.off": ("OFF\n3 999 0\n0 0 0\n", "declares 999 faces"),
+        "same.off": ("OFF 3 6 0\n", "declares 6 faces"),
+    }
+    for name, (text, _) in files.items():
+        (tmp_path / name).write_text(text)
+    stl = tmp_path / "short.stl"
+    stl.write_bytes(bytes(80) + struct.pack("<I", 4_000_000_000) + bytes(50))
+    files["short.stl"] = ("", "its header declares 4,000,000,000 triangles, which take "
+                          "200,000,000,084 bytes; the file has 134")
+    for name, (_, words) in files.items():
+        with pytest.raises(presets.PresetError) as caught:
+            _load(tmp_path / name)
+        assert f"{name}: {words}" in str(caught.value), caught.value
+        assert "\n" not in str(caught.value)
 
 
 @pytest.mark.parametrize("ext, frequency", [

@@ -34,6 +34,7 @@ from typing import Any
 import numpy as np
 
 from app.disk.messages import printable
+from app.geometry.mesh_budget import check_declared_count, has_content, limited_resolver
 from app.geometry.meshes import MeshData, MeshInputWarning, repair
 from app.model.errors import PresetError
 from app.model.scene import Scene, SceneObject
@@ -191,7 +192,7 @@ def relocated(scene: Scene, picture: Path) -> Scene:
                 picture, f"the mesh file {recorded} is missing (looked at its path "
                 f"and beside the picture)", f"objects[{index}].path")
         for p in existing:
-            if not obj.hash or _has_content(p, obj.hash):
+            if not obj.hash or has_content(p, obj.hash):
                 return dataclasses.replace(obj, path=str(p.resolve()))
         chosen = existing[0]
         warnings.warn(f"{chosen}: changed since {picture.name} was made "
@@ -200,18 +201,6 @@ def relocated(scene: Scene, picture: Path) -> Scene:
         return dataclasses.replace(obj, path=str(chosen.resolve()), hash="")
 
     return _map_files(scene, find)
-
-
-def _has_content(path: Path, digest: str) -> bool:
-    """Whether the file's sha256 is `digest`; one over the size budget is not
-    read at all (it cannot be drawn, and hashing 3 GiB took 9 s before load
-    refused it)."""
-    try:
-        if path.stat().st_size > MAX_FILE_BYTES:
-            return False
-        return content_hash(path) == digest
-    except OSError:
-        return False
 
 
 def check_files(scene: Scene) -> None:
@@ -243,6 +232,7 @@ def _load(path_text: str, mtime_ns: int, size: int, crease_angle: float,
                             f"{MAX_FILE_BYTES >> 20} MiB")
     if size == 0:
         raise MeshFileError(path, "is empty")
+    check_declared_count(path)  # app.geometry.mesh_budget
     positions, normals, triangles = _read(path)
     if len(triangles) == 0:
         raise MeshFileError(path, "contains no triangles")
@@ -281,7 +271,7 @@ def _read(path: Path) -> tuple[np.ndarray, np.ndarray | None, np.ndarray]:
     try:
         # process=False: the file's vertices as they are, so its normals (and
         # the seams they need) survive; welding is the lab's own choice below.
-        loaded = trimesh.load(str(path), process=False, resolver=_limited_resolver(path))
+        loaded = trimesh.load(str(path), process=False, resolver=limited_resolver(path))
     except MeshFileError:
         raise
     except Exception as e:  # trimesh raises anything from a broken file
@@ -326,40 +316,6 @@ def _read(path: Path) -> tuple[np.ndarray, np.ndarray | None, np.ndarray]:
     if triangles.min() < 0 or triangles.max() >= len(positions):
         raise MeshFileError(path, "has triangles that refer to vertices it does not have")
     return positions, normals, triangles
-
-
-def _limited_resolver(path: Path) -> Any:
-    """trimesh's resolver for the files a mesh names (an OBJ's mtllib and
-    textures, a glTF's buffers and images), each read through
-    files.read_limited: a regular file inside the mesh's folder, its size
-    checked before a byte is read, all of them together within
-    MAX_FILE_BYTES. trimesh's own reads whatever it is pointed at: an OBJ
-    naming a 4 GiB sparse .mtl took 29 s and 8 GiB of memory."""
-    from trimesh.resolvers import FilePathResolver
-
-    from app.files import FileReadError, read_limited
-
-    class Limited(FilePathResolver):
-        used = 0
-
-        def get(self, name: str) -> bytes:
-            for candidate in (name.strip(), name.strip().lstrip("/"), Path(name).name):
-                try:
-                    target = self.absolute(candidate)
-                except ValueError:
-                    continue
-                if not target.exists():
-                    continue
-                try:
-                    data = read_limited(target, MAX_FILE_BYTES - Limited.used)
-                except FileReadError as e:
-                    raise MeshFileError(path, f"names {printable(name)}, which {e.reason}"
-                                        " (for all the files of one mesh)") from None
-                Limited.used += len(data)
-                return data
-            return bytes(super().get(name))  # trimesh's own error for a missing file
-
-    return Limited(str(path))
 
 
 def _agree_with_normals(positions: np.ndarray, normals: np.ndarray,
