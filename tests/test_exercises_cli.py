@@ -173,3 +173,12 @@ def test_a_submission_that_cannot_be_read_says_so_and_never_blocks(
     os.mkfifo(report)
     run = lightlab("grade", str(good), "--report", str(report), timeout=60)
     assert run.returncode == 2 and "r.md: exists and was not written by the lab" in run.stderr
+
+
+def test_new_never_blocks_on_a_fifo_in_the_way(tmp_path: Path) -> None:
+    from tests.helpers import lightlab
+
+    fifo = tmp_path / "t.glsl"
+    os.mkfifo(fifo)
+    run = lightlab("exercise", "new", "diffuse", "-o", str(fifo), timeout=60)  # before: hung
+    assert run.returncode == 2 and "t.glsl: exists; not replacing it" in run.stderr

@@ -74,8 +74,10 @@ def _cmd_new(args: argparse.Namespace) -> int:
     out: Path = args.output
     text = ex.template()
     if out.exists():
-        try:
-            same = out.read_text(encoding="utf-8") == text
+        from app.files import read_limited
+
+        try:  # never blocks: a FIFO or a folder in the way is simply not the same
+            same = read_limited(out, len(text.encode("utf-8"))).decode("utf-8") == text
         except (OSError, UnicodeDecodeError):
             same = False
         if not same:
