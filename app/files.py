@@ -74,6 +74,7 @@ from __future__ import annotations
 
 import contextlib
 import datetime as dt
+import errno
 import io
 import os
 import stat
@@ -450,8 +451,23 @@ def write_via_temp_path(path: Path, write: Callable[[Path], object]) -> None:
     except OSError as e:
         with contextlib.suppress(OSError):
             os.unlink(tmp)
-        raise FileWriteError(f"{path}: could not be written ({e.strerror})") from None
+        raise FileWriteError(f"{printable(path)}: could not be written "
+                             f"({_tool_failure(e, directory)})") from None
     except BaseException:
         with contextlib.suppress(OSError):
             os.unlink(tmp)
         raise
+
+
+def _tool_failure(error: OSError, directory: Path) -> str:
+    """Why a tool writing to a path failed, in a few words. ffmpeg's end of the
+    pipe breaks with no errno of ours (strerror None: the message said
+    "could not be written (None)"); a full disk is the usual reason, so the
+    folder's free space is asked before falling back to the error's first line."""
+    if error.strerror:
+        return error.strerror
+    with contextlib.suppress(OSError):
+        if os.statvfs(directory).f_bavail == 0:
+            return os.strerror(errno.ENOSPC)
+    first = (str(error).strip().splitlines() or [type(error).__name__])[0]
+    return printable(first[:160])

@@ -229,3 +229,24 @@ def test_killing_a_save_at_any_moment_leaves_a_whole_file(tmp_path: Path) -> Non
                 image.load()  # a truncated PNG raises here
             assert load_scene_from_png(target).title.startswith("save ")
     assert target.exists(), "some save should have completed in 25 tries"
+
+
+def test_a_tool_that_fails_without_an_errno_is_still_one_clear_line(
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    from types import SimpleNamespace
+
+    from app.files import FileWriteError, write_via_temp_path
+
+    def ffmpeg_gone(tmp: Path) -> None:  # imageio-ffmpeg's broken pipe: no strerror
+        tmp.write_bytes(b"half a video")
+        raise OSError("[Errno 32] Broken pipe\n\nFFMPEG COMMAND:\nffmpeg -y ...")
+
+    target = tmp_path / "clip.mp4"
+    with pytest.raises(FileWriteError) as caught:
+        write_via_temp_path(target, ffmpeg_gone)
+    assert str(caught.value).endswith("clip.mp4: could not be written ([Errno 32] Broken pipe)")
+    # Before: "could not be written (None)" on a full disk.
+    monkeypatch.setattr(files.os, "statvfs", lambda _: SimpleNamespace(f_bavail=0))
+    with pytest.raises(FileWriteError, match=r"could not be written \(No space left on device\)"):
+        write_via_temp_path(target, ffmpeg_gone)
+    assert sorted(p.name for p in tmp_path.iterdir()) == []
