@@ -182,3 +182,14 @@ def test_new_never_blocks_on_a_fifo_in_the_way(tmp_path: Path) -> None:
     os.mkfifo(fifo)
     run = lightlab("exercise", "new", "diffuse", "-o", str(fifo), timeout=60)  # before: hung
     assert run.returncode == 2 and "t.glsl: exists; not replacing it" in run.stderr
+
+
+def test_a_report_that_cannot_be_written_is_refused_before_grading(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    good = tmp_path / "good.glsl"
+    good.write_text(solution("diffuse"))
+    (tmp_path / "notes.txt").write_text("mine")
+    # Before: the class was graded first, then "cannot write here".
+    assert main(["grade", str(good), "--report", str(tmp_path / "notes.txt" / "r.md")]) == 2
+    captured = capsys.readouterr()
+    assert "notes.txt is a file, not a folder" in captured.err and captured.out == ""

@@ -16,7 +16,7 @@ from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from app.files import printable, write_file
+from app.files import check_folder, printable, write_file
 from app.grading import catalogue
 from app.grading.catalogue import DEFAULT_TIME_LIMIT, ExerciseError
 
@@ -104,6 +104,8 @@ def _cmd_grade(args: argparse.Namespace) -> int:
         return _error(f"{report}: a report is .md or .csv")
     if report is not None and report.exists() and not _written_by_lab(report):
         return _error(f"{report}: exists and was not written by the lab; not replacing it")
+    if report is not None:  # its folder, before a class is graded (minutes), not after
+        check_folder(report)
     name = args.exercise
     if name is None:
         from app.grading.runner import read_error, read_submission
