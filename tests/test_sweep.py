@@ -124,3 +124,23 @@ def test_a_sheet_over_the_memory_budget_is_refused_before_drawing(tmp_path: Path
     with pytest.raises(presets.PresetError, match="65536 pixels a side"):
         sweep.check_size(sweep.tiles(base, [sweep.parse_vary("material.shininess=1:9:17")]),
                          (4096, 16))
+
+
+@pytest.mark.parametrize(("across", "down"), [
+    ("material.shininess=1:9:2", "objects[0].material.shininess=1:9:2"),
+    ("light.intensity=0:1:2", "lights[00].intensity=1:2:2"),
+    ("material.kd=0:1:2", "material.kd=0:1:3"),
+])
+def test_a_grid_that_varies_one_value_twice_is_refused(across: str, down: str) -> None:
+    # Before: the second --vary overwrote the first in every tile, silently.
+    base = presets.load(presets.find("course-init"))
+    varies = [sweep.parse_vary(across), sweep.parse_vary(down)]
+    with pytest.raises(presets.PresetError, match="already varies"):
+        sweep.tiles(base, varies)
+
+
+def test_two_different_values_still_make_a_grid() -> None:
+    base = presets.load(presets.find("course-init"))
+    layout = sweep.tiles(base, [sweep.parse_vary("material.kd=0:1:2"),
+                                sweep.parse_vary("material.ks=0:1:2")])
+    assert len(layout) == 4

@@ -10,6 +10,7 @@ every tile can also be kept as a lab PNG, which reopens as its own scene.
 from __future__ import annotations
 
 import math
+import re
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -115,6 +116,10 @@ def tiles(scene: Scene, varies: Sequence[Vary]) -> list[Tile]:
         raise PresetError("--vary", "", f"expected one or two --vary, got {len(varies)}")
     across = varies[0]
     down = varies[1] if len(varies) == 2 else None
+    if down is not None and _overlap(across.path, down.path):
+        # The second would overwrite the first in every tile: a grid of repeats.
+        raise PresetError("--vary", down.path, f"varies what {across.path} already varies; "
+                          "a grid needs two different values")
     rows = down.values if down is not None else (None,)
     if len(across.values) * len(rows) > MAX_TILES:
         raise PresetError("--vary", "", f"at most {MAX_TILES} tiles, got "
@@ -132,6 +137,22 @@ def tiles(scene: Scene, varies: Sequence[Vary]) -> list[Tile]:
                 stem += f"-{down.name}-{label(down_value)}"
             out.append(Tile(tile_scene, c, r, tuple(caption), stem))
     return out
+
+
+def _overlap(a: str, b: str) -> bool:
+    """Whether two --set paths name the same value, or one holds the other
+    (`light.position` and `lights[0].position[1]`)."""
+    def parts(path: str) -> list[str]:
+        path = path.strip()
+        if path.startswith("material."):
+            path = "objects[0]." + path
+        elif path.startswith("light."):
+            path = "lights[0]." + path[len("light."):]
+        # lights[01] is lights[1]; each index its own part.
+        return re.sub(r"\[0*(\d)", r".[\1", path).split(".")
+
+    x, y = parts(a), parts(b)
+    return x[:len(y)] == y[:len(x)]
 
 
 def font(size: int) -> ImageFont.FreeTypeFont | ImageFont.ImageFont:
