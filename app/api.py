@@ -237,7 +237,7 @@ class Scene:
 
         out = Path(path)
         count = animate.frame_count(seconds, fps)
-        animate.check_output(out, size, count)
+        animate.check_output(out, size, count, fps)
         frames = self.frames(seconds, fps, orbit_light=orbit_light, orbit_camera=orbit_camera,
                              vary=vary, size=size, samples=samples)
         animate.encode(out, frames, size, fps)

@@ -92,7 +92,7 @@ def cmd_animate(args: argparse.Namespace) -> int:
     motions += [sweep.parse_vary(v, default_steps=2) for v in args.vary]
     animate.check_motions(scene, motions)
     frames = animate.frame_count(args.seconds, args.fps)
-    animate.check_output(args.output, args.size, frames)
+    animate.check_output(args.output, args.size, frames, args.fps)
     if args.output.exists() and not args.force:
         raise PresetError(str(args.output), "", "exists; not replacing it (choose another "
                           "name, or pass --force)")

@@ -103,3 +103,24 @@ def test_a_failed_encode_leaves_the_old_file(tmp_path: Path) -> None:
         files.write_via_temp_path(out, broken)
     assert out.read_bytes() == b"old"
     assert [p.name for p in tmp_path.iterdir()] == ["clip.mp4"]
+
+
+def test_motions_and_rates_that_would_mislead_are_refused() -> None:
+    base = presets.load(presets.find("course-init"))
+    # Before: each was accepted, and the clip was not what was asked for.
+    with pytest.raises(presets.PresetError, match="--orbit-light: 0: is given twice"):
+        animate.check_motions(base, [animate.OrbitLight(0), animate.OrbitLight(0)])
+    with pytest.raises(presets.PresetError, match="another --vary already varies"):
+        animate.check_motions(base, [sweep.parse_vary("material.shininess=1:9", default_steps=2),
+                                     sweep.parse_vary("objects[0].material.shininess=9:1",
+                                                      default_steps=2)])
+    animate.check_motions(base, [sweep.parse_vary("material.kd=0:1", default_steps=2),
+                                 sweep.parse_vary("material.ks=0:1", default_steps=2)])
+    # A GIF's delays are hundredths of a second: 240 fps played at 10.
+    with pytest.raises(presets.PresetError, match="a GIF plays at most 50 frames per second"):
+        animate.check_output(Path("c.gif"), (8, 8), 48, fps=240)
+    animate.check_output(Path("c.gif"), (8, 8), 10, fps=50)
+    animate.check_output(Path("c.mp4"), (8, 8), 48, fps=240)
+    # --fps below 1 is what the message says it is (it blamed --seconds: "0 frames").
+    with pytest.raises(presets.PresetError, match=r"--fps: 0\.001: expected 1 \.\.\. 240"):
+        animate.frame_count(1.0, 0.001)

@@ -27,7 +27,7 @@ from pathlib import Path
 
 import numpy as np
 
-from app.content.sweep import Vary, spaced, with_value
+from app.content.sweep import Vary, overlap, spaced, with_value
 from app.model.scene import Light, LightType, Scene, Vec3
 from app.scenefiles.presets import PresetError
 
@@ -36,6 +36,7 @@ MAX_FRAMES = 10_000
 # A GIF is assembled in memory by Pillow: past this many pixels in all, say so
 # rather than run out of memory (100 frames at 1280x720 is 92 million).
 MAX_GIF_PIXELS = 400_000_000
+MAX_GIF_FPS = 50
 
 
 @dataclass(frozen=True)
@@ -72,7 +73,15 @@ def check_motions(scene: Scene, motions: Sequence[Motion]) -> None:
     if not motions:
         raise PresetError("animate", "", "expected a motion: --orbit-light N, "
                           "--orbit-camera or --vary key.path=START:STOP[:log]")
+    seen: list[Motion] = []
     for m in motions:
+        # The same motion twice: the second would silently undo or double the first.
+        if isinstance(m, OrbitLight) and m in seen:
+            raise PresetError("--orbit-light", str(m.index), "is given twice")
+        if isinstance(m, Vary) and any(isinstance(v, Vary) and overlap(v.path, m.path)
+                                       for v in seen):
+            raise PresetError("--vary", m.path, "varies a value another --vary already varies")
+        seen.append(m)
         if isinstance(m, OrbitLight):
             if not 0 <= m.index < len(scene.lights):
                 raise PresetError("--orbit-light", str(m.index),
@@ -114,7 +123,7 @@ def _orbit(light: Light, angle: float, centre: Vec3) -> Light:
 def frame_count(seconds: float, fps: float) -> int:
     if not (seconds > 0 and math.isfinite(seconds)):
         raise PresetError("--seconds", str(seconds), "expected a duration above 0")
-    if not (0 < fps <= 240):
+    if not (1 <= fps <= 240):  # as the message says (0.001 fps made "0 frames; --seconds")
         raise PresetError("--fps", str(fps), "expected 1 ... 240 frames per second")
     frames = round(seconds * fps)
     if not 1 <= frames <= MAX_FRAMES:
@@ -122,8 +131,14 @@ def frame_count(seconds: float, fps: float) -> int:
     return frames
 
 
-def check_output(path: Path, size: tuple[int, int], frames: int) -> None:
+def check_output(path: Path, size: tuple[int, int], frames: int,
+                 fps: float | None = None) -> None:
     suffix = path.suffix.lower()
+    if suffix == ".gif" and fps is not None and fps > MAX_GIF_FPS:
+        # A GIF's delays are in hundredths of a second, and players show a
+        # delay under 2 as 10: --fps 240 made a GIF that played at 10 fps.
+        raise PresetError("--fps", f"{fps:g}", f"a GIF plays at most {MAX_GIF_FPS} frames per "
+                          "second (its delays are in hundredths of a second); use .mp4 or .webm")
     if suffix not in FORMATS:
         raise PresetError(str(path), "", f"expected a {', '.join(FORMATS)} file")
     width, height = size

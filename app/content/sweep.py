@@ -116,7 +116,7 @@ def tiles(scene: Scene, varies: Sequence[Vary]) -> list[Tile]:
         raise PresetError("--vary", "", f"expected one or two --vary, got {len(varies)}")
     across = varies[0]
     down = varies[1] if len(varies) == 2 else None
-    if down is not None and _overlap(across.path, down.path):
+    if down is not None and overlap(across.path, down.path):
         # The second would overwrite the first in every tile: a grid of repeats.
         raise PresetError("--vary", down.path, f"varies what {across.path} already varies; "
                           "a grid needs two different values")
@@ -139,7 +139,7 @@ def tiles(scene: Scene, varies: Sequence[Vary]) -> list[Tile]:
     return out
 
 
-def _overlap(a: str, b: str) -> bool:
+def overlap(a: str, b: str) -> bool:
     """Whether two --set paths name the same value, or one holds the other
     (`light.position` and `lights[0].position[1]`)."""
     def parts(path: str) -> list[str]:
