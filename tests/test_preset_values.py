@@ -313,3 +313,13 @@ def test_a_missing_file_is_named_as_the_user_gave_it() -> None:
         assert code == 2 and one_line_error(err) == f"lightlab: error: {name}: no such file"
     code, _, err = run_cli("show", "nosuch")  # a bare word is a preset's name
     assert code == 2 and "presets/nosuch.toml: no such file" in one_line_error(err)
+
+
+def test_a_very_long_key_is_shown_by_its_start_and_length() -> None:
+    # Before: a 100,000-character --set key made a 100 KB error line.
+    key = "objects[0]." + "b" * 100_000
+    with pytest.raises(PresetError) as caught:
+        presets.apply_override(presets.load(presets.find("course-init")), f"{key}=1")
+    message = str(caught.value)
+    assert len(message) < 400 and "objects[0].bbb" in message, message[:400]
+    assert "(100,011 characters)" in message
