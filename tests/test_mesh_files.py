@@ -258,6 +258,10 @@ def test_face_counts_are_checked_before_trimesh_parses(
         "lying.ply": (ply_head.format(10**12) + "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n",
                       "declares 1,000,000,000,000 faces"),
         "minus.ply": (ply_head.format(-1), "its header declares -1 face elements"),
+        "vertices.ply": (ply_head.format(1).replace("vertex 3", "vertex 1000000000000")
+                         + "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n",
+                         "its header declares 1,000,000,000,000 vertices, but only 27 bytes "
+                         "follow it"),
         "big.off": ("OFF\n3 999 0\n0 0 0\n", "declares 999 faces"),
         "same.off": ("OFF 3 6 0\n", "declares 6 faces"),
     }

@@ -13,7 +13,8 @@ budget) would take over a minute and many GiB. The counts are cheap to read:
 
 - OBJ: the lines that start with `f` (each is at least one triangle), counted
   a block at a time without decoding;
-- PLY: `element face N` (and `element vertex N`) in the header;
+- PLY: `element face N` in the header, and `element vertex N` against the
+  bytes after it (each vertex takes one at least);
 - binary STL: the uint32 triangle count after the 80-byte header, which must
   also fit in the file's size (84 + 50 N bytes);
 - OFF: the counts on the first line of numbers.
@@ -107,7 +108,7 @@ def declared_faces(path: Path) -> int | None:
     with path.open("rb") as f:
         head = f.read(_HEADER_BYTES)
     if suffix == ".ply":
-        return _ply_faces(head)
+        return _ply_faces(head, path.stat().st_size)
     if suffix == ".stl":
         return _stl_faces(head, path.stat().st_size)
     if suffix == ".off":
@@ -125,7 +126,7 @@ def _obj_faces(path: Path) -> int:
     return count
 
 
-def _ply_faces(head: bytes) -> int | None:
+def _ply_faces(head: bytes, size: int) -> int | None:
     end = head.find(b"end_header")
     if not head.startswith(b"ply") or end < 0:
         return None  # trimesh says what is wrong
@@ -134,6 +135,11 @@ def _ply_faces(head: bytes) -> int | None:
         if int(value) < 0:
             raise ValueError(f"its header declares {int(value)} {name.decode('ascii', 'replace')}"
                              " elements")
+    body = size - (end + len(b"end_header"))
+    vertices = int(counts.get(b"vertex", 0))
+    if vertices > body:  # every vertex takes a byte at least (its x), in either encoding
+        raise ValueError(f"its header declares {vertices:,} vertices, but only {body:,} "
+                         "bytes follow it")
     return int(counts[b"face"]) if b"face" in counts else None
 
 
