@@ -193,3 +193,15 @@ def test_a_report_that_cannot_be_written_is_refused_before_grading(
     assert main(["grade", str(good), "--report", str(tmp_path / "notes.txt" / "r.md")]) == 2
     captured = capsys.readouterr()
     assert "notes.txt is a file, not a folder" in captured.err and captured.out == ""
+
+
+@pytest.mark.parametrize("limit", ["0", "-1", "nan", "inf", "1e9"])
+def test_a_time_limit_that_is_not_a_duration_is_one_line(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str], limit: str) -> None:
+    # Before: nan and inf were tracebacks, 0 and -1 "timed out after -1 s".
+    good = tmp_path / "good.glsl"
+    good.write_text(solution("diffuse"))
+    assert main(["grade", str(good), "--time-limit", limit]) == 2
+    captured = capsys.readouterr()
+    assert "--time-limit must be above 0 and at most 3600 seconds" in captured.err
+    assert captured.err.count("\n") == 1 and captured.out == ""

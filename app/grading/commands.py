@@ -27,6 +27,7 @@ if TYPE_CHECKING:
 
 EXIT_FAIL = 1
 EXIT_BAD_INPUT = 2
+MAX_TIME_LIMIT = 3600.0  # an hour for one file: beyond it, the grader only waits
 MAX_REPORT_BYTES = 64 << 20  # a class's report is far smaller; a bigger file is not the lab's
 
 
@@ -125,6 +126,9 @@ def _cmd_grade(args: argparse.Namespace) -> int:
         heatmaps = report.with_name(report.stem + "-heatmaps")
     if args.jobs < 1:
         return _error(f"--jobs must be at least 1, got {args.jobs}")
+    if not 0 < args.time_limit <= MAX_TIME_LIMIT:  # NaN too; nan and inf were tracebacks
+        return _error(f"--time-limit must be above 0 and at most {MAX_TIME_LIMIT:g} seconds, "
+                      f"got {args.time_limit:g}")
 
     def one(path: Path) -> Grade:
         return grade_file(path, ex, time_limit=args.time_limit, heatmaps=heatmaps, seed=args.seed)
