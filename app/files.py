@@ -232,8 +232,15 @@ def write_stream(path: Path, write: Writer, *, force: bool = False) -> None:
         _commit(tmp, path)
 
 
+def _through_link(path: Path) -> Path:
+    """The file a symbolic link names: a write replaces that file and keeps the
+    user's link (renaming over the link itself turned it into a plain file)."""
+    return Path(os.path.realpath(path)) if path.is_symlink() else path
+
+
 def _stage(path: Path, write: Writer) -> str:
     """The temporary file, written and fsync'ed; registered until renamed."""
+    path = _through_link(path)
     directory = path.parent if str(path.parent) else Path(".")
     try:
         directory.mkdir(parents=True, exist_ok=True)
@@ -261,7 +268,7 @@ def _stage(path: Path, write: Writer) -> str:
 
 def _commit(tmp: str, path: Path) -> None:
     try:
-        os.replace(tmp, path)
+        os.replace(tmp, _through_link(path))
     except OSError as e:
         temporaries.drop(tmp)
         raise FileWriteError(f"{_where(path)}: could not be written ({e.strerror})") from None
@@ -434,6 +441,7 @@ def write_via_temp_path(path: Path, write: Callable[[Path], object]) -> None:
     fills a temporary file beside `path` (with the same suffix, which such
     tools read the format from); it is then flushed to disk and renamed over
     `path`. A failed or interrupted write leaves `path` as it was."""
+    path = _through_link(path)
     directory = path.parent if str(path.parent) else Path(".")
     try:
         directory.mkdir(parents=True, exist_ok=True)

@@ -250,3 +250,16 @@ def test_a_tool_that_fails_without_an_errno_is_still_one_clear_line(
     with pytest.raises(FileWriteError, match=r"could not be written \(No space left on device\)"):
         write_via_temp_path(target, ffmpeg_gone)
     assert sorted(p.name for p in tmp_path.iterdir()) == []
+
+
+def test_a_write_through_a_symbolic_link_keeps_the_link(tmp_path: Path) -> None:
+    # Before: the rename replaced the user's link with a plain file.
+    real = tmp_path / "renders" / "real.png"
+    real.parent.mkdir()
+    save_png(real, np.zeros((2, 2, 3), np.uint8), Scene())
+    link = tmp_path / "latest.png"
+    link.symlink_to(real)
+    save_png(link, np.full((4, 4, 3), 200, np.uint8), Scene())
+    assert link.is_symlink() and link.resolve() == real.resolve()
+    assert Image.open(real).size == (4, 4)
+    assert temporaries(tmp_path) == []
