@@ -205,3 +205,22 @@ def test_a_time_limit_that_is_not_a_duration_is_one_line(
     captured = capsys.readouterr()
     assert "--time-limit must be above 0 and at most 3600 seconds" in captured.err
     assert captured.err.count("\n") == 1 and captured.out == ""
+
+
+def test_heat_maps_that_cannot_be_written_are_refused_before_grading(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    wrong = tmp_path / "wrong.glsl"
+    wrong.write_text("// lightlab exercise: diffuse\n"
+                     "float diffuse(vec3 N, vec3 L) { return 0.5; }\n")
+    # Before: the student's grade was "CRASHED (the grading process failed ...)".
+    (tmp_path / "a-heatmaps").write_text("mine")
+    assert main(["grade", str(wrong), "--report", str(tmp_path / "a.md")]) == 2
+    captured = capsys.readouterr()
+    assert "a-heatmaps is a file, not a folder" in captured.err and captured.out == ""
+    (tmp_path / "b-heatmaps").mkdir()
+    mine = tmp_path / "b-heatmaps" / "wrong-diffuse-shown-1.png"
+    mine.write_bytes(b"my picture")
+    assert main(["grade", str(wrong), "--report", str(tmp_path / "b.md")]) == 2
+    captured = capsys.readouterr()
+    assert "wrong-diffuse-shown-1.png: exists and was not written by the lab" in captured.err
+    assert mine.read_bytes() == b"my picture" and not (tmp_path / "b.md").exists()

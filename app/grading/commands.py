@@ -16,7 +16,7 @@ from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from app.files import check_folder, printable, write_file
+from app.files import check_folder, check_target, printable, write_file
 from app.grading import catalogue
 from app.grading.catalogue import DEFAULT_TIME_LIMIT, ExerciseError
 
@@ -124,6 +124,14 @@ def _cmd_grade(args: argparse.Namespace) -> int:
     heatmaps = None
     if report is not None and report.suffix.lower() == ".md":
         heatmaps = report.with_name(report.stem + "-heatmaps")
+        # The heat maps' folder and any file of the user's where one would go,
+        # before grading: in the child, either made the student's grade "CRASHED".
+        check_folder(heatmaps / "heatmap.png")
+        if heatmaps.is_dir():
+            stems = tuple(f"{Path(f).stem}-" for f in files)
+            for old in heatmaps.iterdir():
+                if old.name.startswith(stems) and old.suffix.lower() == ".png":
+                    check_target(old)
     if args.jobs < 1:
         return _error(f"--jobs must be at least 1, got {args.jobs}")
     if not 0 < args.time_limit <= MAX_TIME_LIMIT:  # NaN too; nan and inf were tracebacks
