@@ -193,6 +193,22 @@ def test_a_path_that_is_not_a_regular_file_is_one_line(tmp_path: Path) -> None:
         assert "cannot be followed" in run.stderr
 
 
+@pytest.mark.parametrize(("corners", "words"), [
+    ("1e308 0 0\nv -1e308 0 0\nv 0 1e308 0", "has a vertex coordinate of 1e+308"),
+    ("1e30 0 0\nv 0 1e30 0\nv 0 0 1e30", "has a vertex coordinate of 1e+30"),
+    ("0 0 0\nv 1e-300 0 0\nv 0 1e-300 0", "has only degenerate (zero-area) triangles"),
+], ids=["overflow", "float32", "degenerate"])
+def test_coordinates_that_cannot_be_drawn_are_one_line(
+        tmp_path: Path, corners: str, words: str) -> None:
+    # Before: OverflowError and ValueError tracebacks, and float32 casts to inf.
+    path = tmp_path / "m.obj"
+    path.write_text(f"v {corners}\nf 1 2 3\n")
+    for keep in (False, True):
+        with pytest.raises(presets.PresetError) as caught:
+            _load(path, keep_size=keep)
+        assert f"m.obj: {words}" in str(caught.value), caught.value
+
+
 def test_the_files_a_mesh_names_are_read_within_the_budget(
         tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     import json

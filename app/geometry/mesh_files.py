@@ -45,6 +45,7 @@ MAX_TRIANGLES = 2_000_000
 # A 2-million-triangle ASCII OBJ is about 150 MB; past this the file is either
 # over the budget or not a mesh, and reading it would only cost memory.
 MAX_FILE_BYTES = 512 << 20
+MAX_COORDINATE = 1e12  # beyond any model's units; its squares stay finite, as does float32
 DEFAULT_CREASE_ANGLE = 30.0  # degrees: Blender's auto-smooth default
 
 
@@ -241,6 +242,10 @@ def _load(path_text: str, mtime_ns: int, size: int, crease_angle: float,
                             f"{MAX_TRIANGLES:,} per object")
     if not np.isfinite(positions).all():
         raise MeshFileError(path, "has vertex positions that are not finite numbers")
+    largest = float(np.abs(positions).max())
+    if largest > MAX_COORDINATE:  # 1e308 overflowed in repair() (a traceback), 1e30 in float32
+        raise MeshFileError(path, f"has a vertex coordinate of {largest:.3g}; the lab reads "
+                            f"coordinates up to {MAX_COORDINATE:.0e} in size")
     name = path.name
     notes: list[str] = []
     own = normals is not None
@@ -254,6 +259,8 @@ def _load(path_text: str, mtime_ns: int, size: int, crease_angle: float,
                      "triangles to make it consistent")
     mesh, repaired = repair(mesh, name)
     notes.extend(repaired)
+    if len(mesh.triangles) == 0:  # every one degenerate (a 1e-300 triangle): nothing to draw
+        raise MeshFileError(path, "has only degenerate (zero-area) triangles")
     if not keep_size:
         mesh = _fitted(mesh)
     for array in (mesh.positions, mesh.normals, mesh.triangles):
