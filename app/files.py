@@ -330,6 +330,11 @@ class Plan:
     def check(self) -> None:
         """Foreign files in the way and unwritable folders, all before any work."""
         for key, target in self._named.items():
+            clash = next((p for p in key.parents if p in self._named), None)
+            if clash is not None:  # sweep -o s.png --tiles s.png: found only when renaming
+                raise FileWriteError(f"{_where(self._named[clash])}: would be both a file and "
+                                     f"the folder of {_where(target)}; give them other names")
+        for key, target in self._named.items():
             check_folder(target)
             check_target(target, force=self.force, first_line=self._first.get(key))
 

@@ -203,3 +203,16 @@ def test_ctrl_c_midway_says_what_was_written_and_replaces_nothing(
     assert after["o/course-init.png"] == before["o/course-init.png"]
     assert set(after) == {"o/course-init.png", "o/phong-full.png"}
     assert temporaries(tmp_path) == []
+
+
+def test_a_target_that_is_also_another_targets_folder_is_found_before_the_work(
+        tmp_path: Path) -> None:
+    # Before: `sweep -o s.png --tiles s.png` rendered every tile, made a folder
+    # s.png for them, then failed to write the sheet over it ("Is a directory").
+    code, _, err = run_cli("sweep", "course-init", "--vary", "material.shininess=1:9:2",
+                           "-o", str(tmp_path / "s.png"), "--tiles", str(tmp_path / "s.png"),
+                           "--size", "8x8")
+    assert code == 2
+    line = one_line_error(err)
+    assert "s.png: would be both a file and the folder of" in line, line
+    assert "sweep [" not in err and list(tmp_path.iterdir()) == []
