@@ -184,8 +184,9 @@ def run_command(quick: bool, output: Path | None, clock: str = "auto",
     config = QUICK if quick else FULL
     out = output if output is not None else (QUICK_OUTPUT if quick else DEFAULT_OUTPUT)
     report = run_report(config, out, clock=clock, force=force)
-    print(f"{len(report.rows)} points in {report.seconds:.0f} s: {out / CSV_NAME}, "
-          f"{out / MARKDOWN_NAME}; plot {report.plot}")
+    print(f"{len(report.rows)} points in {report.seconds:.0f} s: "
+          f"{files.printable(out / CSV_NAME)}, {files.printable(out / MARKDOWN_NAME)}; "
+          f"plot {report.plot}")
     print(f"reference's own error {report.reference_error():.2e}, smallest plotted error "
           f"{report.smallest_plotted_error():.2e}")
     return 0
