@@ -209,6 +209,20 @@ def test_coordinates_that_cannot_be_drawn_are_one_line(
         assert f"m.obj: {words}" in str(caught.value), caught.value
 
 
+def test_dropping_a_symbolic_link_loop_on_the_lab_keeps_the_scene(tmp_path: Path) -> None:
+    from app.gui.mesh_open import add_mesh_file
+    from app.gui.state import AppState
+
+    loop = tmp_path / "loop.obj"
+    loop.symlink_to(tmp_path / "back.obj")
+    (tmp_path / "back.obj").symlink_to(loop)
+    scene = presets.load(presets.find("course-init"))
+    state = AppState(scene=scene, saved_scene=scene, origin_scene=scene)
+    assert not add_mesh_file(state, loop)  # before: the path's resolve raised out of it
+    assert state.scene == scene and state.status.startswith("Not added: ")
+    assert "cannot be followed" in state.status
+
+
 def test_the_files_a_mesh_names_are_read_within_the_budget(
         tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     import json

@@ -18,8 +18,8 @@ def add_mesh_file(state: AppState, path: Path) -> bool:
     if len(scene.objects) >= MAX_OBJECTS:
         state.status = f"Not added: a scene has at most {MAX_OBJECTS} objects"
         return False
-    obj = mesh_files.file_object(path)
-    try:
+    try:  # file_object too: a symbolic-link loop is refused while resolving the path
+        obj = mesh_files.file_object(path)
         loaded = mesh_files.load(obj)
     except PresetError as e:
         state.status = f"Not added: {e}"
