@@ -6,6 +6,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from app.files import printable
 from app.scenefiles.presets import PresetError
 
 
@@ -55,18 +56,24 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     from app.cli import load_scene
     from app.content import sweep
     from app.render.context import headless_context
+    from app.render.gl_limits import check_render
     from app.render.renderer import Renderer
 
     if args.output.suffix.lower() != ".png":
         raise PresetError(str(args.output), "", "the sheet is a .png file")
     scene = load_scene(args.preset, args.overrides)
     varies = [sweep.parse_vary(v) for v in args.vary]
-    renderer = Renderer(headless_context())
+    # Every output checked before the first tile is drawn.
+    batch = sweep.plan(args.output, sweep.tiles(scene, varies), args.tiles, force=args.force)
+    ctx = headless_context()
+    check_render(ctx, args.size[0], args.size[1], args.samples)  # against the machine
+    renderer = Renderer(ctx)
     sheet, layout, images = sweep.run_sweep(
         scene, varies, args.size,
         lambda s, w, h: renderer.render_image(s, w, h, samples=args.samples))
-    sweep.write(args.output, sheet, scene, layout, images, args.tiles, force=args.force)
-    print(args.output)
+    sweep.write(args.output, sheet, scene, layout, images, args.tiles, force=args.force,
+                checked=batch)
+    print(printable(args.output))
     return 0
 
 
@@ -75,6 +82,7 @@ def cmd_animate(args: argparse.Namespace) -> int:
     from app.content import animate, sweep
     from app.progress import progress
     from app.render.context import headless_context
+    from app.render.gl_limits import check_render
     from app.render.renderer import Renderer
 
     scene = load_scene(args.preset, args.overrides)
@@ -84,19 +92,21 @@ def cmd_animate(args: argparse.Namespace) -> int:
     motions += [sweep.parse_vary(v, default_steps=2) for v in args.vary]
     animate.check_motions(scene, motions)
     frames = animate.frame_count(args.seconds, args.fps)
-    animate.check_output(args.output, args.size, frames)
+    animate.check_output(args.output, args.size, frames, args.fps)
     if args.output.exists() and not args.force:
         raise PresetError(str(args.output), "", "exists; not replacing it (choose another "
                           "name, or pass --force)")
     # Every frame's scene is valid before the first is drawn.
     for index in {0, frames // 2, frames - 1}:
         animate.frame_scene(scene, motions, index, frames)
-    renderer = Renderer(headless_context())
+    ctx = headless_context()
+    check_render(ctx, args.size[0], args.size[1], args.samples)
+    renderer = Renderer(ctx)
     width, height = args.size
     pixels = animate.render_frames(
         scene, motions, frames,
         lambda s, _: renderer.render_image(s, width, height, samples=args.samples))
     written = animate.encode(args.output, progress(pixels, frames, "animate"), args.size,
                              args.fps)
-    print(f"{args.output}: {written} frames, {width}x{height}, {args.fps:g} fps")
+    print(f"{printable(args.output)}: {written} frames, {width}x{height}, {args.fps:g} fps")
     return 0

@@ -74,6 +74,7 @@ from __future__ import annotations
 
 import contextlib
 import datetime as dt
+import errno
 import io
 import os
 import stat
@@ -118,6 +119,10 @@ class FileWriteError(OSError):
 
 class ForeignFileError(FileWriteError):
     """The target exists and the lab did not write it."""
+
+
+class Interrupted(KeyboardInterrupt):
+    """Ctrl-C during a batch; its text says what was written before it stopped."""
 
 
 class BatchError(FileWriteError):
@@ -227,8 +232,15 @@ def write_stream(path: Path, write: Writer, *, force: bool = False) -> None:
         _commit(tmp, path)
 
 
+def _through_link(path: Path) -> Path:
+    """The file a symbolic link names: a write replaces that file and keeps the
+    user's link (renaming over the link itself turned it into a plain file)."""
+    return Path(os.path.realpath(path)) if path.is_symlink() else path
+
+
 def _stage(path: Path, write: Writer) -> str:
     """The temporary file, written and fsync'ed; registered until renamed."""
+    path = _through_link(path)
     directory = path.parent if str(path.parent) else Path(".")
     try:
         directory.mkdir(parents=True, exist_ok=True)
@@ -256,7 +268,7 @@ def _stage(path: Path, write: Writer) -> str:
 
 def _commit(tmp: str, path: Path) -> None:
     try:
-        os.replace(tmp, path)
+        os.replace(tmp, _through_link(path))
     except OSError as e:
         temporaries.drop(tmp)
         raise FileWriteError(f"{_where(path)}: could not be written ({e.strerror})") from None
@@ -318,6 +330,11 @@ class Plan:
     def check(self) -> None:
         """Foreign files in the way and unwritable folders, all before any work."""
         for key, target in self._named.items():
+            clash = next((p for p in key.parents if p in self._named), None)
+            if clash is not None:  # sweep -o s.png --tiles s.png: found only when renaming
+                raise FileWriteError(f"{_where(self._named[clash])}: would be both a file and "
+                                     f"the folder of {_where(target)}; give them other names")
+        for key, target in self._named.items():
             check_folder(target)
             check_target(target, force=self.force, first_line=self._first.get(key))
 
@@ -358,6 +375,8 @@ class Plan:
         cause = error if error is not None else failed
         if isinstance(cause, Exception):
             raise BatchError(f"{printable(cause)}; {self.summary()}") from cause
+        if isinstance(cause, KeyboardInterrupt):  # Ctrl-C: say what is on disk now
+            raise Interrupted(self.summary()) from cause
 
     def summary(self) -> str:
         if not self.written:
@@ -427,6 +446,7 @@ def write_via_temp_path(path: Path, write: Callable[[Path], object]) -> None:
     fills a temporary file beside `path` (with the same suffix, which such
     tools read the format from); it is then flushed to disk and renamed over
     `path`. A failed or interrupted write leaves `path` as it was."""
+    path = _through_link(path)
     directory = path.parent if str(path.parent) else Path(".")
     try:
         directory.mkdir(parents=True, exist_ok=True)
@@ -444,8 +464,23 @@ def write_via_temp_path(path: Path, write: Callable[[Path], object]) -> None:
     except OSError as e:
         with contextlib.suppress(OSError):
             os.unlink(tmp)
-        raise FileWriteError(f"{path}: could not be written ({e.strerror})") from None
+        raise FileWriteError(f"{printable(path)}: could not be written "
+                             f"({_tool_failure(e, directory)})") from None
     except BaseException:
         with contextlib.suppress(OSError):
             os.unlink(tmp)
         raise
+
+
+def _tool_failure(error: OSError, directory: Path) -> str:
+    """Why a tool writing to a path failed, in a few words. ffmpeg's end of the
+    pipe breaks with no errno of ours (strerror None: the message said
+    "could not be written (None)"); a full disk is the usual reason, so the
+    folder's free space is asked before falling back to the error's first line."""
+    if error.strerror:
+        return error.strerror
+    with contextlib.suppress(OSError):
+        if os.statvfs(directory).f_bavail == 0:
+            return os.strerror(errno.ENOSPC)
+    first = (str(error).strip().splitlines() or [type(error).__name__])[0]
+    return printable(first[:160])

@@ -92,6 +92,8 @@ def test_grade_exit_statuses_and_one_line_errors(
     ("struct S { float x; };", "'struct' declarations"),
     ("float g = 1.0;", "only function definitions"),
     ("// nothing", "does not define diffuse()"),
+    ("float diffuse(vec3 N, vec3 L) {\n  return 1.0;\x00 }",
+     "s.glsl:2: a control character (\\x00)"),
 ])
 def test_a_forbidden_construct_is_refused_with_its_reason(text: str, reason: str) -> None:
     with pytest.raises(submission.SubmissionError) as e:
@@ -141,3 +143,84 @@ def test_the_class_batch_writes_one_row_per_file(tmp_path: Path) -> None:
     foreign.write_text("my own notes\n")
     assert main(["grade", paths[0], "--exercise", "diffuse", "--report", str(foreign)]) == 2
     assert foreign.read_text() == "my own notes\n"
+
+
+def test_a_submission_that_cannot_be_read_says_so_and_never_blocks(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    from tests.helpers import lightlab
+
+    # Before: the missing, the folder and the oversized file were "the file's first
+    # line does not name one" (the read error swallowed), and a FIFO hung the grader.
+    big = tmp_path / "big.glsl"
+    big.write_bytes(b"// lightlab exercise: diffuse\n" + b" " * (submission.MAX_SUBMISSION_BYTES))
+    cases = {tmp_path / "missing.glsl": "no such file", tmp_path: "is a folder; not reading it",
+             big: f"is {big.stat().st_size} bytes; at most 64 KiB"}
+    for path, reason in cases.items():
+        assert main(["grade", str(path)]) == 2
+        err = capsys.readouterr().err
+        assert f"{path}: cannot read it ({reason})" in err and err.count("\n") == 1, err
+    fifo = tmp_path / "pipe.glsl"
+    os.mkfifo(fifo)
+    run = lightlab("grade", str(fifo), timeout=60)
+    assert run.returncode == 2 and "pipe.glsl: cannot read it (is not a regular file" \
+        in run.stderr, run.stderr
+    run = lightlab("grade", str(fifo), "--exercise", "diffuse", timeout=60)
+    assert run.returncode == 2 and "cannot read it (is not a regular file" in run.stdout
+    # A FIFO where the report goes is not the lab's report: refused, unread.
+    good = tmp_path / "good.glsl"
+    good.write_text(solution("diffuse"))
+    report = tmp_path / "r.md"
+    os.mkfifo(report)
+    run = lightlab("grade", str(good), "--report", str(report), timeout=60)
+    assert run.returncode == 2 and "r.md: exists and was not written by the lab" in run.stderr
+
+
+def test_new_never_blocks_on_a_fifo_in_the_way(tmp_path: Path) -> None:
+    from tests.helpers import lightlab
+
+    fifo = tmp_path / "t.glsl"
+    os.mkfifo(fifo)
+    run = lightlab("exercise", "new", "diffuse", "-o", str(fifo), timeout=60)  # before: hung
+    assert run.returncode == 2 and "t.glsl: exists; not replacing it" in run.stderr
+
+
+def test_a_report_that_cannot_be_written_is_refused_before_grading(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    good = tmp_path / "good.glsl"
+    good.write_text(solution("diffuse"))
+    (tmp_path / "notes.txt").write_text("mine")
+    # Before: the class was graded first, then "cannot write here".
+    assert main(["grade", str(good), "--report", str(tmp_path / "notes.txt" / "r.md")]) == 2
+    captured = capsys.readouterr()
+    assert "notes.txt is a file, not a folder" in captured.err and captured.out == ""
+
+
+@pytest.mark.parametrize("limit", ["0", "-1", "nan", "inf", "1e9"])
+def test_a_time_limit_that_is_not_a_duration_is_one_line(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str], limit: str) -> None:
+    # Before: nan and inf were tracebacks, 0 and -1 "timed out after -1 s".
+    good = tmp_path / "good.glsl"
+    good.write_text(solution("diffuse"))
+    assert main(["grade", str(good), "--time-limit", limit]) == 2
+    captured = capsys.readouterr()
+    assert "--time-limit must be above 0 and at most 3600 seconds" in captured.err
+    assert captured.err.count("\n") == 1 and captured.out == ""
+
+
+def test_heat_maps_that_cannot_be_written_are_refused_before_grading(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    wrong = tmp_path / "wrong.glsl"
+    wrong.write_text("// lightlab exercise: diffuse\n"
+                     "float diffuse(vec3 N, vec3 L) { return 0.5; }\n")
+    # Before: the student's grade was "CRASHED (the grading process failed ...)".
+    (tmp_path / "a-heatmaps").write_text("mine")
+    assert main(["grade", str(wrong), "--report", str(tmp_path / "a.md")]) == 2
+    captured = capsys.readouterr()
+    assert "a-heatmaps is a file, not a folder" in captured.err and captured.out == ""
+    (tmp_path / "b-heatmaps").mkdir()
+    mine = tmp_path / "b-heatmaps" / "wrong-diffuse-shown-1.png"
+    mine.write_bytes(b"my picture")
+    assert main(["grade", str(wrong), "--report", str(tmp_path / "b.md")]) == 2
+    captured = capsys.readouterr()
+    assert "wrong-diffuse-shown-1.png: exists and was not written by the lab" in captured.err
+    assert mine.read_bytes() == b"my picture" and not (tmp_path / "b.md").exists()

@@ -159,8 +159,153 @@ def test_bad_files_are_one_line_errors(tmp_path: Path, monkeypatch: pytest.Monke
     box = tmp_path / "box.obj"
     trimesh.creation.box().export(box)
     monkeypatch.setattr(mesh_files, "MAX_TRIANGLES", 10)
-    with pytest.raises(presets.PresetError, match="has 12 triangles; the lab draws at most 10"):
+    with pytest.raises(presets.PresetError,
+                       match=r"has 12 (faces|triangles); the lab draws at most 10"):
         _load(box)
+
+
+def test_a_path_that_is_not_a_regular_file_is_one_line(tmp_path: Path) -> None:
+    import os
+
+    loop = tmp_path / "loop.obj"
+    loop.symlink_to(tmp_path / "other.obj")
+    (tmp_path / "other.obj").symlink_to(loop)
+    folder = tmp_path / "folder.obj"
+    folder.mkdir()
+    fifo = tmp_path / "pipe.obj"
+    os.mkfifo(fifo)
+    # Before: the loop was pathlib's RuntimeError (a traceback, exit 1), the
+    # FIFO "is empty", the folder trimesh's "string is not a file".
+    cases = {loop: "loop.obj: cannot be followed (Symlink loop",
+             folder: "folder.obj: is a folder, not a mesh file",
+             fifo: "pipe.obj: is not a regular file; not reading it"}
+    for path, words in cases.items():
+        with pytest.raises(presets.PresetError) as caught:
+            _load(path)
+        assert words in str(caught.value) and "\n" not in str(caught.value), caught.value
+    # A preset naming the loop, and --set naming it: one line, exit status 2.
+    preset = tmp_path / "scene.toml"
+    preset.write_text('[[objects]]\nmesh = "file"\npath = "loop.obj"\n')
+    for args in (["show", str(preset)], ["show", "course-init", "--set",
+                                          f"objects[0].path={loop}"]):
+        run = lightlab(*args)
+        assert run.returncode == 2 and run.stderr.count("\n") == 1, run.stderr
+        assert "cannot be followed" in run.stderr
+
+
+@pytest.mark.parametrize(("corners", "words"), [
+    ("1e308 0 0\nv -1e308 0 0\nv 0 1e308 0", "has a vertex coordinate of 1e+308"),
+    ("1e30 0 0\nv 0 1e30 0\nv 0 0 1e30", "has a vertex coordinate of 1e+30"),
+    ("0 0 0\nv 1e-300 0 0\nv 0 1e-300 0", "has only degenerate (zero-area) triangles"),
+], ids=["overflow", "float32", "degenerate"])
+def test_coordinates_that_cannot_be_drawn_are_one_line(
+        tmp_path: Path, corners: str, words: str) -> None:
+    # Before: OverflowError and ValueError tracebacks, and float32 casts to inf.
+    path = tmp_path / "m.obj"
+    path.write_text(f"v {corners}\nf 1 2 3\n")
+    for keep in (False, True):
+        with pytest.raises(presets.PresetError) as caught:
+            _load(path, keep_size=keep)
+        assert f"m.obj: {words}" in str(caught.value), caught.value
+
+
+def test_dropping_a_symbolic_link_loop_on_the_lab_keeps_the_scene(tmp_path: Path) -> None:
+    from app.gui.mesh_open import add_mesh_file
+    from app.gui.state import AppState
+
+    loop = tmp_path / "loop.obj"
+    loop.symlink_to(tmp_path / "back.obj")
+    (tmp_path / "back.obj").symlink_to(loop)
+    scene = presets.load(presets.find("course-init"))
+    state = AppState(scene=scene, saved_scene=scene, origin_scene=scene)
+    assert not add_mesh_file(state, loop)  # before: the path's resolve raised out of it
+    assert state.scene == scene and state.status.startswith("Not added: ")
+    assert "cannot be followed" in state.status
+
+
+def test_the_files_a_mesh_names_are_read_within_the_budget(
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    import json
+
+    # A glTF whose buffer is a valid triangle padded past the budget (before:
+    # trimesh read any buffer whole; an 8 GiB sparse one took 44 s and 8 GiB).
+    buffer = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0]], dtype="<f4").tobytes()
+    (tmp_path / "big.bin").write_bytes(buffer + bytes(4000))
+    gltf = {"asset": {"version": "2.0"},
+            "buffers": [{"byteLength": len(buffer), "uri": "big.bin"}],
+            "bufferViews": [{"buffer": 0, "byteLength": len(buffer)}],
+            "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3,
+                           "type": "VEC3", "min": [0, 0, 0], "max": [1, 1, 0]}],
+            "meshes": [{"primitives": [{"attributes": {"POSITION": 0}}]}],
+            "nodes": [{"mesh": 0}], "scenes": [{"nodes": [0]}]}
+    path = tmp_path / "tri.gltf"
+    path.write_text(json.dumps(gltf))
+    assert len(_load(path).mesh.triangles) == 1, "within the budget it loads"
+    mesh_files._load.cache_clear()
+    monkeypatch.setattr(mesh_files, "MAX_FILE_BYTES", 4000)
+    with pytest.raises(presets.PresetError) as caught:
+        _load(path)
+    assert "tri.gltf: names big.bin, which is 4036 bytes; at most" in str(caught.value)
+
+
+def test_reopening_a_picture_never_hashes_a_mesh_over_the_budget(
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    from app.model.scene import SceneObject
+
+    big = tmp_path / "big.obj"
+    big.write_bytes(b"v 0 0 0\n" * 20)
+    monkeypatch.setattr(mesh_files, "MAX_FILE_BYTES", 100)
+
+    def whole_read(path: Path) -> str:
+        raise AssertionError(f"{path} was read whole to hash it")
+
+    monkeypatch.setattr(mesh_files, "content_hash", whole_read)
+    scene = Scene(objects=(SceneObject(mesh="file", path=str(big), hash="0" * 64),))
+    with pytest.warns(MeshInputWarning, match="changed since pic.png was made"):
+        found = mesh_files.relocated(scene, tmp_path / "pic.png")
+    assert found.objects[0].path == str(big) and found.objects[0].hash == ""
+    with pytest.raises(presets.PresetError, match="a mesh file is at most"):
+        mesh_files.check_files(found)
+
+
+def test_face_counts_are_checked_before_trimesh_parses(
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    import struct
+
+    def unparsed(*args: object, **kwargs: object) -> None:
+        raise AssertionError("trimesh was asked to parse it")
+
+    # Before: trimesh built every array first (3 million OBJ faces: 3 s and
+    # 640 MB to be refused); a PLY declaring 10^12 faces but holding one loaded.
+    monkeypatch.setattr(mesh_files, "MAX_TRIANGLES", 5)
+    monkeypatch.setattr(trimesh, "load", unparsed)
+    tri = "v 0 0 0\nv 1 0 0\nv 0 1 0\n"
+    ply_head = ("ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n"
+                "property float y\nproperty float z\nelement face {}\n"
+                "property list uchar int vertex_indices\nend_header\n")
+    files = {
+        "many.obj": (("f 1 2 3\n" + tri) * 2 + "f 1 2 3\n" * 6, "has 8 faces"),
+        "lying.ply": (ply_head.format(10**12) + "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n",
+                      "declares 1,000,000,000,000 faces"),
+        "minus.ply": (ply_head.format(-1), "its header declares -1 face elements"),
+        "vertices.ply": (ply_head.format(1).replace("vertex 3", "vertex 1000000000000")
+                         + "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n",
+                         "its header declares 1,000,000,000,000 vertices, but only 27 bytes "
+                         "follow it"),
+        "big.off": ("OFF\n3 999 0\n0 0 0\n", "declares 999 faces"),
+        "same.off": ("OFF 3 6 0\n", "declares 6 faces"),
+    }
+    for name, (text, _) in files.items():
+        (tmp_path / name).write_text(text)
+    stl = tmp_path / "short.stl"
+    stl.write_bytes(bytes(80) + struct.pack("<I", 4_000_000_000) + bytes(50))
+    files["short.stl"] = ("", "its header declares 4,000,000,000 triangles, which take "
+                          "200,000,000,084 bytes; the file has 134")
+    for name, (_, words) in files.items():
+        with pytest.raises(presets.PresetError) as caught:
+            _load(tmp_path / name)
+        assert f"{name}: {words}" in str(caught.value), caught.value
+        assert "\n" not in str(caught.value)
 
 
 @pytest.mark.parametrize("ext, frequency", [

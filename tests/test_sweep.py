@@ -81,3 +81,66 @@ def test_an_unknown_key_fails_before_anything_is_written(tmp_path: Path) -> None
     assert run.returncode == 2 and run.stderr.count("\n") == 1, run.stderr
     assert "material.glossiness" in run.stderr
     assert not list(tmp_path.iterdir())
+
+
+def test_outputs_are_checked_before_drawing_and_a_failed_sweep_replaces_nothing(
+        tmp_path: Path) -> None:
+    sheet = tmp_path / "s.png"
+    first = lightlab("sweep", "course-init", "--vary", "material.shininess=1:9:2",
+                     "-o", str(sheet), "--size", "16x16")
+    assert first.returncode == 0, first.stderr
+    before = sheet.read_bytes()
+    # --tiles names a file, not a folder: refused before any tile is drawn,
+    # and the earlier sheet (the lab's own, so replaceable) is kept as it was.
+    (tmp_path / "notes.txt").write_text("mine")
+    run = lightlab("sweep", "course-init", "--vary", "material.shininess=3:5:2",
+                   "-o", str(sheet), "--tiles", str(tmp_path / "notes.txt"), "--size", "16x16")
+    assert run.returncode == 2 and run.stderr.count("\n") == 1, run.stderr
+    assert "notes.txt" in run.stderr and "sweep [" not in run.stderr, run.stderr
+    assert sheet.read_bytes() == before
+    # A file of the user's where a tile would go: the same, and no tile written.
+    tiles = tmp_path / "tiles"
+    tiles.mkdir()
+    (tiles / "001-shininess-5.png").write_bytes(b"my drawing")
+    run = lightlab("sweep", "course-init", "--vary", "material.shininess=3:5:2",
+                   "-o", str(sheet), "--tiles", str(tiles), "--size", "16x16")
+    assert run.returncode == 2 and "001-shininess-5.png" in run.stderr, run.stderr
+    assert sheet.read_bytes() == before
+    assert sorted(p.name for p in tiles.iterdir()) == ["001-shininess-5.png"]
+    assert (tiles / "001-shininess-5.png").read_bytes() == b"my drawing"
+
+
+def test_a_sheet_over_the_memory_budget_is_refused_before_drawing(tmp_path: Path) -> None:
+    # Before: 400 tiles of 4096x4096 went past 14 GiB and kept growing.
+    run = lightlab("sweep", "course-init", "--vary", "material.shininess=1:9:20",
+                   "--vary", "material.ks=0:1:20", "-o", str(tmp_path / "s.png"),
+                   "--size", "4096x4096")
+    assert run.returncode == 2 and run.stderr.count("\n") == 1, run.stderr
+    assert "400 tiles make a sheet over 81920x81920 pixels" in run.stderr
+    assert "sweep [" not in run.stderr and not list(tmp_path.iterdir())
+    base = presets.load(presets.find("course-init"))
+    row = sweep.tiles(base, [sweep.parse_vary("material.shininess=1:9:3")])
+    sweep.check_size(row, (4096, 4096))  # 3 tiles: 288 MiB, a 12288-pixel row
+    with pytest.raises(presets.PresetError, match="65536 pixels a side"):
+        sweep.check_size(sweep.tiles(base, [sweep.parse_vary("material.shininess=1:9:17")]),
+                         (4096, 16))
+
+
+@pytest.mark.parametrize(("across", "down"), [
+    ("material.shininess=1:9:2", "objects[0].material.shininess=1:9:2"),
+    ("light.intensity=0:1:2", "lights[00].intensity=1:2:2"),
+    ("material.kd=0:1:2", "material.kd=0:1:3"),
+])
+def test_a_grid_that_varies_one_value_twice_is_refused(across: str, down: str) -> None:
+    # Before: the second --vary overwrote the first in every tile, silently.
+    base = presets.load(presets.find("course-init"))
+    varies = [sweep.parse_vary(across), sweep.parse_vary(down)]
+    with pytest.raises(presets.PresetError, match="already varies"):
+        sweep.tiles(base, varies)
+
+
+def test_two_different_values_still_make_a_grid() -> None:
+    base = presets.load(presets.find("course-init"))
+    layout = sweep.tiles(base, [sweep.parse_vary("material.kd=0:1:2"),
+                                sweep.parse_vary("material.ks=0:1:2")])
+    assert len(layout) == 4

@@ -10,9 +10,11 @@ every tile can also be kept as a lab PNG, which reopens as its own scene.
 from __future__ import annotations
 
 import math
+import re
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 from PIL import Image, ImageDraw, ImageFont
@@ -20,6 +22,9 @@ from PIL import Image, ImageDraw, ImageFont
 from app.model.scene import Scene
 from app.scenefiles import presets
 from app.scenefiles.presets import PresetError
+
+if TYPE_CHECKING:
+    from app.files import Plan
 
 DEFAULT_STEPS = 5
 MAX_STEPS = 64
@@ -111,6 +116,10 @@ def tiles(scene: Scene, varies: Sequence[Vary]) -> list[Tile]:
         raise PresetError("--vary", "", f"expected one or two --vary, got {len(varies)}")
     across = varies[0]
     down = varies[1] if len(varies) == 2 else None
+    if down is not None and overlap(across.path, down.path):
+        # The second would overwrite the first in every tile: a grid of repeats.
+        raise PresetError("--vary", down.path, f"varies what {across.path} already varies; "
+                          "a grid needs two different values")
     rows = down.values if down is not None else (None,)
     if len(across.values) * len(rows) > MAX_TILES:
         raise PresetError("--vary", "", f"at most {MAX_TILES} tiles, got "
@@ -128,6 +137,22 @@ def tiles(scene: Scene, varies: Sequence[Vary]) -> list[Tile]:
                 stem += f"-{down.name}-{label(down_value)}"
             out.append(Tile(tile_scene, c, r, tuple(caption), stem))
     return out
+
+
+def overlap(a: str, b: str) -> bool:
+    """Whether two --set paths name the same value, or one holds the other
+    (`light.position` and `lights[0].position[1]`)."""
+    def parts(path: str) -> list[str]:
+        path = path.strip()
+        if path.startswith("material."):
+            path = "objects[0]." + path
+        elif path.startswith("light."):
+            path = "lights[0]." + path[len("light."):]
+        # lights[01] is lights[1]; each index its own part.
+        return re.sub(r"\[0*(\d)", r".[\1", path).split(".")
+
+    x, y = parts(a), parts(b)
+    return x[:len(y)] == y[:len(x)]
 
 
 def font(size: int) -> ImageFont.FreeTypeFont | ImageFont.ImageFont:
@@ -167,6 +192,27 @@ def contact_sheet(images: Sequence[np.ndarray], layout: Sequence[Tile],
     return np.asarray(sheet)
 
 
+def check_size(layout: Sequence[Tile], size: tuple[int, int]) -> None:
+    """The sheet fits before a tile is drawn: every tile is kept in memory and
+    pasted into the sheet, so both count against MEMORY_BUDGET, and each side
+    stays within what the lab's PNG reader opens (a sheet reopens as its scene).
+    Before: 400 tiles of 4096x4096 went past 14 GiB of memory and kept growing."""
+    from app.disk.pngfile import MAX_SIDE
+    from app.render.gl_limits import MEMORY_BUDGET
+
+    width, height = size
+    columns = max(t.column for t in layout) + 1
+    rows = max(t.row for t in layout) + 1
+    need = 2 * len(layout) * width * height * 3  # the tiles, then the sheet
+    wide, tall = columns * width, rows * height
+    if need > MEMORY_BUDGET or max(wide, tall) > MAX_SIDE:
+        raise PresetError("--size", f"{width}x{height}",
+                          f"{len(layout)} tiles make a sheet over {wide}x{tall} pixels "
+                          f"({need / (1 << 20):,.0f} MiB with its tiles); at most "
+                          f"{MEMORY_BUDGET >> 20} MiB and {MAX_SIDE} pixels a side "
+                          "(smaller tiles or fewer steps)")
+
+
 def run_sweep(scene: Scene, varies: Sequence[Vary], size: tuple[int, int],
               render: Callable[[Scene, int, int], np.ndarray],
               progress_label: str | None = "sweep") -> tuple[np.ndarray, list[Tile],
@@ -176,6 +222,7 @@ def run_sweep(scene: Scene, varies: Sequence[Vary], size: tuple[int, int],
     from app.progress import progress
 
     layout = tiles(scene, varies)
+    check_size(layout, size)
     for tile in layout:
         _check_files(tile.scene)
     width, height = size
@@ -190,13 +237,33 @@ def _check_files(scene: Scene) -> None:
     check_files(scene)
 
 
+def plan(sheet_path: Path, layout: Sequence[Tile], tiles_dir: Path | None = None, *,
+         force: bool = False) -> Plan:
+    """Every file the sweep will write, checked (foreign files in the way,
+    folders that cannot be written) before a tile is drawn: a sweep that
+    cannot finish writes nothing and replaces nothing."""
+    from app.files import Plan
+
+    batch = Plan(force=force)
+    batch.add(sheet_path, source="the sheet")
+    if tiles_dir is not None:
+        for tile in layout:
+            batch.add(tiles_dir / f"{tile.stem}.png", source=f"tile {tile.stem}")
+    batch.check()
+    return batch
+
+
 def write(sheet_path: Path, sheet: np.ndarray, base: Scene, layout: Sequence[Tile],
           images: Sequence[np.ndarray], tiles_dir: Path | None = None, *,
-          force: bool = False) -> None:
-    """The sheet as a lab PNG carrying the base scene, and each tile as its own."""
-    from app.scenefiles.images import save_png
+          force: bool = False, checked: Plan | None = None) -> None:
+    """The sheet as a lab PNG carrying the base scene, and each tile as its own,
+    as one batch (app.files.Plan): if any write fails, no file that existed is
+    replaced. `checked`: the plan made (and checked) before the work."""
+    from app.scenefiles.images import png_data
 
-    save_png(sheet_path, sheet, base, replace_foreign=force)
-    if tiles_dir is not None:
-        for tile, pixels in zip(layout, images, strict=True):
-            save_png(tiles_dir / f"{tile.stem}.png", pixels, tile.scene, replace_foreign=force)
+    batch = checked if checked is not None else plan(sheet_path, layout, tiles_dir, force=force)
+    with batch:
+        batch.write_file(sheet_path, png_data(sheet, base))
+        if tiles_dir is not None:
+            for tile, pixels in zip(layout, images, strict=True):
+                batch.write_file(tiles_dir / f"{tile.stem}.png", png_data(pixels, tile.scene))

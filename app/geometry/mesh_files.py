@@ -25,6 +25,7 @@ import dataclasses
 import functools
 import hashlib
 import math
+import stat
 import warnings
 from dataclasses import dataclass
 from pathlib import Path
@@ -32,6 +33,8 @@ from typing import Any
 
 import numpy as np
 
+from app.disk.messages import printable
+from app.geometry.mesh_budget import check_declared_count, has_content, limited_resolver
 from app.geometry.meshes import MeshData, MeshInputWarning, repair
 from app.model.errors import PresetError
 from app.model.scene import Scene, SceneObject
@@ -42,6 +45,7 @@ MAX_TRIANGLES = 2_000_000
 # A 2-million-triangle ASCII OBJ is about 150 MB; past this the file is either
 # over the budget or not a mesh, and reading it would only cost memory.
 MAX_FILE_BYTES = 512 << 20
+MAX_COORDINATE = 1e12  # beyond any model's units; its squares stay finite, as does float32
 DEFAULT_CREASE_ANGLE = 30.0  # degrees: Blender's auto-smooth default
 
 
@@ -66,7 +70,16 @@ def is_mesh_file(path: str | Path) -> bool:
 
 def file_object(path: str | Path, **changes: Any) -> SceneObject:
     """A scene object drawing the mesh at `path` with the default material."""
-    return SceneObject(mesh=FILE_KIND, path=str(Path(path).resolve()), **changes)
+    return SceneObject(mesh=FILE_KIND, path=absolute(path), **changes)
+
+
+def absolute(path: str | Path) -> str:
+    """The path made absolute, symbolic links followed; a loop of links (which
+    pathlib raises as RuntimeError) is a MeshFileError naming the path."""
+    try:
+        return str(Path(path).expanduser().resolve())
+    except (RuntimeError, OSError) as e:
+        raise MeshFileError(path, f"cannot be followed ({printable(str(e))})") from None
 
 
 def mesh_of(obj: SceneObject) -> MeshData:
@@ -94,7 +107,7 @@ def load(obj: SceneObject) -> LoadedMesh:
     path = Path(obj.path).expanduser()
     if not obj.path:
         raise MeshFileError("<scene>", 'expected a path for mesh = "file"', "path")
-    options = (str(path.resolve()), float(obj.crease_angle), bool(obj.keep_size))
+    options = (absolute(path), float(obj.crease_angle), bool(obj.keep_size))
     try:
         info = path.stat()
     except OSError as e:
@@ -104,6 +117,9 @@ def load(obj: SceneObject) -> LoadedMesh:
         why = "no such file" if isinstance(e, FileNotFoundError) else \
             f"cannot be read ({e.strerror})"
         raise MeshFileError(path, why) from None
+    if not stat.S_ISREG(info.st_mode):  # a FIFO would block the reader; its size says 0
+        raise MeshFileError(path, "is a folder, not a mesh file" if stat.S_ISDIR(info.st_mode)
+                            else "is not a regular file; not reading it")
     loaded = _load(options[0], info.st_mtime_ns, info.st_size, options[1], options[2])
     _LAST[options] = (_identity(options, info.st_mtime_ns, info.st_size), loaded)
     return loaded
@@ -116,7 +132,10 @@ _LAST: dict[tuple[str, float, bool], tuple[str, LoadedMesh]] = {}
 def identity(obj: SceneObject) -> str:
     """What a cached GPU copy of the object's mesh depends on."""
     path = Path(obj.path).expanduser()
-    options = (str(path.resolve()), float(obj.crease_angle), bool(obj.keep_size))
+    try:
+        options = (absolute(path), float(obj.crease_angle), bool(obj.keep_size))
+    except MeshFileError:
+        return f"file:{obj.path}:unresolvable"
     try:
         info = path.stat()
     except OSError:
@@ -142,7 +161,7 @@ def content_hash(path: Path) -> str:
 def resolved(scene: Scene, folder: Path) -> Scene:
     """A preset's relative mesh paths made absolute against its own folder."""
     return _map_files(scene, lambda i, o: dataclasses.replace(
-        o, path=str((folder / Path(o.path).expanduser()).resolve())))
+        o, path=absolute(folder / Path(o.path).expanduser())))
 
 
 def stamped(scene: Scene) -> Scene:
@@ -152,8 +171,11 @@ def stamped(scene: Scene) -> Scene:
             digest = load(obj).sha256
         except PresetError:
             digest = obj.hash  # unreadable now: keep what the scene knew
-        return dataclasses.replace(obj, path=str(Path(obj.path).expanduser().resolve()),
-                                   hash=digest)
+        try:
+            path = absolute(obj.path)
+        except MeshFileError:
+            path = obj.path  # as the scene knew it
+        return dataclasses.replace(obj, path=path, hash=digest)
 
     return _map_files(scene, stamp)
 
@@ -171,7 +193,7 @@ def relocated(scene: Scene, picture: Path) -> Scene:
                 picture, f"the mesh file {recorded} is missing (looked at its path "
                 f"and beside the picture)", f"objects[{index}].path")
         for p in existing:
-            if not obj.hash or content_hash(p) == obj.hash:
+            if not obj.hash or has_content(p, obj.hash):
                 return dataclasses.replace(obj, path=str(p.resolve()))
         chosen = existing[0]
         warnings.warn(f"{chosen}: changed since {picture.name} was made "
@@ -211,6 +233,7 @@ def _load(path_text: str, mtime_ns: int, size: int, crease_angle: float,
                             f"{MAX_FILE_BYTES >> 20} MiB")
     if size == 0:
         raise MeshFileError(path, "is empty")
+    check_declared_count(path)  # app.geometry.mesh_budget
     positions, normals, triangles = _read(path)
     if len(triangles) == 0:
         raise MeshFileError(path, "contains no triangles")
@@ -219,6 +242,10 @@ def _load(path_text: str, mtime_ns: int, size: int, crease_angle: float,
                             f"{MAX_TRIANGLES:,} per object")
     if not np.isfinite(positions).all():
         raise MeshFileError(path, "has vertex positions that are not finite numbers")
+    largest = float(np.abs(positions).max())
+    if largest > MAX_COORDINATE:  # 1e308 overflowed in repair() (a traceback), 1e30 in float32
+        raise MeshFileError(path, f"has a vertex coordinate of {largest:.3g}; the lab reads "
+                            f"coordinates up to {MAX_COORDINATE:.0e} in size")
     name = path.name
     notes: list[str] = []
     own = normals is not None
@@ -232,6 +259,8 @@ def _load(path_text: str, mtime_ns: int, size: int, crease_angle: float,
                      "triangles to make it consistent")
     mesh, repaired = repair(mesh, name)
     notes.extend(repaired)
+    if len(mesh.triangles) == 0:  # every one degenerate (a 1e-300 triangle): nothing to draw
+        raise MeshFileError(path, "has only degenerate (zero-area) triangles")
     if not keep_size:
         mesh = _fitted(mesh)
     for array in (mesh.positions, mesh.normals, mesh.triangles):
@@ -249,7 +278,9 @@ def _read(path: Path) -> tuple[np.ndarray, np.ndarray | None, np.ndarray]:
     try:
         # process=False: the file's vertices as they are, so its normals (and
         # the seams they need) survive; welding is the lab's own choice below.
-        loaded = trimesh.load(str(path), process=False)
+        loaded = trimesh.load(str(path), process=False, resolver=limited_resolver(path))
+    except MeshFileError:
+        raise
     except Exception as e:  # trimesh raises anything from a broken file
         first = (str(e).splitlines() or [""])[0][:120]
         raise MeshFileError(path, f"is not a mesh trimesh can read "

@@ -16,7 +16,7 @@ from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from app.files import write_file
+from app.files import check_folder, check_target, printable, write_file
 from app.grading import catalogue
 from app.grading.catalogue import DEFAULT_TIME_LIMIT, ExerciseError
 
@@ -27,6 +27,8 @@ if TYPE_CHECKING:
 
 EXIT_FAIL = 1
 EXIT_BAD_INPUT = 2
+MAX_TIME_LIMIT = 3600.0  # an hour for one file: beyond it, the grader only waits
+MAX_REPORT_BYTES = 64 << 20  # a class's report is far smaller; a bigger file is not the lab's
 
 
 def add_commands(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
@@ -73,14 +75,16 @@ def _cmd_new(args: argparse.Namespace) -> int:
     out: Path = args.output
     text = ex.template()
     if out.exists():
-        try:
-            same = out.read_text(encoding="utf-8") == text
+        from app.files import read_limited
+
+        try:  # never blocks: a FIFO or a folder in the way is simply not the same
+            same = read_limited(out, len(text.encode("utf-8"))).decode("utf-8") == text
         except (OSError, UnicodeDecodeError):
             same = False
         if not same:
             return _error(f"{out}: exists; not replacing it (choose another name)")
     write_file(out, text)
-    print(out)
+    print(printable(out))
     return 0
 
 
@@ -101,7 +105,16 @@ def _cmd_grade(args: argparse.Namespace) -> int:
         return _error(f"{report}: a report is .md or .csv")
     if report is not None and report.exists() and not _written_by_lab(report):
         return _error(f"{report}: exists and was not written by the lab; not replacing it")
-    name = args.exercise or _named_in(files[0])
+    if report is not None:  # its folder, before a class is graded (minutes), not after
+        check_folder(report)
+    name = args.exercise
+    if name is None:
+        from app.grading.runner import read_error, read_submission
+
+        try:  # the exercise named in the first file's first line
+            name = catalogue.named_in(read_submission(files[0]))
+        except (OSError, ValueError) as e:
+            return _error(f"{printable(str(files[0]))}: cannot read it ({read_error(e)})")
     if name is None:
         return _error(f"{files[0]}: no --exercise given and the file's first line does not "
                       "name one (// lightlab exercise: NAME)")
@@ -111,8 +124,19 @@ def _cmd_grade(args: argparse.Namespace) -> int:
     heatmaps = None
     if report is not None and report.suffix.lower() == ".md":
         heatmaps = report.with_name(report.stem + "-heatmaps")
+        # The heat maps' folder and any file of the user's where one would go,
+        # before grading: in the child, either made the student's grade "CRASHED".
+        check_folder(heatmaps / "heatmap.png")
+        if heatmaps.is_dir():
+            stems = tuple(f"{Path(f).stem}-" for f in files)
+            for old in heatmaps.iterdir():
+                if old.name.startswith(stems) and old.suffix.lower() == ".png":
+                    check_target(old)
     if args.jobs < 1:
         return _error(f"--jobs must be at least 1, got {args.jobs}")
+    if not 0 < args.time_limit <= MAX_TIME_LIMIT:  # NaN too; nan and inf were tracebacks
+        return _error(f"--time-limit must be above 0 and at most {MAX_TIME_LIMIT:g} seconds, "
+                      f"got {args.time_limit:g}")
 
     def one(path: Path) -> Grade:
         return grade_file(path, ex, time_limit=args.time_limit, heatmaps=heatmaps, seed=args.seed)
@@ -130,7 +154,7 @@ def _cmd_grade(args: argparse.Namespace) -> int:
         body = markdown_report(grades, ex) if heatmaps else csv_report(grades)
         write_file(report, body)
         if not args.json:
-            print(f"report: {report}")
+            print(f"report: {printable(report)}")
     if len(files) > 1:
         passed = sum(g.passed for g in grades)
         if not args.json:
@@ -141,22 +165,16 @@ def _cmd_grade(args: argparse.Namespace) -> int:
 
 
 def _written_by_lab(path: Path) -> bool:
-    try:
-        first = path.read_text(encoding="utf-8").split("\n", 1)[0]
+    from app.files import read_limited
+
+    try:  # a FIFO or a huge file in the report's place is not the lab's: never read it
+        first = read_limited(path, MAX_REPORT_BYTES).decode("utf-8").split("\n", 1)[0]
     except (OSError, UnicodeDecodeError):
         return False
     return first.startswith("# Grading:") or first == ",".join(
         ("file", "exercise", "status", "failing", "max_error", "seconds", "message"))
 
 
-def _named_in(path: Path) -> str | None:
-    from app.grading.runner import read_submission
-
-    try:
-        text = read_submission(path)
-    except (OSError, ValueError):
-        return None
-    return catalogue.named_in(text)
 
 
 def _load(name: str) -> catalogue.Exercise | None:
