@@ -19,7 +19,7 @@ import trimesh
 from PIL import Image
 from scipy.spatial import cKDTree
 
-from app.geometry import mesh_files
+from app.geometry import mesh_files, mesh_normals
 from app.geometry.meshes import MeshInputWarning
 from app.model.scene import Frequency, Material, Scene, Transform
 from app.reference import render as reference
@@ -111,7 +111,7 @@ def test_each_piece_is_wound_outward_on_its_own() -> None:
     mixed[:7] = mixed[:7, ::-1]
     points = np.concatenate([v, v + np.array([3.0, 0.0, 0.0])])
     faces = np.concatenate([mixed, f[:, ::-1] + len(v)])  # the second inside out
-    fixed, flipped = mesh_files.consistent_winding(points, faces)
+    fixed, flipped = mesh_normals.consistent_winding(points, faces)
     assert flipped == 7 + 320
     for piece in (fixed[:320], fixed[320:]):
         a, b, c = (points[piece[:, k]] - points[piece].mean(axis=(0, 1)) for k in range(3))
@@ -241,7 +241,7 @@ def test_the_files_a_mesh_names_are_read_within_the_budget(
     path = tmp_path / "tri.gltf"
     path.write_text(json.dumps(gltf))
     assert len(_load(path).mesh.triangles) == 1, "within the budget it loads"
-    mesh_files._load.cache_clear()
+    mesh_files.forget_loaded()
     monkeypatch.setattr(mesh_files, "MAX_FILE_BYTES", 4000)
     with pytest.raises(presets.PresetError) as caught:
         _load(path)
