@@ -67,11 +67,12 @@ def test_an_unwritable_folder_is_found_before_rendering(tmp_path: Path) -> None:
     assert digests(tmp_path) == before
 
 
-def test_a_failure_midway_lists_what_was_written_and_replaces_nothing(
-        tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+def _batch_stopped_at_its_third_save(tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
+                                     error: BaseException) -> tuple[int, str, dict[str, str]]:
+    """A three-preset render into o/, where an earlier run left course-init.png
+    (the lab's, so the batch may replace it, but a failed batch must not), with
+    the third file's save raising `error`: (exit status, stderr, digests before)."""
     out = tmp_path / "o"
-    # An earlier run's picture: the lab's, so the batch may replace it, but
-    # a failed batch must not.
     code, _, err = run_cli("render", "course-init", "-o", str(out / "course-init.png"),
                            "--size", "8x8")
     assert code == 0, err
@@ -79,23 +80,34 @@ def test_a_failure_midway_lists_what_was_written_and_replaces_nothing(
     calls = {"n": 0}
     real = files.os.fsync
 
-    def full_on_third(fd: int) -> None:
+    def fail_on_third(fd: int) -> None:
         calls["n"] += 1
         if calls["n"] == 3:
-            raise OSError(28, "No space left on device")
+            raise error
         real(fd)
 
-    monkeypatch.setattr(files.os, "fsync", full_on_third)
+    monkeypatch.setattr(files.os, "fsync", fail_on_third)
     code, _, err = run_cli("render", "course-init", "phong-full", "warn-spotlight",
                            "-o", str(out), *SMALL)
-    assert code == 2
-    line = one_line_error(err)
-    assert "No space left on device" in line
-    assert "written before it stopped" in line and "phong-full.png" in line
+    return code, err, before
+
+
+def _nothing_replaced(tmp_path: Path, before: dict[str, str]) -> None:
     after = digests(tmp_path)
     assert after["o/course-init.png"] == before["o/course-init.png"], "the old file is kept"
     assert set(after) == {"o/course-init.png", "o/phong-full.png"}
     assert temporaries(tmp_path) == []
+
+
+def test_a_failure_midway_lists_what_was_written_and_replaces_nothing(
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    code, err, before = _batch_stopped_at_its_third_save(
+        tmp_path, monkeypatch, OSError(28, "No space left on device"))
+    assert code == 2
+    line = one_line_error(err)
+    assert "No space left on device" in line
+    assert "written before it stopped" in line and "phong-full.png" in line
+    _nothing_replaced(tmp_path, before)
 
 
 def test_plan_unit(tmp_path: Path) -> None:
@@ -176,33 +188,16 @@ def test_a_rename_that_fails_at_the_end_leaves_no_temporary(
 
 def test_ctrl_c_midway_says_what_was_written_and_replaces_nothing(
         tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
-    out = tmp_path / "o"
-    code, _, err = run_cli("render", "course-init", "-o", str(out / "course-init.png"),
-                           "--size", "8x8")
-    assert code == 0, err
-    before = digests(tmp_path)
-    calls = {"n": 0}
-    real = files.os.fsync
-
-    def ctrl_c_on_third(fd: int) -> None:  # the third file's save, as SIGINT would
-        calls["n"] += 1
-        if calls["n"] == 3:
-            raise KeyboardInterrupt
-        real(fd)
-
-    monkeypatch.setattr(files.os, "fsync", ctrl_c_on_third)
-    code, _, err = run_cli("render", "course-init", "phong-full", "warn-spotlight",
-                           "-o", str(out), *SMALL)
+    # The third file's save interrupted, as SIGINT would.
+    code, err, before = _batch_stopped_at_its_third_save(tmp_path, monkeypatch,
+                                                         KeyboardInterrupt())
     # Before: exit 130 and not a word about which files were on disk.
     assert code == 130
     lines = [line for line in err.splitlines() if " [" not in line]
     assert len(lines) == 1 and lines[0].startswith("lightlab: interrupted; written before it "
                                                    "stopped: "), err
     assert "phong-full.png" in lines[0] and lines[0].endswith("nothing else changed")
-    after = digests(tmp_path)
-    assert after["o/course-init.png"] == before["o/course-init.png"]
-    assert set(after) == {"o/course-init.png", "o/phong-full.png"}
-    assert temporaries(tmp_path) == []
+    _nothing_replaced(tmp_path, before)
 
 
 def test_a_target_that_is_also_another_targets_folder_is_found_before_the_work(
