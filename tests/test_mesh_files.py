@@ -466,3 +466,12 @@ def test_the_term_views_of_a_file_mesh_match_the_cpus(
                                 term=TermView(Output.N_DOT_L, scene.lights[0]))
     err = np.abs(gpu - termviews.signed_false_colour(dots.n_dot_l)).max(axis=-1)[inside]
     assert err.max() < 1e-3
+
+
+def test_a_text_mesh_that_is_not_utf8_still_loads(tmp_path: Path) -> None:
+    """An OBJ from an old tool, its comment in Latin-1 ("café" as byte 0xE9):
+    trimesh decodes it with charset-normalizer. Without it the file was
+    refused as 'not a mesh trimesh can read (ModuleNotFoundError...)'."""
+    path = tmp_path / "old.obj"
+    path.write_bytes(b"# caf\xe9 model\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n")
+    assert len(_load(path).mesh.triangles) == 1
