@@ -475,3 +475,19 @@ def test_a_text_mesh_that_is_not_utf8_still_loads(tmp_path: Path) -> None:
     path = tmp_path / "old.obj"
     path.write_bytes(b"# caf\xe9 model\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n")
     assert len(_load(path).mesh.triangles) == 1
+
+
+def test_a_package_trimesh_lacks_is_named_not_blamed_on_the_file(
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    path = tmp_path / "tri.obj"
+    path.write_text("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n")
+
+    def missing(*_: object, **__: object) -> None:
+        raise ModuleNotFoundError("No module named 'charset_normalizer'", name="charset_normalizer")
+
+    monkeypatch.setattr(trimesh, "load", missing)
+    with pytest.raises(presets.PresetError) as caught:
+        _load(path)
+    message = str(caught.value)
+    assert "needs the Python package 'charset_normalizer'" in message
+    assert "not a mesh" not in message and "\n" not in message

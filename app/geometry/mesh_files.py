@@ -287,6 +287,9 @@ def _read(path: Path) -> tuple[np.ndarray, np.ndarray | None, np.ndarray]:
         loaded = trimesh.load(str(path), process=False, resolver=limited_resolver(path))
     except MeshFileError:
         raise
+    except ModuleNotFoundError as e:  # an optional package of trimesh's: the install, not the file
+        raise MeshFileError(path, f"reading it needs the Python package {e.name!r}, which is "
+                                  "not installed (reinstall Lighting Lab)") from None
     except Exception as e:  # trimesh raises anything from a broken file
         first = (str(e).splitlines() or [""])[0][:120]
         raise MeshFileError(path, f"is not a mesh trimesh can read "
