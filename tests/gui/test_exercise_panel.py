@@ -63,6 +63,16 @@ def _drive(out: Path) -> int:
                 return panel.grade.status if panel.grade else None
         return None
 
+    def changed_outside(ctx: Any, text: str) -> None:
+        """The file rewritten behind the editor's back; wait (2 s at most) for
+        the panel to reload it."""
+        target.write_text(text)
+        for _ in range(40):
+            ctx.yield_()
+            time.sleep(0.05)
+            if panel.text().strip() == text.strip():
+                break
+
     def shot(name: str) -> str:
         path = out / f"{name}.png"
         subprocess.run(["import", "-window", "root", str(path)], check=True, timeout=30)
@@ -122,12 +132,7 @@ def _drive(out: Path) -> int:
             results["scene_dialog"] = bool(ctx.item_exists("//Enter a path/##path"))
             ctx.set_ref("//###Exercise")
             # Changed outside while the editor has no edits: reloaded.
-            target.write_text(NO_MAX)
-            for _ in range(40):
-                ctx.yield_()
-                time.sleep(0.05)
-                if panel.text() == NO_MAX:
-                    break
+            changed_outside(ctx, NO_MAX)
             results["reloaded"] = panel.text() == NO_MAX
             results["no_max_status"] = wait_for_grade(ctx)
             results["no_max_failing"] = panel.grade.failing_checks() if panel.grade else None
@@ -136,12 +141,7 @@ def _drive(out: Path) -> int:
             results["shot_difference"] = shot("exercise-difference")
             ctx.item_uncheck("**/Difference")
             # A typo: the log shows the line; clicking it moves the cursor there.
-            target.write_text(TYPO)
-            for _ in range(40):
-                ctx.yield_()
-                time.sleep(0.05)
-                if panel.text() == TYPO:
-                    break
+            changed_outside(ctx, TYPO)
             results["typo_status"] = wait_for_grade(ctx)
             results["errors"] = [t for _, t in panel.error_lines()]
             results["cursor_before"] = panel.editor.get_main_cursor_position().line
@@ -151,12 +151,7 @@ def _drive(out: Path) -> int:
             results["cursor_after"] = panel.editor.get_main_cursor_position().line
             results["shot_log"] = shot("exercise-log")
             # 2x for the projector.
-            target.write_text(SOLUTION + "\n")
-            for _ in range(40):
-                ctx.yield_()
-                time.sleep(0.05)
-                if panel.text().strip() == SOLUTION:
-                    break
+            changed_outside(ctx, SOLUTION + "\n")
             wait_for_grade(ctx)
             lab.state.ui_scale = 2.0
             ctx.yield_(10)

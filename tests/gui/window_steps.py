@@ -60,6 +60,16 @@ class Shots:
                             "cursor": list(cursor_at(self.lab)), **extra}
 
 
+def _everyday_sections_open(ctx: Ctx) -> None:
+    """The side panel as the other steps expect it: the everyday sections
+    open, scrolled to the top."""
+    ctx.set_ref("//Controls")
+    for section in ("Scene", "Lights", "Objects", "Material", "Shading"):
+        ctx.item_open(section)
+    ctx.scroll_to_top("//Controls")
+    ctx.yield_(3)
+
+
 def _off_the_panels(ctx: Ctx, lab: Lab) -> None:
     """The mouse to the view's top-left corner: no tooltip over the view, no hover."""
     x, y, _, _ = view_rect(lab)
@@ -161,10 +171,7 @@ def step_window_plot_marks(ctx: Ctx, lab: Lab, out: Path) -> dict[str, Any]:
     lab.state.probe_pixel = None
     shots.keep("plots_unmarked", window_pixels(ctx, lab), panel=rect)
     ctx.item_close("Plots")
-    for section in ("Scene", "Lights", "Objects", "Material", "Shading"):
-        ctx.item_open(section)
-    ctx.scroll_to_top("//Controls")
-    ctx.yield_(3)
+    _everyday_sections_open(ctx)
     return {"shots": shots.saved}
 
 
@@ -255,10 +262,7 @@ def step_window_stats_layout(ctx: Ctx, lab: Lab, out: Path) -> dict[str, Any]:
                exercise=rect("Exercise"))
     lab.measurer.result = measured
     ctx.item_close("Stats")
-    for section in ("Scene", "Lights", "Objects", "Material", "Shading"):
-        ctx.item_open(section)
-    ctx.scroll_to_top("//Controls")
-    ctx.yield_(3)
+    _everyday_sections_open(ctx)
     return {"shots": shots.saved}
 
 
@@ -319,11 +323,8 @@ def step_window_section_scroll(ctx: Ctx, lab: Lab, out: Path) -> dict[str, Any]:
     seen = {"stats": header_y("Stats"), "exercise": header_y("Exercise"),
             "height": panel.size.y, "header": imgui.get_frame_height_with_spacing()}
     ctx.item_close("Stats")
-    for section in ("Scene", "Lights", "Objects", "Material", "Shading"):
-        ctx.item_open(section)
     lab.state.ui_scale = 1.0
-    ctx.scroll_to_top("//Controls")
-    ctx.yield_(3)
+    _everyday_sections_open(ctx)
     return seen
 
 
