@@ -43,17 +43,26 @@ if ! "$python" -c 'import sys; sys.exit(sys.version_info < (3, 11))' 2>/dev/null
   exit 1
 fi
 
-# The virtualenv, re-synced only when pyproject.toml changes.
+# The virtualenv, holding exactly the versions in the lock (requirements/run.txt, or
+# requirements/test.txt for the tests), re-synced only when the lock or pyproject.toml
+# changes. The lab itself is installed without resolving anything (--no-deps), so a
+# release elsewhere can never change what these commands install.
 venv="$root/.venv"
-extras=$([ "$purpose" = test ] && echo "[test]" || echo "")
-stamp="$venv/.installed-$(sha1sum pyproject.toml | cut -c1-12)$purpose"
+lock="requirements/$purpose.txt"
+stamp="$venv/.installed-$(cat "$lock" pyproject.toml | sha1sum | cut -c1-12)-$purpose"
 if [ ! -f "$stamp" ]; then
   [ -x "$venv/bin/python" ] || "$python" -m venv "$venv"
-  echo "lightlab: installing Python packages into .venv ($purpose)" >&2
-  "$venv/bin/python" -m pip install -q --disable-pip-version-check --upgrade pip >/dev/null 2>&1 || true
-  "$venv/bin/python" -m pip install -q --disable-pip-version-check -e ".$extras" 2>&1 \
-    | grep -v -i "^warning: location" >&2 || true
+  echo "lightlab: installing the locked Python packages into .venv ($lock)" >&2
+  log="$venv/install.log"
+  pip=("$venv/bin/python" -m pip install --disable-pip-version-check --no-input)
+  # The lab's build backend comes from the lock too, hence --no-build-isolation.
+  if ! { "${pip[@]}" -r "$lock" && "${pip[@]}" --no-deps --no-build-isolation -e .; } >"$log" 2>&1; then
+    grep -v -i "^warning: location" "$log" | tail -20 >&2
+    echo "lightlab: installing $lock into .venv failed (the whole log: $log)" >&2
+    exit 1
+  fi
   "$venv/bin/python" -c "import app, moderngl" || { echo "lightlab: install failed" >&2; exit 1; }
+  rm -f "$venv"/.installed-*
   touch "$stamp"
 fi
 export PATH="$venv/bin:$PATH"
