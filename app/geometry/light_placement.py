@@ -128,15 +128,20 @@ def place_along(scene: Scene, towards_light: np.ndarray, target: np.ndarray, rad
     nearest = exit_distance(target, d, bounds, MARGIN_RADII * radius)
     nearest = max(nearest, (1.0 + MARGIN_RADII) * radius)
     preferred = max(nearest, PREFERRED_RADII * radius)
-    if aspect is None or in_view(scene.camera, aspect, target + preferred * d):
-        return target + preferred * d
-    if not in_view(scene.camera, aspect, target + nearest * d):
-        return target + preferred * d
+
+    def at(t: float) -> np.ndarray:
+        # numpy's stubs type `array + float * array` as Any; the point is float64.
+        return np.asarray(target + t * d, dtype=np.float64)
+
+    if aspect is None or in_view(scene.camera, aspect, at(preferred)):
+        return at(preferred)
+    if not in_view(scene.camera, aspect, at(nearest)):
+        return at(preferred)
     lo, hi = nearest, preferred  # lo in view, hi not: bisect the edge of the view
     for _ in range(24):
         mid = (lo + hi) / 2.0
-        lo, hi = (mid, hi) if in_view(scene.camera, aspect, target + mid * d) else (lo, mid)
-    return target + lo * d
+        lo, hi = (mid, hi) if in_view(scene.camera, aspect, at(mid)) else (lo, mid)
+    return at(lo)
 
 
 def _attenuation_at(light: Light, distance: float, radius: float) -> float:

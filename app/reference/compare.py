@@ -117,10 +117,11 @@ def covered(frame: npt.NDArray[np.generic], background: tuple[float, float, floa
     exactly the background colour; a partly covered MSAA pixel differs too."""
     if frame.dtype == np.uint8:
         bg = np.rint(255.0 * np.clip(np.asarray(background), 0.0, 1.0)).astype(np.uint8)
-        covered: BoolArray = np.any(frame != bg, axis=-1)
-        return covered
-    covered = np.any(np.asarray(frame, dtype=np.float64) != np.asarray(background), axis=-1)
-    return covered
+        differs = frame != bg
+    else:
+        differs = np.asarray(frame, dtype=np.float64) != np.asarray(background)
+    # np.any with an axis is typed Any; the answer is one bool per pixel.
+    return np.asarray(np.any(differs, axis=-1), dtype=np.bool_)
 
 
 def regions(ref_covered: BoolArray, gpu_covered: BoolArray, margin: int = 1,
