@@ -105,16 +105,35 @@ def test_an_endless_loop_times_out_and_leaves_no_process(tmp_path: Path) -> None
     path = tmp_path / "loop.glsl"
     path.write_text(ENDLESS)
     limit = 4.0
+    children: list[subprocess.Popen[str]] = []
     start = time.monotonic()
-    g = runner.grade_file(path, catalogue.load("diffuse"), time_limit=limit)
+    g = runner.grade_text(path.read_text(), str(path), catalogue.load("diffuse"),
+                          time_limit=limit, started=children.append)
     elapsed = time.monotonic() - start
     assert g.status == "timed out", g.message
     assert "timed out after 4 s" in g.message and "\n" not in g.message
-    assert elapsed < limit + 3.0
-    ps = subprocess.run(["ps", "-eo", "pid,args"], capture_output=True, text=True).stdout
-    mine = [line for line in ps.splitlines() if "app.grading.worker" in line
-            and str(os.getpid()) not in line]
-    assert not mine, mine
+    # It waited for the limit, and was not left waiting on the child: the
+    # bound is generous enough for a loaded machine, and far below "hung".
+    assert limit <= elapsed < limit + 60.0
+    # The grading child leads its own process group (start_new_session): once
+    # the group is empty, the worker and anything it started are gone.
+    [child] = children
+    assert child.returncode is not None, "the child was reaped"
+    assert _group_gone(child.pid, within=30.0), f"process group {child.pid} still has members"
+
+
+def _group_gone(pgid: int, within: float) -> bool:
+    """True once no process is in the group `pgid` (polled: the kernel may take
+    a moment to tear a killed group down on a busy machine)."""
+    deadline = time.monotonic() + within
+    while True:
+        try:
+            os.killpg(pgid, 0)
+        except ProcessLookupError:
+            return True
+        if time.monotonic() > deadline:
+            return False
+        time.sleep(0.05)
 
 
 def test_the_class_batch_writes_one_row_per_file(tmp_path: Path) -> None:

@@ -198,37 +198,81 @@ def test_a_failed_write_keeps_the_old_file(tmp_path: Path) -> None:
     assert [p.name for p in tmp_path.iterdir()] == ["shot.png"], "no temporary file left"
 
 
+# A saver that stops at a chosen moment of its second save, says so, and waits
+# to be killed there. The moments are forced through the write path's own calls
+# (the temporary's write, its fsync, the rename), so the test kills each one
+# for certain instead of hoping that a timed kill lands in it.
 SAVER = """
-import sys, numpy as np
+import os, sys, time, numpy as np
 from pathlib import Path
-from app.scenefiles.images import ImageWriteError, load_scene_from_png, save_png
+from app import files
+from app.scenefiles.images import save_png
 from app.model.scene import Scene
-target = Path(sys.argv[1])
+target, moment = Path(sys.argv[1]), sys.argv[2]
+armed = False
+
+def pause(at):
+    if armed and at == moment:
+        print(f"paused {at}", flush=True)
+        time.sleep(600)
+
+real_fdopen, real_fsync, real_replace = os.fdopen, os.fsync, os.replace
+
+class HalfWriter:
+    # The temporary's writes: half of the bytes reach the disk, then the pause.
+    def __init__(self, f): self.f = f
+    def write(self, data):
+        half = len(data) // 2
+        self.f.write(data[:half]); self.f.flush()
+        pause("mid-write")
+        return self.f.write(data[half:]) + half
+    def __getattr__(self, name): return getattr(self.f, name)
+    def __enter__(self): return self
+    def __exit__(self, *exc): return self.f.__exit__(*exc)
+
+def fsync(fd):
+    pause("before-fsync")
+    real_fsync(fd)
+
+def replace(src, dst):
+    pause("before-rename")
+    real_replace(src, dst)
+    pause("after-rename")
+
+files.os.fdopen = lambda fd, mode: HalfWriter(real_fdopen(fd, mode))
+files.os.fsync, files.os.replace = fsync, replace
 rng = np.random.default_rng(0)
-print("ready", flush=True)
-i = 0
-while True:
-    i += 1
-    pixels = rng.integers(0, 255, (256, 256, 3), dtype=np.uint8)
-    save_png(target, pixels, Scene(title=f"save {i}"))
+save_png(target, rng.integers(0, 255, (256, 256, 3), dtype=np.uint8), Scene(title="save 1"))
+armed = True
+print("saved once", flush=True)
+save_png(target, rng.integers(0, 255, (256, 256, 3), dtype=np.uint8), Scene(title="save 2"))
+print("not paused", flush=True)
 """
 
 
-def test_killing_a_save_at_any_moment_leaves_a_whole_file(tmp_path: Path) -> None:
+@pytest.mark.parametrize(("moment", "survivor"), [
+    ("mid-write", "save 1"), ("before-fsync", "save 1"), ("before-rename", "save 1"),
+    ("after-rename", "save 2")])
+def test_killing_a_save_at_any_moment_leaves_a_whole_file(
+        tmp_path: Path, moment: str, survivor: str) -> None:
     target = tmp_path / "shot.png"
-    rng = np.random.default_rng(1)
-    for _ in range(25):
-        proc = subprocess.Popen([sys.executable, "-c", SAVER, str(target)], cwd=ROOT,
-                                stdout=subprocess.PIPE, text=True)
-        assert proc.stdout is not None and proc.stdout.readline().strip() == "ready"
-        time.sleep(float(rng.uniform(0.0, 0.15)))
+    proc = subprocess.Popen([sys.executable, "-c", SAVER, str(target), moment], cwd=ROOT,
+                            stdout=subprocess.PIPE, text=True)
+    try:
+        assert proc.stdout is not None
+        assert proc.stdout.readline().strip() == "saved once"
+        # readline blocks until the saver reaches the moment: no timing involved.
+        assert proc.stdout.readline().strip() == f"paused {moment}"
         proc.send_signal(signal.SIGKILL)
         proc.wait()
-        if target.exists():
-            with Image.open(target) as image:
-                image.load()  # a truncated PNG raises here
-            assert load_scene_from_png(target).title.startswith("save ")
-    assert target.exists(), "some save should have completed in 25 tries"
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
+    with Image.open(target) as image:
+        image.load()  # a truncated PNG raises here
+        assert image.size == (256, 256)
+    assert load_scene_from_png(target).title == survivor
 
 
 def test_a_tool_that_fails_without_an_errno_is_still_one_clear_line(
