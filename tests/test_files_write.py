@@ -108,9 +108,15 @@ def test_a_folder_or_a_fifo_in_the_way_is_refused(tmp_path: Path) -> None:
 
 
 SLOW_SAVE = """
-import sys, time
+import signal, sys, time
 from pathlib import Path
 from app import files
+# The dispositions a lab started from a terminal has: a runner started in the
+# background (nohup, `&`) hands its children SIGINT and SIGHUP ignored, and
+# an ignored signal would leave this save running to its end.
+signal.signal(signal.SIGINT, signal.default_int_handler)
+signal.signal(signal.SIGHUP, signal.SIG_DFL)
+signal.signal(signal.SIGTERM, signal.SIG_DFL)
 target = Path(sys.argv[1])
 def slow(f):
     for _ in range(10_000):
