@@ -307,29 +307,64 @@ def _show(value: Any) -> str:
 
 
 def apply_override(scene: Scene, assignment: str, source: str = "--set") -> Scene:
-    """`key.path=value` on a Scene. `material.` is short for the first object's
-    material (presets list the subject first) and `light.` for the first light."""
+    """`key.path=value` on a Scene, the value spelt as in TOML (a bare word is a
+    string: an enum value or a title)."""
     if "=" not in assignment:
         raise PresetError(source, assignment, "expected key.path=value")
     path, text = (s.strip() for s in assignment.split("=", 1))
     if not _is_utf8(assignment):
         raise PresetError(source, path, "expected UTF-8 text, got an undecodable byte")
-    if path.startswith("material."):
-        path = "objects[0]." + path
-    elif path.startswith("light."):
-        path = "lights[0]." + path[len("light.") :]
     try:
         value = tomllib.loads(f"v = {text}")["v"]
     except tomllib.TOMLDecodeError:
         value = text  # a bare word: an enum value or a title
     except (ValueError, RecursionError):  # beyond int()'s digit limit; nested too deeply
-        raise PresetError(source, path, "expected a value a preset can hold") from None
+        raise PresetError(source, _long_path(path), "expected a value a preset can hold"
+                          ) from None
+    return apply_value(scene, path, value, source)
+
+
+def apply_value(scene: Scene, path: str, value: Any, source: str = "--set") -> Scene:
+    """The scene with the field at `path` set to `value` (as a preset holds it),
+    validated as a preset is. `material.` is short for the first object's
+    material (presets list the subject first) and `light.` for the first light.
+    --set, the lectures' `set` tables and the API's set() all come here."""
+    path = _long_path(path)
     data = to_dict(scene)
     parts = list(_split_path(path, source))
     _assign(data, parts, value, source, path)
     if parts[-1] == "path" and len(parts) > 1:  # a mesh file's path: draw that file
         _assign(data, [*parts[:-1], "mesh"], "file", source, path)
     return from_dict(data, source)
+
+
+def _long_path(path: str) -> str:
+    if path.startswith("material."):
+        return "objects[0]." + path
+    if path.startswith("light."):
+        return "lights[0]." + path[len("light."):]
+    return path
+
+
+def differences(base: Scene, scene: Scene) -> dict[str, Any]:
+    """Key paths and values that turn `base` into `scene` through apply_value:
+    the fields that differ, as deep as the two agree in shape (a list of
+    another length is given whole)."""
+    out: dict[str, Any] = {}
+    _differ(to_dict(base), to_dict(scene), "", out)
+    return out
+
+
+def _differ(a: Any, b: Any, path: str, out: dict[str, Any]) -> None:
+    if isinstance(a, dict) and isinstance(b, dict) and a.keys() == b.keys():
+        for key in b:
+            _differ(a[key], b[key], f"{path}.{key}" if path else key, out)
+    elif (isinstance(a, list) and isinstance(b, list) and len(a) == len(b) and b
+          and all(isinstance(v, dict) for v in a + b)):
+        for i, (x, y) in enumerate(zip(a, b, strict=True)):
+            _differ(x, y, f"{path}[{i}]", out)
+    elif a != b:
+        out[path] = b
 
 
 def _split_path(path: str, source: str) -> Iterator[str | int]:
