@@ -9,7 +9,6 @@ from __future__ import annotations
 import functools
 import math
 from dataclasses import dataclass, replace
-from enum import StrEnum
 
 import numpy as np
 import numpy.typing as npt
@@ -19,23 +18,11 @@ from app.model.scene import Frequency, LightType, Material, Scene, Sides, Specul
 from app.model.variants import Output
 from app.render.renderer import TermView
 from app.scenefiles import presets
+from app.teaching.instrument_modes import SplitMode as SplitMode
+from app.teaching.instrument_modes import TermMode as TermMode
 from app.teaching.probe import LightProbe, Probe
 
-
-class SplitMode(StrEnum):
-    OFF = "off"
-    GOURAUD_PHONG = "gouraud | phong"
-    PHONG_BLINN = "phong | blinn"
-    ONE_TWO = "one-sided | two-sided"
-    SCENE_PRESET = "scene | preset"
-
-
-class TermMode(StrEnum):
-    OFF = "lit colour"
-    N_DOT_L = "N.L"
-    R_DOT_V = "R.V"
-    N_DOT_H = "N.H"
-    OVEREXPOSURE = "overexposure"
+# SplitMode and TermMode live below, where a lecture file can name them too.
 
 
 _OUTPUT = {TermMode.N_DOT_L: Output.N_DOT_L, TermMode.R_DOT_V: Output.R_DOT_V,

@@ -13,6 +13,7 @@ import numpy as np
 
 from app.arrays import unit_or, vec3
 from app.geometry import meshes
+from app.model import transforms
 from app.model.scene import Light, LightType, Scene, Vec3
 from app.model.transforms import model_matrix, projection_matrix, view_matrix
 from app.render.glyphs import ARROW_DISTANCE, CONE_LENGTH
@@ -105,11 +106,7 @@ def handles(scene: Scene) -> list[Handle]:
 def screen_position(scene: Scene, width: int, height: int,
                     point: Vec3) -> tuple[float, float] | None:
     """Pixel (x, y) from the view's top left, or None behind the camera."""
-    clip = _view_proj(scene, width, height) @ np.array([*point, 1.0])
-    if clip[3] <= 1e-6:
-        return None
-    return (float((clip[0] / clip[3] + 1.0) / 2.0 * width),
-            float((1.0 - clip[1] / clip[3]) / 2.0 * height))
+    return transforms.screen_position(scene.camera, width, height, point)
 
 
 def pick_handle(scene: Scene, width: int, height: int, x: float, y: float) -> Handle | None:

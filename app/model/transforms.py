@@ -14,7 +14,7 @@ import math
 import numpy as np
 import pyrr
 
-from app.model.scene import Camera, OrthoFit, Projection, Transform
+from app.model.scene import Camera, OrthoFit, Projection, Transform, Vec3
 
 
 def model_matrix(t: Transform) -> np.ndarray:
@@ -60,6 +60,17 @@ def projection_matrix(cam: Camera, aspect: float) -> np.ndarray:
             cam.fov_y, aspect, cam.near, cam.far, dtype=np.float64
         )
     return np.asarray(proj).T
+
+
+def screen_position(cam: Camera, width: int, height: int,
+                    point: Vec3 | np.ndarray) -> tuple[float, float] | None:
+    """Pixel (x, y) of a world point from the view's top left, or None behind the camera."""
+    vp = projection_matrix(cam, width / max(height, 1)) @ view_matrix(cam)
+    clip = vp @ np.array([*np.asarray(point, dtype=np.float64), 1.0])
+    if clip[3] <= 1e-6:
+        return None
+    return (float((clip[0] / clip[3] + 1.0) / 2.0 * width),
+            float((1.0 - clip[1] / clip[3]) / 2.0 * height))
 
 
 def view_direction(cam: Camera) -> np.ndarray:
