@@ -33,3 +33,7 @@ def exercises_path() -> Path:
 
 def bench_path() -> Path:
     return _find("bench")
+
+
+def lectures_path() -> Path:
+    return _find("lectures")

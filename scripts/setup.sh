@@ -11,9 +11,10 @@ cd "$root"
 packages=(libegl1 libegl-mesa0 libgl1-mesa-dri libgl1 libglx-mesa0 python3-venv)
 # The tests also compile the code view's C against the GL headers.
 # The GUI tests read the window back (ImageMagick's import) and drive a real pointer (xdotool);
-# the fixed-function harness calls Mesa's GLU, and the code view's C includes GLUT's header.
+# the fixed-function harness calls Mesa's GLU, and the code view's C includes GLUT's header;
+# the lecture export's test reads the PDF back with poppler's pdfinfo, pdftoppm and pdfimages.
 if [ "$purpose" = test ]; then
-  packages+=(xvfb xauth gcc libc6-dev libgl-dev libopengl-dev imagemagick xdotool libglu1-mesa libglu1-mesa-dev libglut-dev)
+  packages+=(xvfb xauth gcc libc6-dev libgl-dev libopengl-dev imagemagick xdotool libglu1-mesa libglu1-mesa-dev libglut-dev poppler-utils)
 fi
 missing=()
 for p in "${packages[@]}"; do
