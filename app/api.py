@@ -45,9 +45,9 @@ from app.scenefiles import presets
 from app.scenefiles.presets import PresetError
 
 __all__ = [
-    "Camera", "Frequency", "Light", "LightType", "Material", "PresetError", "Projection",
-    "Scene", "SceneObject", "Shading", "Sides", "SpecularModel", "Sweep", "Transform",
-    "build", "load", "mesh_object", "use_renderer",
+    "Camera", "Frequency", "Lecture", "Light", "LightType", "Material", "PresetError",
+    "Projection", "Scene", "SceneObject", "Shading", "Sides", "SpecularModel", "Sweep",
+    "Transform", "build", "lecture", "load", "mesh_object", "use_renderer",
 ]
 
 PREVIEW_SIZE = (384, 288)  # what a notebook shows
@@ -255,3 +255,71 @@ class Scene:
         motions += [sweep.parse_vary(v, default_steps=2) for v in varies]
         animate.check_motions(self.model, motions)
         return motions
+
+
+def lecture(name: str | Path) -> Lecture:
+    """A lecture by name (`lightlab lecture list`) or file: docs/lectures.md."""
+    from app.content import lectures
+
+    return Lecture(lectures.load(lectures.find(str(name))))
+
+
+class Lecture:
+    """A lecture's steps, to step through and draw as the lab and its slides do.
+
+        talk = api.lecture("lighting")
+        talk.scene(3)                   # step 3's Scene (steps count from 1)
+        talk.picture(3, 640, 360)       # its picture, labels drawn, as `lecture render`
+        talk.export("l.pdf", notes=True)
+    """
+
+    def __init__(self, model: Any) -> None:
+        self.model = model  # app.content.lectures.Lecture
+
+    def __repr__(self) -> str:
+        return f"<lightlab Lecture {self.model.title!r}: {len(self)} steps>"
+
+    def __len__(self) -> int:
+        return len(self.model.steps)
+
+    @property
+    def title(self) -> str:
+        return str(self.model.title)
+
+    def headings(self) -> list[str]:
+        return [s.heading for s in self.model.steps]
+
+    def _step(self, number: int) -> Any:
+        if not 1 <= number <= len(self):
+            raise PresetError(self.model.name, "step", f"expected 1 ... {len(self)}, got {number}")
+        return self.model.steps[number - 1]
+
+    def scene(self, number: int) -> Scene:
+        return Scene(self._step(number).scene)
+
+    def caption(self, number: int) -> str:
+        return str(self._step(number).caption)
+
+    def picture(self, number: int, width: int = 1280, height: int = 720, *,
+                samples: int = 0) -> np.ndarray:
+        from app.content import slides
+
+        return slides.step_picture(
+            self._step(number),
+            lambda s, w, h: Scene(s).render(w, h, samples=samples), (width, height))
+
+    def export(self, path: str | Path, *, notes: bool = False, size: tuple[int, int] = (1280, 720),
+               samples: int = 0, force: bool = False) -> Path:
+        """The slides as a PDF (atomically; a file the lab did not write needs force)."""
+        from app import files
+        from app.content import slides
+
+        out = Path(path)
+        if out.suffix.lower() != ".pdf":
+            raise PresetError(str(out), "", "the slides are a .pdf file")
+        files.check_target(out, force=force)
+        pages = (slides.slide(s, self.picture(s.number, *size, samples=samples), notes=notes)
+                 for s in self.model.steps)
+        files.write_file(out, slides.pdf_bytes(pages), force=True)
+        return out
+

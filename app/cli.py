@@ -155,9 +155,11 @@ def parser() -> argparse.ArgumentParser:
 
     from app.content_cli import add_commands as add_content  # sweep, animate
     from app.grading.commands import add_commands  # exercise, grade (docs/exercises.md)
+    from app.lecture_cli import add_commands as add_lecture  # lecture (docs/lectures.md)
 
     add_content(sub)
     add_commands(sub)
+    add_lecture(sub)
     return p
 
 

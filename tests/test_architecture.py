@@ -36,8 +36,8 @@ LAYERS: list[tuple[str, ...]] = [
 ]
 ROOT_UNITS = {
     "__init__": "base", "__main__": "entry", "cli": "entry", "api": "entry",
-    "content_cli": "entry", "files": "files", "arrays": "base", "resources": "base",
-    "progress": "base",
+    "content_cli": "entry", "lecture_cli": "entry", "files": "files", "arrays": "base",
+    "resources": "base", "progress": "base",
 }
 MAX_LINES = 500
 # ModernGL constructors: whoever calls one owns a GL object, and only app/render may.
