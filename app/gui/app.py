@@ -32,6 +32,7 @@ from app.gui import (
     panel_energy,
     panel_exercise,
     panel_help,
+    panel_lecture,
     panel_lights,
     panel_material,
     panel_objects,
@@ -51,6 +52,7 @@ from app.gui import (
 )
 from app.gui.camera_control import orbit_light
 from app.gui.dialogs import Dialogs
+from app.gui.lecture_desk import LectureDesk
 from app.gui.measure import Measurement, Measurer
 from app.gui.recent import RecentFiles
 from app.gui.recorder import Recorder
@@ -120,6 +122,7 @@ class Lab:
         self.settings: settings.Settings | None = None
         self.recorder = Recorder()  # Record (app/gui/recorder.py)
         self.recent = RecentFiles()  # the Scene panel's list, seeded from the settings
+        self.desk = LectureDesk()  # a lecture being given (docs/lectures.md)
 
     def _measure(self) -> None:
         """Start a requested measurement; show its heat map once it is in."""
@@ -211,6 +214,7 @@ class Lab:
         self._frame_started = now
         state = self.state
         self._apply_ui_scale()
+        self.desk.requests(state, self.exercise, self.recent, self.runner_params)
         self._shortcuts()
         self._animate(dt)
         if state.want_exit_dialog:
@@ -222,17 +226,24 @@ class Lab:
 
         display = imgui.get_io().display_size
         status_h = 0.0 if state.presentation else imgui.get_frame_height_with_spacing()
-        panel_w = 0.0 if state.presentation else min(hello_imgui.em_size(PANEL_EM),
-                                                      display.x * 0.5)
-        view_w, view_h = display.x - panel_w, display.y - status_h
+        # Presenting, the panel shows only what a lecture step's instruments need.
+        presented = self.desk.presented_sections() if state.presentation else ()
+        panel_w = 0.0 if state.presentation and not presented else min(
+            hello_imgui.em_size(PANEL_EM), display.x * 0.5)
+        # A lecture's caption has a band of its own under the view: never over the object.
+        caption_h = min(panel_lecture.caption_height(self.desk.player, display.x - panel_w),
+                        display.y * 0.4)
+        view_w, view_h = display.x - panel_w, display.y - status_h - caption_h
         # Panels first, then the view: a slider moved in this frame is drawn
         # in this frame's picture, not the next one.
-        if not state.presentation:
-            self._panel_window(view_w, panel_w, view_h)
+        if not state.presentation or presented:
+            self._panel_window(view_w, panel_w, view_h + caption_h, presented)
+        self.desk.probe(state, self.viewport.size if self.viewport is not None else (0, 0))
         self._view_window(view_w, view_h)
+        self.desk.caption_window(view_h, view_w, caption_h)
         if not state.presentation:
             self._status_window(display.y - status_h, display.x, status_h)
-        self.news.draw(state)
+        self.news.draw(state, bottom=caption_h, quiet=self.desk.step_news())
         self.dialogs.draw(state)
         panel_shader_log.draw(self.shader_log)
         self._guarded("Exercise window", lambda: self.exercise.draw_window(self.state))
@@ -244,6 +255,7 @@ class Lab:
         if state.want_screenshot:
             state.want_screenshot = False
             self.take_screenshot()
+        self.desk.black_screen(display)
         if not imgui.is_any_item_active() and not imgui.is_mouse_down(imgui.MouseButton_.left) \
                 and not imgui.is_mouse_down(imgui.MouseButton_.middle):
             state.history.close()
@@ -277,13 +289,16 @@ class Lab:
         imgui.end()
         imgui.pop_style_var(2)
 
-    def _panel_window(self, x: float, w: float, h: float) -> None:
+    def _panel_window(self, x: float, w: float, h: float, only: tuple[str, ...] = ()) -> None:
+        """The side panel's sections; with `only`, just those, held open."""
         imgui.set_next_window_pos(imgui.ImVec2(x, 0))
         imgui.set_next_window_size(imgui.ImVec2(w, h))
         imgui.begin(PANEL_WINDOW, None, FIXED | imgui.WindowFlags_.no_title_bar)
         imgui.push_item_width(-hello_imgui.em_size(8.5))
         state = self.state
         panels: tuple[tuple[str, Callable[[], None]], ...] = (
+            (panel_lecture.TITLE, lambda: panel_lecture.draw(state, self.desk.player,
+                                                             self.desk.save)),
             ("Scene", lambda: panel_scene.draw(state, self.dialogs, self.recent)),
             ("Lights", lambda: panel_lights.draw(state)),
             ("Objects", lambda: panel_objects.draw(state)),
@@ -305,7 +320,13 @@ class Lab:
             ("Exercise", lambda: self.exercise.draw_section(state)),
             ("Help", panel_help.draw),
         )
+        opening = self.desk.player.open_sections if self.desk.player is not None else set()
         for name, draw in panels:
+            if only and name not in only:
+                continue
+            if name in opening or only:  # a lecture step's instrument: its section opens
+                imgui.set_next_item_open(True)
+                opening.discard(name)
             top = self.sections.before()
             self._guarded(name, draw)
             self.sections.after(name, top)
@@ -418,7 +439,7 @@ class Lab:
         if params is not None:
             # Idle at a few frames per second when nothing moves; never while animating.
             params.fps_idling.enable_idling = self.idling_allowed and not state.animate_light \
-                and not self.recorder.active
+                and not self.recorder.active and not self.desk.moving(state)
         if not state.animate_light or not state.scene.lights:
             return
         index = min(state.selected_light, len(state.scene.lights) - 1)
@@ -452,6 +473,9 @@ class Lab:
             # not close popups on Esc; a modal question keeps its own buttons.
             "close-popups": imgui.internal.close_popups_except_modals,
         }
+        if shortcut.action.startswith("lecture-"):
+            self.desk.key(state, shortcut.action)
+            return
         actions[shortcut.action]()
 
     def _toggle_presentation(self) -> None:

@@ -41,6 +41,10 @@ def open_path(state: AppState, path: Path) -> bool:
         from app.gui.mesh_open import add_mesh_file
 
         return add_mesh_file(state, path)
+    lecture = lecture_at(path)
+    if lecture is not None:  # the window opens it (app.gui.app.Lab._open_lecture)
+        state.want_lecture = lecture
+        return True
     import warnings
 
     from app.geometry.meshes import MeshInputWarning
@@ -59,6 +63,40 @@ def open_path(state: AppState, path: Path) -> bool:
     state.replace_document(scene, preset_name=None, path=document,
                            status=f"Opened {printable(path)}{said}")
     return True
+
+
+def lecture_at(path: Path) -> tuple[Path, int] | None:
+    """(lecture file, step from 1) if `path` is a lecture (a .toml with steps)
+    or the PNG of a lecture's step, which reopens at its step."""
+    from app.content import lectures
+    from app.disk import pngfile
+
+    if path.suffix.lower() == ".png":
+        try:
+            marker = pngfile.read(path, lectures.STEP_CHUNK).text
+        except pngfile.PngError:
+            return None
+        found = lectures.parse_marker(marker) if marker else None
+        if found is None:
+            return None
+        where, number = found
+        return (where if where.is_file() else lectures.find(where.name), number)
+    if path.suffix.lower() == ".toml" and path.is_file():
+        import tomllib
+
+        from app.files import FileReadError, read_limited
+
+        try:  # FIFOs and devices refused, the size checked before reading
+            raw = read_limited(path, lectures.MAX_LECTURE_BYTES)
+        except FileReadError:
+            return None
+        try:
+            data = tomllib.loads(raw.decode("utf-8", "replace"))
+        except (tomllib.TOMLDecodeError, RecursionError, ValueError):
+            return None
+        if isinstance(data.get("steps"), list):
+            return (path, 1)
+    return None
 
 
 def open_preset(state: AppState, name: str) -> bool:

@@ -29,8 +29,11 @@ class News:
     def __init__(self) -> None:
         self.presenting_since: float | None = None
 
-    def draw(self, state: AppState, now: float | None = None) -> bool:
-        """Draw the news box when presenting and fresh news came since; True if drawn."""
+    def draw(self, state: AppState, now: float | None = None, *, bottom: float = 0.0,
+             quiet: str = "") -> bool:
+        """Draw the news box when presenting and fresh news came since; True if drawn.
+        `bottom`: the height kept free under it (a lecture's caption band); `quiet`:
+        a message the class has on screen already (a lecture's step, in its caption)."""
         now = time.monotonic() if now is None else now
         if not state.presentation:
             self.presenting_since = None
@@ -38,16 +41,17 @@ class News:
         if self.presenting_since is None:
             self.presenting_since = now
         if not state.status or state.status_at < self.presenting_since \
-                or now - state.status_at >= SECONDS:
+                or now - state.status_at >= SECONDS or state.status == quiet:
             return False
-        _box(state.status)
+        _box(state.status, bottom)
         return True
 
 
-def _box(text: str) -> None:
+def _box(text: str, bottom: float) -> None:
     display = imgui.get_io().display_size
     margin = hello_imgui.em_size(0.8)
-    imgui.set_next_window_pos(imgui.ImVec2(margin, display.y - margin), imgui.Cond_.always,
+    imgui.set_next_window_pos(imgui.ImVec2(margin, display.y - margin - bottom),
+                              imgui.Cond_.always,
                               imgui.ImVec2(0.0, 1.0))
     # Wrapped at most across the view, so a long path stays on screen.
     imgui.set_next_window_size_constraints(imgui.ImVec2(0, 0),

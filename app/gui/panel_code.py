@@ -20,6 +20,15 @@ def c_code(scene: Scene) -> str:
     return fixed_function_c(scene)
 
 
+def _lines(text: str, lines: tuple[int, int] | None) -> str:
+    """A lecture step's lines of the code (from 1, both ends included), numbered."""
+    if lines is None:
+        return text
+    first, last = lines
+    shown = text.splitlines()[first - 1:last]
+    return "\n".join(f"{first + i:3d}  {line}" for i, line in enumerate(shown))
+
+
 def draw(state: AppState, sources: tuple[str, str, str] | None) -> None:
     """`sources`: (variant label, vertex text, fragment text) of the last draw."""
     if not imgui.collapsing_header("Code view"):
@@ -30,8 +39,11 @@ def draw(state: AppState, sources: tuple[str, str, str] | None) -> None:
     if sources is not None:
         _, vertex, fragment = sources
         texts += [("GLSL fragment", fragment), ("GLSL vertex", vertex)]
+    wanted, state.code_tab = state.code_tab, ""  # a lecture step's tab, chosen once
     for title, text in texts:
-        if imgui.begin_tab_item(title)[0]:
+        flags = imgui.TabItemFlags_.set_selected if title == wanted else 0
+        if imgui.begin_tab_item(title, None, flags)[0]:
+            text = _lines(text, state.code_lines)
             if imgui.button(f"Copy##{title}"):
                 imgui.set_clipboard_text(text)
                 state.status = f"{title} copied to the clipboard ({len(text.splitlines())} lines)"

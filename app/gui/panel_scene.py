@@ -107,6 +107,20 @@ def _recent(state: AppState, recent: RecentFiles) -> None:
     imgui.end_combo()
 
 
+def _lectures(state: AppState) -> None:
+    """The lab's lectures and the user's own: choosing one opens it at its first step."""
+    from app.content import lectures
+
+    imgui.set_next_item_width(-1)
+    if not imgui.begin_combo("##lecture", "Give a lecture..."):
+        return
+    for i, path in enumerate(lectures.listing()):
+        if imgui.selectable(f"{path.stem}###lecture{i}", False)[0]:
+            state.want_lecture = (path, 1)
+        imgui.set_item_tooltip(printable(path))
+    imgui.end_combo()
+
+
 def draw(state: AppState, dialogs: Dialogs, recent: RecentFiles | None = None) -> None:
     if not imgui.collapsing_header("Scene", imgui.TreeNodeFlags_.default_open):
         return
@@ -140,6 +154,7 @@ def draw(state: AppState, dialogs: Dialogs, recent: RecentFiles | None = None) -
         dialogs.ask_save_as(state)
     if recent is not None:
         _recent(state, recent)
+    _lectures(state)
     # A file is not a preset: the reset goes back to the scene as opened.
     reset = "Reset to preset" if state.preset_name else "Reset to opened"
     if imgui.button(f"{reset}###reset", imgui.ImVec2(

@@ -11,6 +11,7 @@ from pathlib import Path
 
 from imgui_bundle import hello_imgui, imgui, immapp
 
+from app.content.lectures import Lecture
 from app.gui import fonts, settings, widgets
 from app.gui.app import IDLE_FPS, TITLE, Lab
 from app.gui.recent import RecentFiles
@@ -63,7 +64,7 @@ def _setup_imgui_config() -> None:
 
 
 def run(scene: Scene, *, preset_name: str | None = None, path: Path | None = None,
-        size: tuple[int, int] = (1400, 860)) -> Lab:
+        size: tuple[int, int] = (1400, 860), lecture: tuple[Path, int] | None = None) -> Lab:
     """Open the lab on `scene` and return when its window closes.
 
     Raises NoOpenGLError (one line, which the CLI prints) where no window can be
@@ -74,6 +75,7 @@ def run(scene: Scene, *, preset_name: str | None = None, path: Path | None = Non
                        "(log in graphically, use ssh -X, or run it under xvfb-run, "
                        "from apt-get install xvfb); `lightlab render` works without one")
     state = AppState.from_scene(scene, preset_name=preset_name, path=path)
+    state.want_lecture = lecture  # (file, step): the first frame opens it
     lab = Lab(state, recovery=Recovery.for_user())
     lab.settings, problem = settings.load()
     state.ui_scale = lab.settings.ui_scale
@@ -99,6 +101,12 @@ def run(scene: Scene, *, preset_name: str | None = None, path: Path | None = Non
             raise NoOpenGLError(f"could not open the lab's window: {e}") from None
         raise
     return lab
+
+
+def run_lecture(lecture: Lecture, step: int = 1) -> Lab:
+    """Open the lab on a lecture at `step` (from 1): `lightlab lecture open`."""
+    assert lecture.path is not None
+    return run(lecture.steps[step - 1].scene, lecture=(lecture.path, step))
 
 
 WATCHDOG_S = 600.0

@@ -44,7 +44,24 @@ TABLE: tuple[Shortcut, ...] = (
     Shortcut("F5", "reload the shader files (a compile error shows its log; the last good "
              "shaders keep drawing)", "reload", K.f5),
     Shortcut("Esc", "close a menu, list or colour picker", "close-popups", K.escape),
-    Shortcut("Drop a .toml or lab PNG", "open it"),
+    # A lecture (docs/lectures.md); a presenter's remote sends PageUp/PageDown and B or ".".
+    Shortcut("PageDown / Space / Right / Down", "lecture: the next step", "lecture-next",
+             K.page_down),
+    Shortcut("", "", "lecture-next", K.space),
+    Shortcut("", "", "lecture-next", K.right_arrow),
+    Shortcut("", "", "lecture-next", K.down_arrow),
+    Shortcut("PageUp / Backspace / Left / Up", "lecture: the step before", "lecture-back",
+             K.page_up),
+    Shortcut("", "", "lecture-back", K.backspace),
+    Shortcut("", "", "lecture-back", K.left_arrow),
+    Shortcut("", "", "lecture-back", K.up_arrow),
+    Shortcut("Home", "lecture: the first step", "lecture-first", K.home),
+    Shortcut("End", "lecture: the last step", "lecture-last", K.end),
+    Shortcut("B / .", "lecture: a black screen (again: back)", "lecture-black", K.b),
+    Shortcut("", "", "lecture-black", K.period),
+    Shortcut("R", "lecture: back to the step as written, after a detour", "lecture-restore",
+             K.r),
+    Shortcut("Drop a .toml or lab PNG", "open it (a lecture too, or a lecture step's PNG)"),
     Shortcut("Ctrl+click a slider", "type an exact value"),
 )
 KEYS = tuple(s for s in TABLE if s.key is not None)

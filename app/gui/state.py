@@ -84,11 +84,19 @@ class AppState:
     # What the Plots panel last marked, by plot title: (x, y) or None (for tests).
     plot_marks: dict[str, tuple[float, float] | None] = field(default_factory=dict)
     code_view_text: str = ""  # the Code view's tab on show (for tests)
+    code_tab: str = ""  # a Code view tab to bring to the front (a lecture step's), once
+    code_lines: tuple[int, int] | None = None  # only these lines, numbered (a lecture step's)
     # Requests the frame loop carries out (they need GL or the window).
     want_screenshot: bool = False
     want_measure: bool = False  # the Stats panel's Measure button
     show_heatmap: bool = False  # the view shows the measured error's heat map
     want_exit_dialog: bool = False
+    want_lecture: tuple[Path, int] | None = None  # a lecture file and its step (from 1) to open
+    want_lecture_closed: bool = False
+    # While a lecture's step is on show: "Lighting, step 3 of 24" (the picker and title say it).
+    lecture_label: str | None = None
+    # A lecture's labels for the objects on show (app.gui.lecture_player): view options too.
+    labels: tuple[str, ...] = ()
     want_fullscreen_toggle: bool = False
 
     def __setattr__(self, name: str, value: Any) -> None:
@@ -149,6 +157,8 @@ class AppState:
         """What is on show, truthfully: a preset as it is, an edit of one,
         a file, or a restored autosave and where it came from."""
         edited = self.unsaved_work
+        if self.lecture_label is not None:
+            return f"{self.lecture_label} (a detour)" if edited else self.lecture_label
         if self.restored_from is not None and edited:  # Ctrl+Z back: the opened scene
             return f"restored autosave of {self.restored_from}"
         if self.path is not None:
@@ -195,7 +205,7 @@ class AppState:
         self.history.close()
         self.scene = self.saved_scene = self.origin_scene = scene
         self.preset_name, self.path = preset_name, path
-        self.restored_from = None
+        self.restored_from = self.lecture_label = None  # a lecture's step sets its own again
         self.selected_object = self.selected_light = 0
         self.status = status
 
@@ -209,7 +219,7 @@ class AppState:
         self.saved_scene = self.origin_scene = self.scene
         self.path = path
         self.preset_name = None
-        self.restored_from = None
+        self.restored_from = self.lecture_label = None
 
     def _clamp_selection(self) -> None:
         self.selected_object = min(self.selected_object, max(len(self.scene.objects) - 1, 0))

@@ -6,12 +6,14 @@ colour. Widths follow the UI scale (app.gui.widgets.ui_thickness)."""
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Sequence
 
 import numpy as np
 from imgui_bundle import imgui
 
+from app.content.slides import label_anchors
 from app.gui import instruments, picking, widgets
 from app.gui.instruments import SplitMode, TermMode
 from app.gui.state import AppState
@@ -22,6 +24,7 @@ from app.teaching.termviews import COOLWARM
 
 BACKING = imgui.ImVec4(0.0, 0.0, 0.0, 0.72)
 PROBE_COLOUR = imgui.ImVec4(1.0, 1.0, 0.0, 1.0)
+LABEL_SCALE = 1.4  # a lecture's object labels, in UI font heights
 TERM_NAMES = {TermMode.N_DOT_L: "N·L", TermMode.R_DOT_V: "R·V", TermMode.N_DOT_H: "N·H"}
 
 
@@ -31,9 +34,31 @@ def draw(state: AppState, ox: float, oy: float, width: int, height: int) -> None
     _probe(state, draw_list, ox, oy, width, height, scale)
     _split(state, draw_list, ox, oy, width, height)
     _term_key(state, draw_list, ox, oy, height, scale)
+    _object_labels(state, draw_list, ox, oy, width, height)
     if state.show_glyphs:
         for light_index, (x, y), colour in off_view_markers(state.scene, width, height):
             _edge_marker(draw_list, ox, oy, width, height, x, y, colour, scale, light_index)
+
+
+@functools.lru_cache(maxsize=4)
+def _anchors(scene: Scene, width: int, height: int) -> list[tuple[float, float] | None]:
+    return label_anchors(scene, width, height)  # the meshes' bounds: once per scene and size
+
+
+def _object_labels(state: AppState, draw_list: imgui.ImDrawList, ox: float, oy: float,
+                   width: int, height: int) -> None:
+    """A lecture's labels ("n = 5"), each under its object, in the type the
+    slides use (app.content.slides draws the same labels into their pictures)."""
+    if not state.labels:
+        return
+    imgui.push_font(None, imgui.get_style().font_size_base * LABEL_SCALE)
+    white = imgui.get_color_u32(imgui.ImVec4(1.0, 1.0, 1.0, 1.0))
+    view = (ox, oy, ox + width, oy + height)
+    for text, at in zip(state.labels, _anchors(state.scene, width, height), strict=False):
+        if text and at is not None:
+            half = imgui.calc_text_size(text).x / 2.0
+            label(draw_list, ox + at[0] - half, oy + at[1], white, text, inside=view)
+    imgui.pop_font()
 
 
 def _rgba(rgb: Sequence[float]) -> imgui.ImVec4:

@@ -1,0 +1,139 @@
+"""The Lecture section (at the top of the side panel while a lecture is open) and
+the caption band under the 3D view: what the teacher sees and what the class reads.
+
+The section has the strip of steps (the current one marked), the step's heading,
+caption and speaker notes, the stepping buttons, and the lecture's own edits. The
+notes are drawn here only: in presentation mode (Tab) the panel is hidden, so they
+never reach the projector."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+from imgui_bundle import hello_imgui, imgui
+
+from app.gui import tooltips
+from app.gui.lecture_player import LecturePlayer
+from app.gui.state import AppState
+
+TITLE = "Lecture"
+CAPTION_SCALE = 1.7  # the caption's type, in UI font heights: read from the back of the room
+HEADING_SCALE = 2.1
+CURRENT = imgui.ImVec4(0.95, 0.75, 0.2, 1.0)
+
+
+def draw(state: AppState, player: LecturePlayer | None, save: Callable[[], None]) -> None:
+    if player is None:
+        return
+    if not imgui.collapsing_header(f"{TITLE}: {player.lecture.title}###{TITLE}",
+                                   imgui.TreeNodeFlags_.default_open):
+        return
+    step = player.step
+    _strip(state, player)
+    imgui.text(f"Step {step.number} of {player.count}: {step.heading}")
+    if player.detoured(state):
+        imgui.same_line()
+        imgui.text_colored(CURRENT, "(detour: R returns)")
+    imgui.push_text_wrap_pos(0.0)
+    imgui.text_disabled("Caption (on the projector)")
+    imgui.text(step.caption)
+    imgui.text_disabled("Notes (never on the projector)")
+    imgui.text(step.notes or "(none)")
+    imgui.pop_text_wrap_pos()
+    width = hello_imgui.em_size(5.2)
+    imgui.begin_disabled(player.index == 0)
+    if imgui.button("< Back", imgui.ImVec2(width, 0)):
+        player.previous(state)
+    imgui.end_disabled()
+    imgui.same_line()
+    imgui.begin_disabled(player.index + 1 >= player.count)
+    if imgui.button("Next >", imgui.ImVec2(width, 0)):
+        player.next(state)
+    imgui.end_disabled()
+    imgui.same_line()
+    if imgui.button("As written", imgui.ImVec2(width, 0)):
+        player.restore(state)
+    tooltips.show("R: the step as the lecture writes it; the detour stays on the undo stack")
+    imgui.same_line()
+    if imgui.button("Close", imgui.ImVec2(width, 0)):
+        state.want_lecture_closed = True
+    if imgui.tree_node("Edit this lecture"):
+        if imgui.button("Update this step from the view"):
+            player.update_step(state)
+        tooltips.show("This step's changes become the differences between the scene it "
+                      "builds on and what the view shows")
+        if imgui.button("Insert a step after this one"):
+            player.insert_step(state)
+        imgui.begin_disabled(not player.edits)
+        if imgui.button("Undo lecture edit"):
+            player.undo_edit(state)
+        imgui.end_disabled()
+        imgui.same_line()
+        imgui.begin_disabled(not player.edited)
+        if imgui.button("Save lecture"):
+            save()
+        imgui.end_disabled()
+        imgui.tree_pop()
+
+
+def _strip(state: AppState, player: LecturePlayer) -> None:
+    """One small button per step, wrapping; the current step in the accent colour."""
+    style = imgui.get_style()
+    side = imgui.get_frame_height() * 1.25
+    room = imgui.get_content_region_avail().x
+    x = 0.0
+    for i, step in enumerate(player.lecture.steps):
+        if i and x + side <= room:
+            imgui.same_line(0.0, style.item_spacing.x * 0.5)
+        elif i:
+            x = 0.0
+        current = i == player.index
+        if current:
+            imgui.push_style_color(imgui.Col_.button, CURRENT)
+            imgui.push_style_color(imgui.Col_.text, imgui.ImVec4(0, 0, 0, 1))
+        if imgui.button(f"{step.number}##step{i}", imgui.ImVec2(side, 0)):
+            player.go(state, i)
+        if current:
+            imgui.pop_style_color(2)
+        tooltips.show(step.heading)
+        x += side + style.item_spacing.x * 0.5
+
+
+def caption_height(player: LecturePlayer | None, width: float) -> float:
+    """The caption band's height under a view `width` wide: the heading and the
+    caption in large type, each caption line wrapped as draw_caption wraps it."""
+    if player is None:
+        return 0.0
+    size = imgui.get_font_size()
+    pad = size * 0.6
+    base = imgui.get_style().font_size_base
+    imgui.push_font(None, HEADING_SCALE * base)
+    height = imgui.get_text_line_height_with_spacing()
+    imgui.pop_font()
+    imgui.push_font(None, CAPTION_SCALE * base)
+    for line in player.step.caption.splitlines() or [""]:
+        height += imgui.calc_text_size(line, False, max(width - 2 * pad, 1.0)).y
+        height += imgui.get_style().item_spacing.y
+    imgui.pop_font()
+    return height + 2 * pad
+
+
+def draw_caption(player: LecturePlayer, width: float) -> None:
+    """Inside the caption window: the step's heading and caption, never the notes.
+    The text is ImGui text (not draw-list text), so the window tests read it in
+    ImGui's log of what was drawn."""
+    size = imgui.get_font_size()
+    pad = size * 0.6
+    imgui.set_cursor_pos(imgui.ImVec2(pad, pad))
+    step = player.step
+    base = imgui.get_style().font_size_base  # unscaled: push_font applies the UI scale
+    imgui.push_font(None, HEADING_SCALE * base)
+    imgui.text_colored(CURRENT, step.heading)
+    imgui.pop_font()
+    imgui.push_font(None, CAPTION_SCALE * base)
+    imgui.push_text_wrap_pos(width - pad)
+    for line in step.caption.splitlines():
+        imgui.set_cursor_pos_x(pad)
+        imgui.text(line)
+    imgui.pop_text_wrap_pos()
+    imgui.pop_font()

@@ -1,0 +1,142 @@
+"""Issue 23: the shipped lecture given in the real window (tests/gui/lecture_driver.py).
+
+On every step, forward to the end and back to the start, the 3D view's pixels
+are held against a headless render of the scene the step showed in that frame
+(its split or term view composed the same way from the headless renderer), the
+caption is in ImGui's log of the text drawn, and in presentation mode the
+speaker notes are not."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pytest
+
+from app.content import lectures
+from app.gui.instruments import SplitMode, TermMode, split_scenes, term_view
+from app.render.renderer import Renderer
+from app.scenefiles import presets
+from tests.gui.runner import run_driver, step
+
+DRIVER = Path(__file__).with_name("lecture_driver.py")
+RUN_TIMEOUT_S = 300
+# Steps that draw lines into the view (the probe's vectors, the mesh's normals):
+# the rest of the picture must still be the render.
+DRAWN_OVER_SHARE = 0.95
+
+
+@pytest.fixture(scope="module")
+def run(display: str, tmp_path_factory: pytest.TempPathFactory) -> dict[str, Any]:
+    out = tmp_path_factory.mktemp("lecture")
+    results = run_driver(display, DRIVER, out, results=out / "results.json",
+                         timeout_s=RUN_TIMEOUT_S)
+    assert results["_engine"]["error"] is None, results["_engine"]["error"]
+    return results
+
+
+@pytest.fixture(scope="module")
+def lecture() -> lectures.Lecture:
+    return lectures.load(lectures.find("lighting"))
+
+
+def _expected(renderer: Renderer, record: dict[str, Any], scene_path: Path) -> np.ndarray:
+    """What the view should show: the headless render of the frame's scene, as
+    the step's split or term view composes it."""
+    scene = presets.load(scene_path)
+    w, h = record["size"]
+    split = SplitMode(record["split"])
+    if split is not SplitMode.OFF:
+        a, b = split_scenes(scene, split, "phong-full")
+        left, right = renderer.render_image(a, w, h), renderer.render_image(b, w, h)
+        columns = np.arange(w) + 0.5 < record["split_x"] * w
+        return np.where(columns[None, :, None], left, right)
+    term = term_view(scene, TermMode(record["term"]), record["term_light"],
+                     tuple(record["marker"]))  # type: ignore[arg-type]
+    return renderer.render_image(scene, w, h, term=term)
+
+
+def _records(run: dict[str, Any], phase: str) -> list[tuple[str, dict[str, Any]]]:
+    data = step(run, phase)
+    return [(f"{phase}-{k}", v) for k, v in sorted(data.items())
+            if isinstance(v, dict) and "step" in v and k != "past_end"]
+
+
+def test_the_lecture_steps_forward_to_the_end_and_back(run: dict[str, Any],
+                                                      lecture: lectures.Lecture) -> None:
+    opened = step(run, "open")
+    assert opened["opened"] and opened["presentation"] and opened["step"] == 1
+    forward = [r["step"] for _, r in _records(run, "forward")]
+    back = [r["step"] for _, r in _records(run, "back")]
+    count = len(lecture.steps)
+    assert 15 <= count <= 30
+    assert forward == list(range(2, count + 1))
+    assert back == list(range(1, count))
+    assert step(run, "forward")["past_end"]["step"] == count  # PageDown at the end stays
+
+
+@pytest.mark.parametrize("phase", ["forward", "back"])
+def test_every_step_shows_its_scene_and_its_caption_but_never_its_notes(
+        run: dict[str, Any], renderer: Renderer, phase: str) -> None:
+    out = Path(run["_out"])
+    records = _records(run, phase)
+    if phase == "forward":
+        records = [("forward-01", step(run, "open")), *records]
+    for name, record in records:
+        view = np.load(out / f"{name}.npy").astype(int)
+        expected = _expected(renderer, record, out / f"{name}.toml").astype(int)
+        close = np.abs(view - expected).max(axis=-1) <= 1
+        where = f"step {record['step']} ({record['heading']})"
+        if record["normals"] or record["probe_pixel"] is not None:
+            assert close.mean() >= DRAWN_OVER_SHARE, f"{where}: {close.mean():.3f}"
+        else:
+            assert close.all(), f"{where}: {(~close).sum()} pixels differ from the render"
+        text = record["text"]
+        assert record["heading"] in text, where
+        for line in record["caption"].splitlines():
+            assert line in text, f"{where}: caption line not drawn: {line!r}"
+        assert record["presentation"]
+        assert record["notes"] and record["notes"] not in text, f"{where}: notes on screen"
+
+
+def test_the_steps_instruments_labels_and_motion_are_on_show(
+        run: dict[str, Any], lecture: lectures.Lecture) -> None:
+    records = {r["step"]: r for _, r in _records(run, "forward")}
+    for s in lecture.steps[1:]:
+        record = records[s.number]
+        assert record["split"] == s.show.split.value
+        assert record["term"] == s.show.false_colour.value
+        assert record["normals"] == s.show.normals
+        assert record["labels"] == list(s.labels)
+        assert (record["probe_pixel"] is not None) == (s.show.probe is not None)
+        assert record["motion"] == (s.motion is not None)
+
+
+def test_black_screen_detour_and_return(run: dict[str, Any]) -> None:
+    from PIL import Image
+
+    keys = step(run, "keys")
+    assert keys["end"] > 1 and keys["home"] == 1
+    black = np.asarray(Image.open(Path(run["_out"]) / "black.png").convert("RGB"))
+    # Everything black but the pointer Xvfb draws into the capture.
+    assert (black.max(axis=-1) == 0).mean() > 0.995
+    assert keys["black"]["black"] and not keys["unblack"]
+    assert keys["detour"]["detour"] and not keys["restored"]["detour"]
+    assert keys["restored"]["step"] == 1
+
+
+def test_a_step_opens_its_exercise_and_the_panel_shows_the_notes(
+        run: dict[str, Any], lecture: lectures.Lecture) -> None:
+    data = step(run, "exercise")
+    assert data["want"] == lecture.steps[-1].exercise == data["exercise"] == "diffuse"
+    assert not data["presentation"]
+    assert lecture.steps[-1].notes in data["text"], "the teacher's panel shows the notes"
+
+
+def test_close_and_open_again_from_the_scene_panels_list(run: dict[str, Any],
+                                                        lecture: lectures.Lecture) -> None:
+    data = step(run, "pick")
+    assert data["closed"] and data["reopened"] and data["step"] == 1
+    assert data["label"] == f"Lighting, step 1 of {len(lecture.steps)}"
+
