@@ -13,6 +13,7 @@ import pytest
 
 from app.cli import main
 from app.grading import catalogue, runner, submission
+from app.grading.grading import heatmap_stem
 
 # Endless for a grader: llvmpipe caps a loop at 65535 rounds, so each round is made heavy.
 ENDLESS = ("// lightlab exercise: diffuse\nfloat diffuse(vec3 N, vec3 L) {\n"
@@ -66,7 +67,10 @@ def test_grade_exit_statuses_and_one_line_errors(
     report = (tmp_path / "r.md").read_text()
     assert "| diffuse | shown-2 |" in report and "FAIL" in report
     heatmaps = sorted((tmp_path / "r-heatmaps").glob("*.png"))
-    assert heatmaps and "wrong-diffuse-shown-2.png" in [p.name for p in heatmaps]
+    # Named by the file and its whole path: a/x.glsl and b/x.glsl never share one.
+    stem = heatmap_stem(str(wrong))
+    assert stem.startswith("wrong-") and len(stem) == len("wrong-") + 8
+    assert heatmaps and f"{stem}-diffuse-shown-2.png" in [p.name for p in heatmaps]
     forbidden = tmp_path / "forbidden.glsl"
     forbidden.write_text("#extension GL_ARB_foo : enable\n"
                          "float diffuse(vec3 N, vec3 L) { return 1.0; }\n")
@@ -93,7 +97,7 @@ def test_grade_exit_statuses_and_one_line_errors(
     ("float g = 1.0;", "only function definitions"),
     ("// nothing", "does not define diffuse()"),
     ("float diffuse(vec3 N, vec3 L) {\n  return 1.0;\x00 }",
-     "s.glsl:2: a control character (\\x00)"),
+     "s.glsl:2:14: a control character (\\x00)"),
 ])
 def test_a_forbidden_construct_is_refused_with_its_reason(text: str, reason: str) -> None:
     with pytest.raises(submission.SubmissionError) as e:
@@ -237,9 +241,10 @@ def test_heat_maps_that_cannot_be_written_are_refused_before_grading(
     captured = capsys.readouterr()
     assert "a-heatmaps is a file, not a folder" in captured.err and captured.out == ""
     (tmp_path / "b-heatmaps").mkdir()
-    mine = tmp_path / "b-heatmaps" / "wrong-diffuse-shown-1.png"
+    name = f"{heatmap_stem(str(wrong))}-diffuse-shown-1.png"
+    mine = tmp_path / "b-heatmaps" / name
     mine.write_bytes(b"my picture")
     assert main(["grade", str(wrong), "--report", str(tmp_path / "b.md")]) == 2
     captured = capsys.readouterr()
-    assert "wrong-diffuse-shown-1.png: exists and was not written by the lab" in captured.err
+    assert f"{name}: exists and was not written by the lab" in captured.err
     assert mine.read_bytes() == b"my picture" and not (tmp_path / "b.md").exists()

@@ -22,7 +22,15 @@ _STORAGE = {"uniform", "in", "out", "inout", "attribute", "varying", "buffer", "
             "layout", "const", "struct", "precision", "flat", "smooth", "noperspective",
             "invariant", "centroid", "sample", "patch", "subroutine"}
 _RESERVED_NAMES = {"main"}
-_CONTROL = re.compile(r"[\x00-\x08\x0e-\x1f\x7f]")  # not tab, newline, vt, ff, cr
+_SAME_TYPE = {"in", "const", "highp", "mediump", "lowp", "precise"}
+# After normalise(): only tab and newline of the C0 controls are text.
+_CONTROL = re.compile(r"[\x00-\x08\x0b-\x1f\x7f]")
+# Line breaks that Python's splitlines() (and so the assembly) breaks at, but a
+# `//` comment does not end at: each would let what follows a comment escape it.
+_OTHER_BREAKS = {"\x0b": "a vertical tab", "\x0c": "a form feed", "\x1c": "a file separator",
+                 "\x1d": "a group separator", "\x1e": "a record separator",
+                 "\x85": "a next-line character (U+0085)", "\u2028": "a line separator (U+2028)",
+                 "\u2029": "a paragraph separator (U+2029)"}
 
 
 class SubmissionError(ValueError):
@@ -34,6 +42,26 @@ class Definition:
     name: str
     signature: tuple[str, ...]  # return type, then each parameter's qualifiers and type
     line: int
+
+
+def normalise(text: str, file: str) -> str:
+    """The one reading of a submission that the checker, the parser and the
+    shader assembly all use: a byte-order mark dropped, Windows and old Mac line
+    ends made `\n`; any other line break, and any control character but tab,
+    refused with its line and column. What comes back splits into lines the
+    same way for every reader."""
+    text = text.removeprefix("\ufeff").replace("\r\n", "\n").replace("\r", "\n")
+    for i, c in enumerate(text):
+        if c in _OTHER_BREAKS:
+            why = f"{_OTHER_BREAKS[c]} is not a GLSL line end (a newline alone ends a line)"
+        elif _CONTROL.match(c):
+            why = f"a control character (\\x{ord(c):02x}) is not GLSL text"
+        else:
+            continue
+        line = text.count("\n", 0, i) + 1
+        column = i - (text.rfind("\n", 0, i) + 1) + 1
+        raise SubmissionError(f"{file}:{line}:{column}: {why}")
+    return text
 
 
 def strip_comments(text: str) -> str:
@@ -51,7 +79,9 @@ def signature_of(text: str) -> tuple[str, ...]:
     head, _, params = text.partition("(")
     out = [head.split()[0]]
     for param in params.rsplit(")", 1)[0].split(","):
-        words = param.split()
+        # `in` is GLSL's default and `const` or a precision changes no type:
+        # `const in vec3 N` is `vec3 N`; `out` and `inout` stay.
+        words = [w for w in param.split() if w not in _SAME_TYPE]
         if words and words != ["void"]:
             out.append(" ".join(words[:-1]) if len(words) > 1 else words[0])
     return tuple(out)
@@ -62,16 +92,11 @@ def check(text: str, file: str, expected: dict[str, str]) -> list[Definition]:
     that is not allowed. `expected`: function name -> the exercise's signature."""
     if len(text.encode("utf-8")) > MAX_SUBMISSION_BYTES:
         raise SubmissionError(f"{file}: larger than {MAX_SUBMISSION_BYTES // 1024} KiB")
-    # The driver reads the source as a C string: a NUL ends it there, and the
-    # error would be "unexpected end of file" lines later. Control characters
-    # are not GLSL either; both are named with their line.
-    bad = _CONTROL.search(text)
-    if bad is not None:
-        line = text.count("\n", 0, bad.start()) + 1
-        raise SubmissionError(f"{file}:{line}: a control character "
-                              f"(\\x{ord(bad.group()):02x}) is not GLSL text")
+    # A NUL would end the driver's C string early; other breaks would end a
+    # comment for the assembly but not for this checker: one reading for all.
+    text = normalise(text, file)
     code = strip_comments(text)
-    for number, text_line in enumerate(code.splitlines(), start=1):
+    for number, text_line in enumerate(code.split("\n"), start=1):
         stripped = text_line.strip()
         if stripped.startswith("#"):
             word = re.match(r"#\s*(\w*)", stripped)
@@ -121,7 +146,7 @@ def check(text: str, file: str, expected: dict[str, str]) -> list[Definition]:
 
 def _tokens(code: str) -> list[tuple[int, str]]:
     out: list[tuple[int, str]] = []
-    for number, line in enumerate(code.splitlines(), start=1):
+    for number, line in enumerate(code.split("\n"), start=1):
         pos = 0
         while pos < len(line):
             m = _TOKEN.match(line, pos)

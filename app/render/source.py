@@ -208,7 +208,9 @@ class _Preprocessor:
         assert self.substitute is not None
         self.substituted = True
         files.append(self.substitute.file)
-        return [f"#line 1 {len(files) - 1}", *self.substitute.text.splitlines()]
+        # Split at "\n" alone: the text was read as the grader read it
+        # (app.grading.submission.normalise), where nothing else ends a line.
+        return [f"#line 1 {len(files) - 1}", *self.substitute.text.split("\n")]
 
     @property
     def active(self) -> bool:
