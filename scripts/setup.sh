@@ -7,8 +7,9 @@ root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 cd "$root"
 
 # System packages: Mesa's EGL and llvmpipe (headless OpenGL), GLX for the window,
-# Python's venv; Xvfb for the GUI tests on a machine without a display.
-packages=(libegl1 libegl-mesa0 libgl1-mesa-dri libgl1 libglx-mesa0 python3-venv)
+# Python's venv; Khronos' GLSL front end, which the grader reads submissions with;
+# Xvfb for the GUI tests on a machine without a display.
+packages=(libegl1 libegl-mesa0 libgl1-mesa-dri libgl1 libglx-mesa0 python3-venv glslang-tools)
 # The tests also compile the code view's C against the GL headers.
 # The GUI tests read the window back (ImageMagick's import) and drive a real pointer (xdotool);
 # the fixed-function harness calls Mesa's GLU, and the code view's C includes GLUT's header;

@@ -13,11 +13,11 @@ from __future__ import annotations
 import random
 import re
 import tomllib
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
-from app.model.scene import LightType, Scene
+from app.model.scene import LightType, Scene, SpecularModel
 from app.resources import exercises_path
 from app.scenefiles import presets
 from app.scenefiles.presets import PresetError
@@ -25,6 +25,14 @@ from app.scenefiles.presets import PresetError
 MAX_EXERCISE_BYTES = 1 << 18
 TERMS = ("ambient", "diffuse", "specular")
 LIGHT_SETS = ("all", "directional", "point", "spot")
+# The lab's guards, which every exercise may call: they answer no term
+# (a zero vector's direction, 0^0 and a cosine rounded past 1).
+HELPERS = frozenset({"safe_normalize", "pow_guarded"})
+# What an exercise's contract may name, for its scenes and probes to cover
+# (tests/test_exercise_conditions.py holds each exercise to its list).
+CONDITIONS = ("light behind", "grazing", "N·L = 0", "R·V < 0", "pow of a negative",
+              "viewer off the axis", "local viewer", "several lights", "attenuation",
+              "share above 1", "spot edge")
 DEFAULT_TIME_LIMIT = 60.0  # seconds per submission graded: compile and every scene
 
 
@@ -74,6 +82,18 @@ class Exercise:
     size: int  # pixels per side of each render
     ranges: dict[str, tuple[float, float]]  # what the generator may vary
     order: int = 99  # place in the course
+    # The lab's functions the student's may call (the earlier exercises' answers);
+    # any other of the lab's is refused (app.grading.glsl_ast).
+    may_call: frozenset[str] = frozenset()
+    # Per shown scene ("shown-3"), the checks it leaves dark on purpose (a light
+    # behind the surface: a wrong term shows as light where there is none).
+    dark: dict[str, frozenset[str]] = field(default_factory=dict)
+    conditions: tuple[str, ...] = ()  # from CONDITIONS: what the scenes and probes cover
+
+    @property
+    def callable(self) -> frozenset[str]:
+        """The lab's functions a submission may call."""
+        return self.may_call | HELPERS
 
     @property
     def names(self) -> frozenset[str]:
@@ -119,9 +139,24 @@ class Exercise:
             lights.append(light)
         return replace(scene, objects=tuple(objects), lights=tuple(lights))
 
+    def rules(self) -> str:
+        """What the instructions must say and the grader holds to: the scenes'
+        specular model and viewer, and which of the lab's functions may be called."""
+        shading = self.scene.shading
+        model = ("Blinn's half vector, (N·H)^n" if shading.specular is SpecularModel.BLINN
+                 else "Phong's (R·V)^n")
+        viewer = ("a local viewer (V from the point to the camera)" if shading.local_viewer
+                  else "an infinite viewer (V the same at every point)")
+        calls = ("You may call the lab's "
+                 + ", ".join(f"`{n}`" for n in sorted(self.may_call) + sorted(HELPERS)))
+        return (f"The scenes use {model} and {viewer}. {calls}, besides GLSL's own "
+                "(dot, max, pow, normalize, ...); a call to any other function of the lab's "
+                "is refused, with its line.")
+
     def template(self) -> str:
         lines = [f"// lightlab exercise: {self.name}", f"// {self.title}", "//"]
         lines += [f"// {line}".rstrip() for line in self.instructions.strip().splitlines()]
+        lines += ["//", *(f"// {line}" for line in _wrap(self.rules()))]
         lines += ["//", "// Write the bodies below. Only these functions may be defined here;",
                   f"// grade with: lightlab grade FILE.glsl --exercise {self.name}", ""]
         for f in self.functions:
@@ -135,6 +170,12 @@ class Exercise:
             body = "\n".join(f"    {line}".rstrip() for line in f.solution.strip().splitlines())
             lines += [f"{f.signature} {{", body, "}", ""]
         return "\n".join(lines)
+
+
+def _wrap(text: str, width: int = 76) -> list[str]:
+    import textwrap
+
+    return textwrap.wrap(text, width)
 
 
 def generate(base: Scene, ranges: dict[str, tuple[float, float]], rng: random.Random) -> Scene:
@@ -235,8 +276,19 @@ def _parse(name: str, data: dict[str, Any], source: str) -> Exercise:
         shown=tuple(tuple(s["set"]) for s in data.get("shown", [])),
         generated=int(data.get("generated", 3)), seed=int(data.get("seed", 0)),
         tolerance=float(data.get("tolerance", 2.0)), max_share=float(data.get("max_share", 0.0)),
-        size=int(data.get("size", 64)), ranges=ranges, order=int(data.get("order", 99)))
+        size=int(data.get("size", 64)), ranges=ranges, order=int(data.get("order", 99)),
+        may_call=frozenset(str(n) for n in data.get("may_call", [])),
+        conditions=_conditions(data.get("conditions", [])),
+        dark={f"shown-{i}": frozenset(str(c) for c in s.get("dark", []))
+              for i, s in enumerate(data.get("shown", []), start=2) if s.get("dark")})
     return exercise
+
+
+def _conditions(names: list[Any]) -> tuple[str, ...]:
+    unknown = [n for n in names if n not in CONDITIONS]
+    if unknown:
+        raise ValueError(f"conditions: {unknown[0]!r} is not one of {', '.join(CONDITIONS)}")
+    return tuple(str(n) for n in names)
 
 
 def _function_name(signature: str) -> str:

@@ -61,7 +61,7 @@ class _Job:
 
 class ExercisePanel:
     def __init__(self) -> None:
-        self.names = catalogue.names()
+        self.names = [e.name for e in catalogue.all_exercises()]  # the course's order
         self.exercise: Exercise | None = None
         self.path_text = ""
         self.path: Path | None = None
@@ -346,6 +346,7 @@ class ExercisePanel:
             height = imgui.get_content_region_avail().y * 0.38
             imgui.begin_child("##instructions", imgui.ImVec2(0, height))
             imgui.text_wrapped(reflow(ex.instructions))
+            imgui.text_wrapped(ex.rules())  # the model, the viewer, what may be called
             imgui.text_disabled("Signatures: " + "; ".join(f.signature for f in ex.functions))
             imgui.end_child()
         if self.outside_change:
