@@ -172,5 +172,12 @@ def test_every_check_of_every_scene_has_light_to_grade() -> None:
         ex = catalogue.load(name)
         for scene_name, scene in ex.scenes():
             for c in ex.checks:
+                if c.name in ex.dark.get(scene_name, frozenset()):
+                    continue  # dark on purpose: checked below to be dark
                 img = reference.render(ex.check_scene(scene, c), 24, 24, clamp=False)
                 assert img.color[img.object_id >= 0].max() > 0.02, (name, scene_name, c.name)
+        for scene_name, scene in ex.scenes():
+            for c in ex.checks:
+                if c.name in ex.dark.get(scene_name, frozenset()):
+                    img = reference.render(ex.check_scene(scene, c), 24, 24, clamp=False)
+                    assert img.color[img.object_id >= 0].max() == 0.0, (name, scene_name)

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
@@ -28,6 +29,9 @@ if TYPE_CHECKING:
 EXIT_FAIL = 1
 EXIT_BAD_INPUT = 2
 MAX_TIME_LIMIT = 3600.0  # an hour for one file: beyond it, the grader only waits
+# What one grading child may hold (an llvmpipe context, the renders, the
+# reference): 124 MB peak RSS for whole-light's solution (/usr/bin/time -v), doubled.
+CHILD_MB = 250
 MAX_REPORT_BYTES = 64 << 20  # a class's report is far smaller; a bigger file is not the lab's
 
 
@@ -128,12 +132,16 @@ def _cmd_grade(args: argparse.Namespace) -> int:
         # before grading: in the child, either made the student's grade "CRASHED".
         check_folder(heatmaps / "heatmap.png")
         if heatmaps.is_dir():
-            stems = tuple(f"{Path(f).stem}-" for f in files)
+            from app.grading.grading import heatmap_stem
+
+            stems = tuple(f"{heatmap_stem(str(f))}-" for f in files)
             for old in heatmaps.iterdir():
                 if old.name.startswith(stems) and old.suffix.lower() == ".png":
                     check_target(old)
-    if args.jobs < 1:
-        return _error(f"--jobs must be at least 1, got {args.jobs}")
+    most = max_jobs()
+    if not 1 <= args.jobs <= most:
+        return _error(f"--jobs must be 1 ... {most} on this machine ({os.cpu_count() or 1} "
+                      f"cores, about {CHILD_MB} MB for each grading process), got {args.jobs}")
     if not 0 < args.time_limit <= MAX_TIME_LIMIT:  # NaN too; nan and inf were tracebacks
         return _error(f"--time-limit must be above 0 and at most {MAX_TIME_LIMIT:g} seconds, "
                       f"got {args.time_limit:g}")
@@ -164,6 +172,17 @@ def _cmd_grade(args: argparse.Namespace) -> int:
     return 0 if all(g.passed for g in grades) else EXIT_FAIL
 
 
+def max_jobs() -> int:
+    """Grading processes at once: two per core (each waits on its GL driver part
+    of the time), and no more than the free memory holds at CHILD_MB each."""
+    cores = os.cpu_count() or 1
+    try:
+        free_mb = os.sysconf("SC_AVPHYS_PAGES") * os.sysconf("SC_PAGE_SIZE") // (1 << 20)
+    except (ValueError, OSError, AttributeError):
+        free_mb = CHILD_MB * 2 * cores
+    return max(1, min(2 * cores, free_mb // CHILD_MB))
+
+
 def _written_by_lab(path: Path) -> bool:
     from app.files import read_limited
 
@@ -171,9 +190,10 @@ def _written_by_lab(path: Path) -> bool:
         first = read_limited(path, MAX_REPORT_BYTES).decode("utf-8").split("\n", 1)[0]
     except (OSError, UnicodeDecodeError):
         return False
-    return first.startswith("# Grading:") or first == ",".join(
-        ("file", "exercise", "status", "failing", "max_error", "seconds", "message"))
+    from app.grading.runner import CSV_FIELDS, OLD_CSV_FIELDS
 
+    return first.startswith("# Grading:") or first in (",".join(CSV_FIELDS),
+                                                        ",".join(OLD_CSV_FIELDS))
 
 
 

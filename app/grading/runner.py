@@ -39,6 +39,10 @@ def read_submission(path: Path) -> str:
     blocking, and the size is checked before a byte is read."""
     from app.files import read_limited
 
+    # A student's file is read with the grader's rights: a symbolic link could
+    # name anything the teacher may read (/etc/shadow), so it is never followed.
+    if path.is_symlink():
+        raise ValueError("a symbolic link; a submission is a plain file (copy it in)")
     raw = read_limited(path, MAX_SUBMISSION_BYTES)
     try:
         return raw.decode("utf-8")
@@ -160,6 +164,7 @@ def text_report(g: Grade) -> str:
         e = r.example
         assert e is not None
         lines += [f"  example ({r.check}, {r.scene}, pixel {e.x},{e.y}):",
+                  *([f"    {e.light}"] if e.light else []),
                   f"    N = {vec_text(e.N)}  L = {vec_text(e.L)}  V = {vec_text(e.V)}",
                   f"    expected {vec_text(e.expected)}  got {vec_text(e.actual)}"]
     return "\n".join(lines)
@@ -186,7 +191,11 @@ def markdown_report(grades: list[Grade], exercise: Exercise) -> str:
     return "\n".join(lines) + "\n"
 
 
-CSV_FIELDS = ("file", "exercise", "status", "failing", "max_error", "seconds", "message")
+# No run time here: a class graded twice gives the same report (the time is in
+# the JSON and the terminal's lines).
+CSV_FIELDS = ("file", "exercise", "status", "failing", "max_error", "message")
+# The columns before, with the run time: a report from then is still the lab's own.
+OLD_CSV_FIELDS = ("file", "exercise", "status", "failing", "max_error", "seconds", "message")
 
 
 def csv_report(grades: list[Grade]) -> str:
@@ -196,7 +205,7 @@ def csv_report(grades: list[Grade]) -> str:
     for g in grades:
         worst = max((r.max_error for r in g.results), default=None)
         writer.writerow([g.file, g.exercise, g.status, ";".join(g.failing_checks()),
-                         "" if worst is None else _num(worst), f"{g.seconds:.2f}", g.message])
+                         "" if worst is None else _num(worst), g.message])
     return buf.getvalue()
 
 
