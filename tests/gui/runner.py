@@ -43,3 +43,12 @@ def step(run: dict[str, Any], name: str) -> dict[str, Any]:
     assert "exception" not in data, data["exception"]
     assert not data["engine_error"], f"the test engine failed in {name}:\n{run['_log']}"
     return dict(data)
+
+
+def engine_run(display: str, driver: Path, out: Path, timeout_s: float) -> dict[str, Any]:
+    """`driver OUT` run once, its results in OUT/results.json, the engine's run
+    asserted clean (a failed step of its own is the step's record)."""
+    results = run_driver(display, driver, out, results=out / "results.json",
+                         timeout_s=timeout_s)
+    assert results["_engine"]["error"] is None, results["_engine"]["error"]
+    return results

@@ -24,7 +24,7 @@ from app.gui import picking
 from app.model.scene import LightType, Material, Scene
 from app.render.renderer import Renderer
 from app.scenefiles import presets
-from tests.gui.runner import run_driver
+from tests.gui.runner import engine_run
 from tests.helpers import lit_share
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -37,10 +37,7 @@ GLYPH_CONTRAST = 60  # levels a glyph's pixel differs from the scene behind it
 
 @pytest.fixture(scope="module")
 def run(display: str, tmp_path_factory: pytest.TempPathFactory) -> dict[str, Any]:
-    out = tmp_path_factory.mktemp("journeys")
-    results = run_driver(display, DRIVER, out, results=out / "results.json",
-                         timeout_s=RUN_TIMEOUT_S)
-    assert results["_engine"]["error"] is None, results["_engine"]["error"]
+    results = engine_run(display, DRIVER, tmp_path_factory.mktemp("journeys"), RUN_TIMEOUT_S)
     for name in ("lights", "press", "zoom"):
         assert name in results and "exception" not in results[name], results.get(name)
         assert not results[name]["engine_error"], results["_log"]

@@ -18,7 +18,7 @@ from app.content import lectures
 from app.gui.instruments import SplitMode, TermMode, split_scenes, term_view
 from app.render.renderer import Renderer
 from app.scenefiles import presets
-from tests.gui.runner import run_driver, step
+from tests.gui.runner import engine_run, step
 
 DRIVER = Path(__file__).with_name("lecture_driver.py")
 RUN_TIMEOUT_S = 300
@@ -29,10 +29,7 @@ DRAWN_OVER_SHARE = 0.95
 
 @pytest.fixture(scope="module")
 def run(display: str, tmp_path_factory: pytest.TempPathFactory) -> dict[str, Any]:
-    out = tmp_path_factory.mktemp("lecture")
-    results = run_driver(display, DRIVER, out, results=out / "results.json",
-                         timeout_s=RUN_TIMEOUT_S)
-    assert results["_engine"]["error"] is None, results["_engine"]["error"]
+    results = engine_run(display, DRIVER, tmp_path_factory.mktemp("lecture"), RUN_TIMEOUT_S)
     return results
 
 
