@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import dataclasses
 import io
+import threading
 from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -28,6 +29,7 @@ import tomli_w
 from PIL import Image
 
 from app.model import scene as model
+from app.model.budgets import check_reference_size, check_size
 from app.model.scene import (
     Camera,
     Frequency,
@@ -63,16 +65,27 @@ def use_renderer(renderer: Any) -> None:
     not switch contexts, so a second one made behind the first one's back
     would leave it not current."""
     _RENDERER[:] = [renderer]
+    _THREAD[:] = [threading.get_ident()]
+
+
+_THREAD: list[int] = []  # the thread the API's GL context is current on
 
 
 def _renderer() -> Any:
     """The renderer given to use_renderer, or one offscreen renderer of the
-    API's own (EGL, no window), made on first use."""
+    API's own (EGL, no window), made on first use. A GL context is current on
+    one thread: a render from another says so in one line, rather than
+    moderngl's "cannot create renderbuffer"."""
+    here = threading.get_ident()
+    if _THREAD and _THREAD[0] != here:
+        raise PresetError("api", "render", "the API draws on the thread that first drew "
+                          "(a GL context is current on one thread); render from that thread")
     if not _RENDERER:
         from app.render.context import headless_context
         from app.render.renderer import Renderer
 
         _RENDERER.append(Renderer(headless_context()))
+    _THREAD[:] = [here]
     return _RENDERER[0]
 
 
@@ -147,7 +160,11 @@ class Scene:
         plain = list(value) if isinstance(value, tuple) else value
         if isinstance(plain, Path):
             plain = str(plain)
-        text = tomli_w.dumps({"v": plain}).split("=", 1)[1].strip()
+        try:
+            text = tomli_w.dumps({"v": plain}).split("=", 1)[1].strip()
+        except (TypeError, ValueError, RecursionError):
+            raise PresetError("api.set", path, f"expected a value a preset can hold (a number, "
+                              f"a string, a list), got {type(value).__name__}") from None
         return Scene(presets.apply_override(self.model, f"{path}={text}", "api.set"))
 
     def replace(self, **fields: Any) -> Scene:
@@ -169,10 +186,16 @@ class Scene:
         """(height, width, 3): uint8, or float32 with dtype="f32". The same
         image `lightlab render` writes."""
         from app.geometry.mesh_files import check_files
+        from app.render.gl_limits import check_render
 
+        check_size(width, height, "api.render")
+        if dtype not in ("u8", "f32"):
+            raise PresetError("api.render", "dtype", f'expected "u8" or "f32", got {dtype!r}')
         check_files(self.model)
-        pixels: np.ndarray = _renderer().render_image(self.model, width, height,
-                                                      dtype=dtype, samples=samples)
+        renderer = _renderer()
+        check_render(renderer.ctx, width, height, samples)  # the driver's own limits
+        pixels: np.ndarray = renderer.render_image(self.model, width, height,
+                                                   dtype=dtype, samples=samples)
         return pixels
 
     def reference(self, width: int = 256, height: int = 256) -> Any:
@@ -181,6 +204,7 @@ class Scene:
         silhouettes (app.reference.render.ReferenceImage)."""
         from app.reference import render as reference
 
+        check_reference_size(width, height, "api.reference")  # before a byte is allocated
         return reference.render(self.model, width, height)
 
     def image(self, width: int = 512, height: int = 512, *, samples: int = 0) -> Image.Image:
@@ -192,6 +216,8 @@ class Scene:
         from app.scenefiles.images import save_png
 
         out = Path(path)
+        if out.suffix.lower() != ".png":  # as `lightlab render -o` says
+            raise PresetError(str(out), "", "a lab picture is a .png file (it carries its scene)")
         save_png(out, self.render(width, height, samples=samples), self.model,
                  replace_foreign=force)
         return out

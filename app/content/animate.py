@@ -125,8 +125,12 @@ def frame_count(seconds: float, fps: float) -> int:
         raise PresetError("--seconds", str(seconds), "expected a duration above 0")
     if not (1 <= fps <= 240):  # as the message says (0.001 fps made "0 frames; --seconds")
         raise PresetError("--fps", str(fps), "expected 1 ... 240 frames per second")
-    frames = round(seconds * fps)
-    if not 1 <= frames <= MAX_FRAMES:
+    exact = seconds * fps  # a number first: round(inf) would be an OverflowError
+    if not exact <= MAX_FRAMES + 0.5:
+        raise PresetError("--seconds", f"{seconds:g}", f"{exact:.3g} frames at {fps:g} fps; "
+                          f"at most {MAX_FRAMES}")
+    frames = round(exact)
+    if frames < 1:
         raise PresetError("--seconds", str(seconds), f"{frames} frames; at most {MAX_FRAMES}")
     return frames
 

@@ -19,6 +19,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 from PIL import Image, ImageDraw, ImageFont
 
+from app.model.budgets import whole_number
 from app.model.scene import Scene
 from app.scenefiles import presets
 from app.scenefiles.presets import PresetError
@@ -67,13 +68,13 @@ def parse_vary(text: str, *, default_steps: int = DEFAULT_STEPS,
         raise PresetError(source, text, "START and STOP must be finite numbers")
     steps = default_steps
     if len(parts) == 3:
-        if not parts[2].isdigit():
-            raise PresetError(source, text, f"N must be a whole number, got {parts[2]!r}")
-        steps = int(parts[2])
+        steps = whole_number(parts[2], source, text)  # ASCII digits only: "²" is no N
     if not 1 <= steps <= MAX_STEPS:
         raise PresetError(source, text, f"N must be 1 ... {MAX_STEPS}, got {steps}")
     if log and (start <= 0.0 or stop <= 0.0):
         raise PresetError(source, text, "a log sweep needs START and STOP above 0")
+    if not math.isfinite(stop - start):  # 1e308:-1e308: the steps between would be nan
+        raise PresetError(source, text, "START to STOP is beyond the float range")
     return Vary(path, tuple(float(v) for v in spaced(start, stop, steps, log)), log)
 
 

@@ -96,6 +96,10 @@ def parse(raw: bytes) -> Settings:
         data = tomllib.loads(raw.decode("utf-8"))
     except (UnicodeDecodeError, tomllib.TOMLDecodeError) as e:
         raise SettingsError(f"not TOML: {e}") from None
+    except (RecursionError, ValueError, MemoryError):
+        # Arrays nested 5000 deep, an integer of 5000 digits: a bad file all the same.
+        raise SettingsError("not a settings file (nested too deeply, or a number too long)"
+                            ) from None
     s = Settings()
     scale = data.get("ui_scale", s.ui_scale)
     if not isinstance(scale, int | float) or isinstance(scale, bool) \

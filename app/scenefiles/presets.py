@@ -378,6 +378,8 @@ def _split_path(path: str, source: str) -> Iterator[str | int]:
             # ASCII digits only: str.isdigit() also takes "²" and "٣".
             if not (index.isascii() and index.isdigit()):
                 raise PresetError(source, path, f"expected a list index, got [{index}]")
+            if len(index) > MAX_INT_DIGITS:  # 5000 nines: int() refuses past 4300 digits
+                raise PresetError(source, path, "list index out of range")
             yield int(index)
             rest = rest.removeprefix("[")
 
