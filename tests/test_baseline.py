@@ -147,3 +147,30 @@ def test_no_uniform_is_formed_for_an_unused_feature(
     unused = [n for n in written if n.endswith(("ks_Ls", "ka_La", "attenuation"))
               or n.startswith("u_spot_") or n in ("u_ke", "u_shininess", "u_eye")]
     assert not unused
+
+
+@pytest.mark.parametrize("emptied", [LightType.DIRECTIONAL, LightType.POINT, LightType.SPOT],
+                         ids=lambda t: t.value)
+def test_a_group_left_empty_by_the_scene_before_draws_nothing(
+        gl_context: moderngl.Context, renderer: Renderer, emptied: LightType) -> None:
+    """The all-features program keeps its uniforms from one draw to the next:
+    after a scene with a light of every type, a scene without one type leaves
+    that group's slots as they were. A loop that ran one past a group's count
+    would light the second scene with the stale light (docs/verification.md,
+    mutants #70, #72, #77)."""
+    base = spot_and_sun()
+    bulb = Light(type=LightType.POINT, position=(-0.8, 0.6, 2.0), color=(0.9, 0.8, 0.6))
+    every = dataclasses.replace(base, lights=(*base.lights, bulb))
+    assert {light.type for light in every.lights} >= {LightType.DIRECTIONAL, LightType.POINT,
+                                                       LightType.SPOT}
+    fewer = dataclasses.replace(every, lights=tuple(light for light in every.lights
+                                                    if light.type is not emptied))
+    r = Renderer(gl_context, specialise=False)
+    try:
+        r.render_image(every, W, H, dtype="f32", clamp=False)  # every group's uniforms set
+        after = r.render_image(fewer, W, H, dtype="f32", clamp=False)
+    finally:
+        r.release()
+    alone = renderer.render_image(fewer, W, H, dtype="f32", clamp=False)
+    assert max_difference(after, alone) <= 1e-5
+    assert float(alone.max()) > 0.05, "the other lights light something"

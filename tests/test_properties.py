@@ -298,6 +298,23 @@ def _edge(name: str) -> Scene:
         return replace(base, camera=Camera(eye=(0.0, 0.0, 3.5), fov_y=12.0),
                        lights=(replace(bulb, position=(0.0, 0.0, 1.03),
                                        attenuation=(1.0, 0.0, 0.0)),))
+    if name in ("N·L = 0 exactly, Phong, local viewer", "N·L = 0 exactly, Blinn, infinite viewer"):
+        # A floor under a horizontal sun: N·L is 0 on every pixel, exactly, so
+        # a guard written N·L < 0 instead of <= 0 draws a highlight over it all.
+        plane = SceneObject(mesh="plane", resolution=4, material=replace(m, shininess=8.0),
+                            transform=Transform(scale=(2.0, 1.0, 2.0)))
+        blinn = name.endswith("infinite viewer")
+        return replace(base, camera=Camera(eye=(0.4, 2.5, 1.8), fov_y=55.0),
+                       lights=(replace(sun, direction=(1.0, 0.0, 0.0)),), objects=(plane,),
+                       shading=replace(shading, local_viewer=not blinn,
+                                       specular=SpecularModel.BLINN if blinn
+                                       else SpecularModel.PHONG))
+    if name == "a faint bulb, kq alone and tiny":
+        # kc = kl = 0 and kq = 1e-26 pass the preset checks: the denominator is
+        # below the floor (1e-24) wherever d < 10, and the floor is what holds.
+        return replace(base, lights=(replace(bulb, position=(0.3, 0.4, 2.0), intensity=1e-24,
+                                             attenuation=(0.0, 0.0, 1e-26),
+                                             ambient=(0.0, 0.0, 0.0)),))
     if name == "emission, ambient only":
         dark = replace(m, kd=(0.0, 0.0, 0.0), ks=(0.0, 0.0, 0.0), emission=(0.2, 0.1, 0.3))
         return replace(base, objects=(replace(sphere, material=dark),))
@@ -314,7 +331,8 @@ EDGES = ("shininess 0, Phong", "shininess 0, Blinn", "shininess 0.5, infinite vi
          "grazing light, mirror view", "grazing light, mirror view, Blinn",
          "grazing light, abs sides", "one side, from below", "one side, from below, Blinn",
          "spot, cutoff 90, exponent 2", "light just above the surface",
-         "emission, ambient only", "bright, clamped")
+         "emission, ambient only", "bright, clamped", "N·L = 0 exactly, Phong, local viewer",
+         "N·L = 0 exactly, Blinn, infinite viewer", "a faint bulb, kq alone and tiny")
 
 
 @pytest.mark.parametrize("name", EDGES)
