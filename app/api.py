@@ -91,7 +91,7 @@ def _renderer() -> Any:
 
 def load(name: str | Path) -> Scene:
     """A preset by name, a .toml file or a lab PNG."""
-    from app.cli import load_scene
+    from app.cli_args import load_scene
 
     return Scene(load_scene(name))
 

@@ -11,9 +11,9 @@ from collections.abc import Iterator, Sequence
 from pathlib import Path
 from typing import TextIO
 
+from app.cli_args import load_scene, parse_size, scene_options
 from app.disk.file_kinds import BY_SUFFIX
 from app.files import FileWriteError, printable, silence
-from app.model.scene import Scene
 from app.render.context import NoOpenGLError
 from app.render.gl_limits import OptionError
 from app.render.programs import ShaderCompileError
@@ -161,37 +161,6 @@ def parser() -> argparse.ArgumentParser:
     add_commands(sub)
     add_lecture(sub)
     return p
-
-
-def scene_options(p: argparse.ArgumentParser) -> None:
-    """--set KEY=VALUE, the same on every command that takes a scene."""
-    p.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
-                   help="override a scene value, e.g. material.shininess=200 (repeatable)")
-
-
-def parse_size(text: str) -> tuple[int, int]:
-    """An argparse type: WxH, each side 1 ... 8192."""
-    try:
-        w, h = (int(v) for v in text.lower().split("x"))
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected WxH like 1280x720, got {text!r}") from None
-    if not (1 <= w <= 8192 and 1 <= h <= 8192):
-        raise argparse.ArgumentTypeError(f"each side must be 1 ... 8192 pixels, got {text!r}")
-    return w, h
-
-
-def load_scene(name: str | Path, overrides: Sequence[str] = ()) -> Scene:
-    """A scene from a preset name, a .toml file or a lab PNG, with overrides."""
-    from app.scenefiles.images import load_scene_from_png
-
-    path = presets.find(str(name))
-    scene = load_scene_from_png(path) if path.suffix.lower() == ".png" else presets.load(path)
-    for assignment in overrides:
-        scene = presets.apply_override(scene, assignment)
-    from app.geometry.mesh_files import check_files
-
-    check_files(scene)  # a broken mesh file fails here, before anything is written
-    return scene
 
 
 # Suffixes that name a file, never a folder of renders (app.disk.file_kinds, and the lab's own).

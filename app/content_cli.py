@@ -11,7 +11,7 @@ from app.scenefiles.presets import PresetError
 
 
 def add_commands(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
-    from app.cli import parse_size, scene_options
+    from app.cli_args import parse_size, scene_options
 
     w = sub.add_parser("sweep", help="render a scene across a range of values as a "
                        "labelled contact sheet")
@@ -53,7 +53,7 @@ def add_commands(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> No
 
 
 def cmd_sweep(args: argparse.Namespace) -> int:
-    from app.cli import load_scene
+    from app.cli_args import load_scene
     from app.content import sweep
     from app.render.context import headless_context
     from app.render.gl_limits import check_render
@@ -78,7 +78,7 @@ def cmd_sweep(args: argparse.Namespace) -> int:
 
 
 def cmd_animate(args: argparse.Namespace) -> int:
-    from app.cli import load_scene
+    from app.cli_args import load_scene
     from app.content import animate, sweep
     from app.progress import progress
     from app.render.context import headless_context

@@ -18,7 +18,7 @@ if TYPE_CHECKING:
 
 
 def add_commands(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
-    from app.cli import parse_size
+    from app.cli_args import parse_size
 
     lecture = sub.add_parser("lecture", help="a lecture: steps with captions, for the "
                              "projector and as slides (docs/lectures.md)")

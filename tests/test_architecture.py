@@ -36,7 +36,8 @@ LAYERS: list[tuple[str, ...]] = [
 ]
 ROOT_UNITS = {
     "__init__": "base", "__main__": "entry", "cli": "entry", "api": "entry",
-    "content_cli": "entry", "lecture_cli": "entry", "files": "files", "arrays": "base",
+    "content_cli": "entry", "lecture_cli": "entry", "cli_args": "entry", "files": "files",
+    "arrays": "base",
     "resources": "base", "progress": "base",
 }
 MAX_LINES = 500
@@ -134,6 +135,78 @@ def test_no_import_cycle_between_packages() -> None:
         if unit not in state:
             visit(unit, [unit])
     assert not cycles, "\n".join(cycles)
+
+
+def module_graph() -> dict[str, set[str]]:
+    """module -> the app modules it imports (lazy and TYPE_CHECKING ones too)."""
+    graph: dict[str, set[str]] = {}
+    for module in MODULES:
+        deps = set()
+        for _, imported, _ in imports(module):
+            parts = imported.split(".")
+            while parts and ".".join(parts) not in MODULES:
+                parts.pop()  # `from app.x import name`: the module is app.x
+            if parts and ".".join(parts) != module:
+                deps.add(".".join(parts))
+        graph[module] = deps
+    return graph
+
+
+def module_cycles(graph: dict[str, set[str]]) -> list[list[str]]:
+    """Each strongly connected group of more than one module (Tarjan's)."""
+    index: dict[str, int] = {}
+    low: dict[str, int] = {}
+    stack: list[str] = []
+    out: list[list[str]] = []
+
+    def strong(v: str) -> None:
+        index[v] = low[v] = len(index)
+        stack.append(v)
+        for w in sorted(graph.get(v, ())):
+            if w not in index:
+                strong(w)
+                low[v] = min(low[v], low[w])
+            elif w in stack:
+                low[v] = min(low[v], index[w])
+        if low[v] == index[v]:
+            group = []
+            while True:
+                w = stack.pop()
+                group.append(w)
+                if w == v:
+                    break
+            if len(group) > 1:
+                out.append(sorted(group))
+
+    for v in sorted(graph):
+        if v not in index:
+            strong(v)
+    return out
+
+
+def test_no_import_circle_between_any_two_modules() -> None:
+    """Inside a package too: two modules that need each other are one module
+    in two files (the mesh readers, the CLI and its argument helpers, the
+    probe and its equation text each were, issue 24)."""
+    assert module_cycles(module_graph()) == []
+
+
+def test_the_circle_test_sees_a_circle() -> None:
+    graph = {"a": {"b"}, "b": {"c"}, "c": {"a"}, "d": {"a"}}
+    assert module_cycles(graph) == [["a", "b", "c"]]
+
+
+def test_imgui_is_imported_only_under_gui() -> None:
+    offenders = []
+    for module in MODULES:
+        if module.startswith("app.gui"):
+            continue
+        for node in ast.walk(TREES[module]):
+            names = ([a.name for a in node.names] if isinstance(node, ast.Import)
+                     else [node.module or ""] if isinstance(node, ast.ImportFrom) else [])
+            offenders += [f"{module}:{node.lineno}" for n in names
+                          if n.split(".")[0] in ("imgui_bundle", "glfw")]
+    assert offenders == []
 
 
 def test_the_layer_test_sees_a_violation() -> None:

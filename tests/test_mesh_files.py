@@ -19,7 +19,7 @@ import trimesh
 from PIL import Image
 from scipy.spatial import cKDTree
 
-from app.geometry import mesh_files, mesh_normals
+from app.geometry import mesh_budget, mesh_files, mesh_normals
 from app.geometry.meshes import MeshInputWarning
 from app.model.scene import Frequency, Material, Scene, Transform
 from app.reference import render as reference
@@ -158,7 +158,7 @@ def test_bad_files_are_one_line_errors(tmp_path: Path, monkeypatch: pytest.Monke
         assert words in message and "\n" not in message, message
     box = tmp_path / "box.obj"
     trimesh.creation.box().export(box)
-    monkeypatch.setattr(mesh_files, "MAX_TRIANGLES", 10)
+    monkeypatch.setattr(mesh_budget, "MAX_TRIANGLES", 10)
     with pytest.raises(presets.PresetError,
                        match=r"has 12 (faces|triangles); the lab draws at most 10"):
         _load(box)
@@ -242,7 +242,7 @@ def test_the_files_a_mesh_names_are_read_within_the_budget(
     path.write_text(json.dumps(gltf))
     assert len(_load(path).mesh.triangles) == 1, "within the budget it loads"
     mesh_files.forget_loaded()
-    monkeypatch.setattr(mesh_files, "MAX_FILE_BYTES", 4000)
+    monkeypatch.setattr(mesh_budget, "MAX_FILE_BYTES", 4000)
     with pytest.raises(presets.PresetError) as caught:
         _load(path)
     assert "tri.gltf: names big.bin, which is 4036 bytes; at most" in str(caught.value)
@@ -254,7 +254,7 @@ def test_reopening_a_picture_never_hashes_a_mesh_over_the_budget(
 
     big = tmp_path / "big.obj"
     big.write_bytes(b"v 0 0 0\n" * 20)
-    monkeypatch.setattr(mesh_files, "MAX_FILE_BYTES", 100)
+    monkeypatch.setattr(mesh_budget, "MAX_FILE_BYTES", 100)
 
     def whole_read(path: Path) -> str:
         raise AssertionError(f"{path} was read whole to hash it")
@@ -277,7 +277,7 @@ def test_face_counts_are_checked_before_trimesh_parses(
 
     # Before: trimesh built every array first (3 million OBJ faces: 3 s and
     # 640 MB to be refused); a PLY declaring 10^12 faces but holding one loaded.
-    monkeypatch.setattr(mesh_files, "MAX_TRIANGLES", 5)
+    monkeypatch.setattr(mesh_budget, "MAX_TRIANGLES", 5)
     monkeypatch.setattr(trimesh, "load", unparsed)
     tri = "v 0 0 0\nv 1 0 0\nv 0 1 0\n"
     ply_head = ("ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n"

@@ -29,6 +29,7 @@ from app.reference import render as reference
 from app.reference.light_geometry import light_geometry
 from app.reference.world_meshes import world_meshes
 from app.teaching import probe as pr
+from app.teaching.equation import equation_text
 from tests import scenes
 
 W, H = 48, 36
@@ -80,7 +81,7 @@ def test_directional_light_on_a_facing_square_matches_hand_computation() -> None
     expected = 0.2 * 0.2 + 1.0 * 0.8 * cos + 1.0 * 0.5 * cos**10
     np.testing.assert_allclose(here.total, (expected,) * 3, atol=1e-12)
     np.testing.assert_allclose(p.reference, (expected,) * 3, atol=1e-12)
-    assert p.equation_text() == (
+    assert equation_text(p) == (
         f"I = 0.20·0.20 + 1.00·0.80·{cos:.2f} + 1.00·0.50·{cos:.3f}^10 = {expected:.2f}"
     )
 
@@ -117,7 +118,7 @@ def test_attenuated_spot_light_matches_hand_computation() -> None:
     np.testing.assert_allclose(p.reference, expected, atol=1e-12)
     # att·spot stands in front of the light's bracket; Blinn shows N·H's base.
     w = att * spot_factor
-    assert p.equation_text(channel=1) == (
+    assert equation_text(p, channel=1) == (
         f"G: I = 0.20·0.20 + {w:.2f}·(0.50·0.80·{n_dot_l:.2f} + 0.50·0.50·{n_dot_h:.3f}^10)"
         f" = {expected[1]:.2f}"
     )
@@ -303,7 +304,7 @@ def test_switched_off_terms_are_zero_and_left_out_of_the_equation() -> None:
     assert p.at_pixel.diffuse == (0.0, 0.0, 0.0) and p.at_pixel.ambient == (0.0, 0.0, 0.0)
     assert all(light.diffuse == (0.0, 0.0, 0.0) for light in p.at_pixel.lights)
     assert max(p.at_pixel.specular) > 0.0
-    text = p.equation_text()
+    text = equation_text(p)
     assert "(ambient, diffuse switched off)" in text
     # Only the specular part (and its att·spot) is left in the sum.
     kd = f"{p.material.kd[0]:.2f}"
@@ -317,18 +318,18 @@ def test_clipping_is_flagged_per_channel_and_shown_in_the_equation() -> None:
     assert p is not None
     assert p.clipped == (True, False, False)
     assert p.reference[0] == 1.0 and p.reference_unclamped[0] > 1.0
-    red = p.equation_text(channel=0)
+    red = equation_text(p, channel=0)
     assert red.startswith("R: I = ") and red.endswith("→ 1.00 (clipped)")
-    assert "clipped" not in p.equation_text(channel=1)
+    assert "clipped" not in equation_text(p, channel=1)
     # Coloured light: one line per channel.
-    assert [line[:3] for line in p.equation_text().splitlines()] == ["R: ", "G: ", "B: "]
+    assert [line[:3] for line in equation_text(p).splitlines()] == ["R: ", "G: ", "B: "]
 
 
 def test_equation_text_for_gouraud_adds_the_blend_line() -> None:
     scene = scenes.with_shading(scenes.point_on_sphere_and_floor(), frequency=Frequency.GOURAUD)
     p = pr.probe(scene, W, H, 20, 14)
     assert p is not None
-    text = p.equation_text(channel=1)
+    text = equation_text(p, channel=1)
     blend = text.splitlines()[-1]
     weights = " + ".join(f"{w:.2f}·{v.clamped[1]:.2f}" for w, v in
                          zip(p.weights, p.vertices, strict=True))

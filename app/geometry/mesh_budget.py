@@ -3,7 +3,8 @@
 `check_declared_count(path)`: the face count the file declares, against
 MAX_TRIANGLES. `limited_resolver(path)`: the files a mesh names, read within
 MAX_FILE_BYTES; `has_content(path, sha256)` hashes only a file within it
-(app.geometry.mesh_files holds both limits).
+(both limits, MeshFileError and content_hash live here; app.geometry.mesh_files
+imports them, so the two modules need each other in one direction only).
 
 The face count, read from what the file declares:
 
@@ -26,19 +27,41 @@ header contradicts the file.
 
 from __future__ import annotations
 
+import hashlib
 import re
 import struct
 from pathlib import Path
 from typing import Any
 
+from app.model.errors import PresetError
+
 _BLOCK = 1 << 20
 _HEADER_BYTES = 64 << 10  # a PLY header or OFF's first lines are far shorter
+
+MAX_TRIANGLES = 2_000_000
+# A 2-million-triangle ASCII OBJ is about 150 MB; past this the file is either
+# over the budget or not a mesh, and reading it would only cost memory.
+MAX_FILE_BYTES = 512 << 20
+
+
+class MeshFileError(PresetError):
+    """A mesh file that cannot be used, in one line naming the file."""
+
+    def __init__(self, path: str | Path, message: str, key: str = "") -> None:
+        super().__init__(str(path), key, message)
+
+
+def content_hash(path: Path) -> str:
+    digest = hashlib.sha256()
+    with path.open("rb") as f:
+        for block in iter(lambda: f.read(1 << 20), b""):
+            digest.update(block)
+    return digest.hexdigest()
 
 
 def check_declared_count(path: Path) -> None:
     """The face count the file declares, against MAX_TRIANGLES, before trimesh
-    builds a single array (app.geometry.mesh_counts)."""
-    from app.geometry.mesh_files import MAX_TRIANGLES, MeshFileError
+    builds a single array (the counts are declared_faces', below)."""
 
     try:
         declared = declared_faces(path)
@@ -62,7 +85,6 @@ def limited_resolver(path: Path) -> Any:
     from trimesh.resolvers import FilePathResolver
 
     from app.files import FileReadError, printable, read_limited
-    from app.geometry.mesh_files import MAX_FILE_BYTES, MeshFileError
 
     class Limited(FilePathResolver):
         used = 0
@@ -91,7 +113,6 @@ def has_content(path: Path, digest: str) -> bool:
     """Whether the file's sha256 is `digest`; one over the size budget is not
     read at all (it cannot be drawn, and hashing 3 GiB took 9 s before load
     refused it)."""
-    from app.geometry.mesh_files import MAX_FILE_BYTES, content_hash
 
     try:
         if path.stat().st_size > MAX_FILE_BYTES:

@@ -11,7 +11,7 @@ changes something:
 - winding: made consistent (and outward, for a closed mesh), because the lab's
   one-sided lighting and flat normals read the front face from it;
 - size: fitted into the unit sphere at the origin unless `keep_size`;
-- budget: at most MAX_TRIANGLES triangles and MAX_FILE_BYTES bytes.
+- budget: at most MAX_TRIANGLES triangles and MAX_FILE_BYTES bytes (app.geometry.mesh_budget).
 
 A scene records the file's path and the sha256 of its content (`stamped`,
 when a picture is saved); reopening a picture finds the file at its path or
@@ -23,7 +23,6 @@ from __future__ import annotations
 
 import dataclasses
 import functools
-import hashlib
 import stat
 import warnings
 from dataclasses import dataclass
@@ -33,27 +32,23 @@ from typing import Any
 import numpy as np
 
 from app.disk.messages import printable
-from app.geometry.mesh_budget import check_declared_count, has_content, limited_resolver
+from app.geometry import mesh_budget  # the limits, read where used: one home for each
+from app.geometry.mesh_budget import MeshFileError as MeshFileError
+from app.geometry.mesh_budget import (
+    check_declared_count,
+    content_hash,
+    has_content,
+    limited_resolver,
+)
+from app.geometry.mesh_data import MeshData, MeshInputWarning, repair
 from app.geometry.mesh_normals import agree_with_normals, smooth_normals
-from app.geometry.meshes import MeshData, MeshInputWarning, repair
 from app.model.errors import PresetError
 from app.model.scene import Scene, SceneObject
 
 FILE_KIND = "file"
 SUFFIXES = (".obj", ".ply", ".stl", ".off", ".gltf", ".glb")
-MAX_TRIANGLES = 2_000_000
-# A 2-million-triangle ASCII OBJ is about 150 MB; past this the file is either
-# over the budget or not a mesh, and reading it would only cost memory.
-MAX_FILE_BYTES = 512 << 20
 MAX_COORDINATE = 1e12  # beyond any model's units; its squares stay finite, as does float32
 DEFAULT_CREASE_ANGLE = 30.0  # degrees: Blender's auto-smooth default
-
-
-class MeshFileError(PresetError):
-    """A mesh file that cannot be used, in one line naming the file."""
-
-    def __init__(self, path: str | Path, message: str, key: str = "") -> None:
-        super().__init__(str(path), key, message)
 
 
 @dataclass(frozen=True)
@@ -147,14 +142,6 @@ def _identity(options: tuple[str, float, bool], mtime_ns: int, size: int) -> str
     return f"file:{options}:{mtime_ns}:{size}"
 
 
-def content_hash(path: Path) -> str:
-    digest = hashlib.sha256()
-    with path.open("rb") as f:
-        for block in iter(lambda: f.read(1 << 20), b""):
-            digest.update(block)
-    return digest.hexdigest()
-
-
 # ---------------------------------------------------------------- the scene's record
 
 
@@ -234,18 +221,18 @@ def _load(path_text: str, mtime_ns: int, size: int, crease_angle: float,
     if path.suffix.lower() not in SUFFIXES:
         raise MeshFileError(path, f"expected a mesh file ({', '.join(SUFFIXES)}), "
                             f"got {path.suffix or 'no suffix'!r}")
-    if size > MAX_FILE_BYTES:
+    if size > mesh_budget.MAX_FILE_BYTES:
         raise MeshFileError(path, f"is {size / 2**20:.0f} MiB; a mesh file is at most "
-                            f"{MAX_FILE_BYTES >> 20} MiB")
+                            f"{mesh_budget.MAX_FILE_BYTES >> 20} MiB")
     if size == 0:
         raise MeshFileError(path, "is empty")
     check_declared_count(path)  # app.geometry.mesh_budget
     positions, normals, triangles = _read(path)
     if len(triangles) == 0:
         raise MeshFileError(path, "contains no triangles")
-    if len(triangles) > MAX_TRIANGLES:
+    if len(triangles) > mesh_budget.MAX_TRIANGLES:
         raise MeshFileError(path, f"has {len(triangles):,} triangles; the lab draws at most "
-                            f"{MAX_TRIANGLES:,} per object")
+                            f"{mesh_budget.MAX_TRIANGLES:,} per object")
     if not np.isfinite(positions).all():
         raise MeshFileError(path, "has vertex positions that are not finite numbers")
     largest = float(np.abs(positions).max())
@@ -309,9 +296,9 @@ def _read(path: Path) -> tuple[np.ndarray, np.ndarray | None, np.ndarray]:
     if not parts:
         raise MeshFileError(path, "contains no triangles (not a surface mesh)")
     count = sum(len(p.faces) for p in parts)
-    if count > MAX_TRIANGLES:
+    if count > mesh_budget.MAX_TRIANGLES:
         raise MeshFileError(path, f"has {count:,} triangles; the lab draws at most "
-                            f"{MAX_TRIANGLES:,} per object")
+                            f"{mesh_budget.MAX_TRIANGLES:,} per object")
     # A normal the file carries sits in trimesh's cache; a computed one would
     # only be put there on first access, which nothing has made yet.
     own = all("vertex_normals" in p._cache for p in parts)

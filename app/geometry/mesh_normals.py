@@ -8,7 +8,7 @@ import math
 
 import numpy as np
 
-from app.geometry.meshes import MeshData
+from app.geometry.mesh_data import MeshData
 
 
 def agree_with_normals(positions: np.ndarray, normals: np.ndarray,

@@ -14,6 +14,7 @@ from imgui_bundle import imgui
 from app.gui.instruments import VECTOR_COLOURS, lit_lights
 from app.gui.state import AppState
 from app.model.scene import SpecularModel
+from app.teaching import equation
 from app.teaching.probe import LightProbe, Probe
 
 WARNING_COLOUR = imgui.ImVec4(1.0, 0.75, 0.2, 1.0)
@@ -82,9 +83,9 @@ def _draw(state: AppState) -> None:
         imgui.same_line()
         imgui.text_colored(WARNING_COLOUR, f"clipped in {', '.join(clipped)}")
     imgui.separator()
-    imgui.text_disabled(result.equation_symbols())
+    imgui.text_disabled(equation.equation_symbols(result.specular_model))
     imgui.push_text_wrap_pos(0.0)
-    imgui.text(result.equation_text())
+    imgui.text(equation.equation_text(result))
     imgui.pop_text_wrap_pos()
     imgui.separator()
     imgui.text(f"reference {_c(result.reference)}  = {result.reference_u8} / 255")

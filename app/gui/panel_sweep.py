@@ -6,15 +6,27 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
+from pathlib import Path
+from typing import Protocol
 
 from imgui_bundle import hello_imgui, imgui
 
 from app.files import FileWriteError
+from app.gui.recorder import Recorder
+from app.gui.state import AppState
+from app.gui.viewport import Viewport
 from app.scenefiles.presets import PresetError
 
-if TYPE_CHECKING:
-    from app.gui.app import Lab
+
+class Lab(Protocol):
+    """What the panel uses of the window (app.gui.app.Lab has it): said here,
+    so that the panel does not import the window that draws it."""
+
+    state: AppState
+    recorder: Recorder
+    viewport: Viewport | None
+    screenshot_dir: Path
+    last_screenshot: Path | None
 
 SWEEP_POPUP = "Sweep###sweep-dialog"
 

@@ -1,24 +1,27 @@
 """The pixel probe's equation as text: the course notes' form with the
-numbers put in (app.teaching.probe's records are the numbers; this is only how they
-read). `equation_text`, `vertex_equation_text`, `equation_symbols` are
-app.teaching.probe.Probe's methods of the same names."""
+numbers put in (app.teaching.probe's records are the numbers; this is only how
+they read, so this module reads the probe and the probe knows nothing of it)."""
 
 from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from typing import TYPE_CHECKING
 
 from app.model.scene import Frequency, Material, SpecularModel
+from app.teaching.probe import CHANNEL_NAMES, Probe, ShadedPoint
 
-if TYPE_CHECKING:
-    from app.teaching.probe import Probe, ShadedPoint
-
-CHANNEL_NAMES = ("R", "G", "B")
+__all__ = ["CHANNEL_NAMES", "blend_text", "equation_symbols", "equation_text",
+           "point_equation", "vertex_equation_text"]
 
 
 def equation_text(probe: Probe, channel: int | None = None, digits: int = 2) -> str:
-    """The equation at P, and for Gouraud and flat how the vertices make the pixel."""
+    """The equation with the numbers put in, in the course notes' form, e.g.
+    ``I = 0.20·0.20 + 1.00·0.80·0.71 + 1.00·1.00·0.93^50 = 0.89``.
+
+    One line per channel (R, G, B), or a single line when all three read the
+    same (a grey material under white light), or only `channel`. For Gouraud
+    and flat shading a last line says how the vertices' colours make the
+    pixel's, since the equation at P is then not what is shown."""
     lines = point_equation(probe.at_pixel, probe.material, probe.specular_model,
                            channel=channel, digits=digits)
     if probe.frequency is Frequency.FLAT:

@@ -56,9 +56,8 @@ from app.reference.shading import LightTerms, ambient, shade
 from app.reference.surface import interpolate, surface_at
 from app.reference.terms import diffuse, specular, view_vector
 from app.reference.world_meshes import world_meshes
-from app.teaching import equation
 
-CHANNEL_NAMES = equation.CHANNEL_NAMES
+CHANNEL_NAMES = ("R", "G", "B")
 
 def normal_segments(scene: Scene, length: float = 0.1) -> FloatArray:
     """(K, 2, 3) world-space line segments showing the normals the lighting
@@ -208,24 +207,6 @@ class Probe:
         self.gpu = _rgb(value)
         return self.gpu
 
-    def equation_text(self, channel: int | None = None, digits: int = 2) -> str:
-        """The equation with the numbers put in, in the course notes' form, e.g.
-        ``I = 0.20·0.20 + 1.00·0.80·0.71 + 1.00·1.00·0.93^50 = 0.89``.
-
-        One line per channel (R, G, B), or a single line when all three read
-        the same (a grey material under white light), or only `channel`. For
-        Gouraud and flat shading a last line says how the vertices' colours
-        make the pixel's, since the equation at P is then not what is shown."""
-        return equation.equation_text(self, channel, digits)
-
-    def vertex_equation_text(self, k: int, channel: int | None = None, digits: int = 2) -> str:
-        """The equation at `vertices[k]` (Gouraud's corners, flat's provoking vertex)."""
-        return equation.vertex_equation_text(self, k, channel, digits)
-
-    def equation_symbols(self) -> str:
-        """The equation in symbols, for the line above `equation_text`."""
-        return equation.equation_symbols(self.specular_model)
-
 
 # ---------------------------------------------------------------- probing
 
@@ -372,10 +353,6 @@ def _probe_light(scene: Scene, material: Material, part: LightTerms, v: FloatArr
         diffuse=_rgb(part.diffuse),
         specular=_rgb(part.specular),
     )
-
-
-# The equation as text is app.teaching.equation's; these names stay importable from here.
-point_equation = equation.point_equation
 
 
 # ---------------------------------------------------------------- helpers

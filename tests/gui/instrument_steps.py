@@ -18,6 +18,7 @@ from app.gui.instruments import SplitMode, TermMode
 from app.gui.state import load_preset
 from app.scenefiles import presets
 from app.teaching import probe as probing
+from app.teaching.equation import equation_text
 from tests.gui.frames import Ctx, view_pixels
 from tests.gui.screen import shown_text
 from tests.scenes import with_material
@@ -90,7 +91,7 @@ def step_probe(ctx: Ctx, lab: Lab, out: Path) -> dict[str, Any]:
         lp = result.at_pixel.lights[0]
         data.update({
             "reference": result.reference, "gpu": result.gpu,
-            "equation": result.equation_text(), "object": result.object_index,
+            "equation": equation_text(result), "object": result.object_index,
             "total": result.at_pixel.total, "specular": result.at_pixel.specular,
             "n_dot_l": lp.n_dot_l, "r_dot_v": lp.r_dot_v, "angle_nl": lp.angle_nl,
             "angle_rv": lp.angle_rv, "distance": lp.distance, "attenuation": lp.attenuation,

@@ -23,6 +23,7 @@ from app.teaching import curves as teaching
 from app.teaching import probe as probing
 from app.teaching import termviews
 from app.teaching.codegen import fixed_function_c
+from app.teaching.equation import equation_text
 from tests.gui.runner import step
 from tests.helpers import interior
 
@@ -102,7 +103,7 @@ def _probe_panel_problems(text: str, scene: Any, w: int, h: int, x: int, y: int)
     total = _numbers(text, "sum")[:3]
     if not (len(total) == 3 and np.abs(np.subtract(total, ref)).max() <= 5e-4 + 1e-9):
         problems.append(f"sum shown {total}, the reference is {ref}")
-    for line in expected.equation_text().splitlines():
+    for line in equation_text(expected).splitlines():
         if line not in text:
             problems.append(f"equation line missing: {line}")
     return problems
