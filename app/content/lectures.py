@@ -229,7 +229,7 @@ def changes(written: dict[str, Any], where: str) -> Iterator[tuple[str, Any]]:
         if table in written:
             value = written[table]
             if not isinstance(value, dict):
-                raise PresetError(where, table, f"expected a table, got {presets._show(value)}")
+                raise PresetError(where, table, f"expected a table, got {presets.quoted(value)}")
             if table == "terms":
                 for k, v in value.items():
                     if k not in TERM_NAMES:
@@ -353,7 +353,7 @@ def _choice(value: Any, kind: type[Mode], where: str, key: str) -> Mode:
         return kind(value)
     except ValueError:
         names = ", ".join(f'"{m.value}"' for m in kind)
-        raise PresetError(where, key, f"expected one of {names}, got {presets._show(value)}"
+        raise PresetError(where, key, f"expected one of {names}, got {presets.quoted(value)}"
                           ) from None
 
 
@@ -406,7 +406,7 @@ def _exercise(value: Any, where: str) -> str:
     if not isinstance(value, str) or not (exercises_path() / f"{value}.toml").is_file():
         names = ", ".join(sorted(p.stem for p in exercises_path().glob("*.toml")))
         raise PresetError(where, "exercise", f"expected one of {names}, got "
-                          f"{presets._show(value)}")
+                          f"{presets.quoted(value)}")
     return value
 
 
@@ -422,7 +422,7 @@ def _text(value: Any, where: str, key: str, limit: int, *, required: bool = Fals
         raise PresetError(where, key, "missing; every step has a heading and a caption"
                           if key in ("heading", "caption") else "missing")
     if not isinstance(value, str):
-        raise PresetError(where, key, f"expected text, got {presets._show(value)}")
+        raise PresetError(where, key, f"expected text, got {presets.quoted(value)}")
     text = value.strip()
     if required and not text:
         raise PresetError(where, key, "is empty")

@@ -22,7 +22,6 @@ from PIL import Image, ImageDraw, ImageFont
 from app import files
 from app.content import sweep
 from app.content.lectures import STEP_CHUNK, Lecture, Step, step_marker
-from app.disk.pngfile import SCENE_CHUNK
 from app.geometry.light_placement import object_bounds
 from app.model.scene import Scene
 from app.model.transforms import screen_position
@@ -82,10 +81,9 @@ def step_picture(step: Step, draw: Draw, size: tuple[int, int] = PICTURE_SIZE) -
 def step_png(lecture: Lecture, step: Step, pixels: np.ndarray) -> bytes:
     """A lab PNG of the step: it carries the scene, and the lecture and step
     number, so that opening it opens the lecture there."""
-    from app.geometry.mesh_files import stamped
+    from app.scenefiles.images import png_data
 
-    return files.png_bytes(pixels, {SCENE_CHUNK: presets.dumps(stamped(step.scene)),
-                                    STEP_CHUNK: step_marker(lecture, step)})
+    return png_data(pixels, step.scene, {STEP_CHUNK: step_marker(lecture, step)})
 
 
 def step_file_name(step: Step) -> str:

@@ -214,7 +214,7 @@ class Lab:
         self._frame_started = now
         state = self.state
         self._apply_ui_scale()
-        self.desk.requests(state, self.exercise, self.recent, self.runner_params)
+        self.desk.requests(state, self.exercise, self.recent)
         self._shortcuts()
         self._animate(dt)
         if state.want_exit_dialog:
@@ -439,7 +439,7 @@ class Lab:
         if params is not None:
             # Idle at a few frames per second when nothing moves; never while animating.
             params.fps_idling.enable_idling = self.idling_allowed and not state.animate_light \
-                and not self.recorder.active and not self.desk.moving(state)
+                and not self.recorder.active and not self.desk.moving()
         if not state.animate_light or not state.scene.lights:
             return
         index = min(state.selected_light, len(state.scene.lights) - 1)

@@ -42,7 +42,7 @@ def open_path(state: AppState, path: Path) -> bool:
 
         return add_mesh_file(state, path)
     lecture = lecture_at(path)
-    if lecture is not None:  # the window opens it (app.gui.app.Lab._open_lecture)
+    if lecture is not None:  # the window opens it (app.gui.lecture_desk.LectureDesk.requests)
         state.want_lecture = lecture
         return True
     import warnings

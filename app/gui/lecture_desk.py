@@ -7,7 +7,7 @@ from __future__ import annotations
 from collections.abc import Callable
 from pathlib import Path
 
-from imgui_bundle import hello_imgui, imgui
+from imgui_bundle import imgui
 
 from app.gui import lecture_player, panel_lecture
 from app.gui.lecture_player import LecturePlayer
@@ -53,8 +53,7 @@ class LectureDesk:
         if self.player is not None:
             self._news = lecture_player.save(self.player)
 
-    def requests(self, state: AppState, exercise: ExercisePanel, recent: RecentFiles,
-                 params: hello_imgui.RunnerParams | None) -> None:
+    def requests(self, state: AppState, exercise: ExercisePanel, recent: RecentFiles) -> None:
         """Once a frame, before the panels: what was asked for, and the motion."""
         if state.want_lecture is not None:
             path, step = state.want_lecture
@@ -74,8 +73,7 @@ class LectureDesk:
         if player.want_exercise:
             exercise.choose(player.want_exercise)
             player.want_exercise = ""
-        if player.tick(state) and params is not None:
-            params.fps_idling.enable_idling = False
+        player.tick(state)  # the frame loop keeps idling off while it moves (moving())
 
     def presented_sections(self) -> tuple[str, ...]:
         return self.player.presented_sections() if self.player is not None else ()
@@ -84,10 +82,8 @@ class LectureDesk:
         """The status a step sets as it comes on show: its caption says as much."""
         return self.player.news if self.player is not None else ""
 
-    def moving(self, state: AppState) -> bool:
-        player = self.player
-        return player is not None and player.step.motion is not None \
-            and not player.detoured(state)
+    def moving(self) -> bool:
+        return self.player is not None and self.player.moving
 
     def key(self, state: AppState, action: str) -> None:
         player = self.player

@@ -8,7 +8,7 @@ detour, noticed as the scene differing from what the step last showed; the
 motion stops so as not to fight the hand, R (`restore`) returns to the step as
 written, and stepping on leaves the detour without asking. The lecture file
 changes only through `update_step` and `insert_step`, each undoable here, and
-Save (app.gui.lecture_files)."""
+`save` (below)."""
 
 from __future__ import annotations
 
@@ -42,6 +42,7 @@ class LecturePlayer:
     open_sections: set[str] = field(default_factory=set)
     want_exercise: str = ""
     news: str = ""  # the status line's words for the step on show
+    moving: bool = False  # the step's motion is playing (not ended, no detour)
 
     @property
     def step(self) -> Step:
@@ -66,6 +67,7 @@ class LecturePlayer:
         state.lecture_label = f"{self.lecture.title}, step {step.number} of {self.count}"
         self.shown = step.scene
         self.started_at = time.monotonic() if now is None else now
+        self.moving = step.motion is not None
         self._instruments(state, step)
 
     def next(self, state: AppState) -> None:
@@ -92,16 +94,19 @@ class LecturePlayer:
 
     def tick(self, state: AppState, now: float | None = None) -> bool:
         """Play the step's motion; False when nothing moves (no motion, a
-        detour, or the motion's end). The motion is not an edit: it writes the
+        detour, or the motion's end, after which nothing is computed until the
+        step comes on show again). The motion is not an edit: it writes the
         scene without an undo step, and a detour stops it."""
         step = self.step
-        if step.motion is None or self.detoured(state):
+        if not self.moving or step.motion is None or self.detoured(state):
+            self.moving = False
             return False
         elapsed = (time.monotonic() if now is None else now) - self.started_at
         scene = lectures.step_scene(step, elapsed)
         state.scene = state.saved_scene = scene
         self.shown = scene
-        return elapsed < step.motion.seconds
+        self.moving = elapsed < step.motion.seconds
+        return self.moving
 
     def _instruments(self, state: AppState, step: Step) -> None:
         show = step.show

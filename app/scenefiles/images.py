@@ -27,12 +27,14 @@ __all__ = ["SCENE_CHUNK", "ImageWriteError", "load_scene_from_png", "png_data", 
 ImageWriteError = FileWriteError
 
 
-def png_data(pixels: np.ndarray, scene: Scene) -> bytes:
+def png_data(pixels: np.ndarray, scene: Scene, texts: dict[str, str] | None = None) -> bytes:
     """The PNG bytes of a render: its pixels and its scene (a mesh file's path
-    and hash stamped in, so reopening can find it and tell if it changed)."""
+    and hash stamped in, so reopening can find it and tell if it changed), and
+    any further `lightlab-` text chunks (a lecture step's place)."""
     from app.geometry.mesh_files import stamped
 
-    return files.png_bytes(pixels, {SCENE_CHUNK: presets.dumps(stamped(scene))})
+    return files.png_bytes(pixels, {SCENE_CHUNK: presets.dumps(stamped(scene)),
+                                    **(texts or {})})
 
 
 def save_png(

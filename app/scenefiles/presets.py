@@ -185,7 +185,7 @@ def _convert(tp: Any, value: Any, source: str, key: str, owner: str) -> Any:
         args = typing.get_args(tp)
         if len(args) == 2 and args[1] is Ellipsis:
             if not isinstance(value, list):
-                raise PresetError(source, key, f"expected a list of tables, got {_show(value)}")
+                raise PresetError(source, key, f"expected a list of tables, got {quoted(value)}")
             limit = MAX_ITEMS.get(key)
             if limit is not None and len(value) > limit:
                 raise PresetError(source, key, f"at most {limit} {key}, got {len(value)}")
@@ -196,11 +196,11 @@ def _convert(tp: Any, value: Any, source: str, key: str, owner: str) -> Any:
         return _convert_vec3(value, source, key, owner, name)
     if tp is bool:
         if not isinstance(value, bool):
-            raise PresetError(source, key, f"expected true or false, got {_show(value)}")
+            raise PresetError(source, key, f"expected true or false, got {quoted(value)}")
         return value
     if tp is int:
         if isinstance(value, bool) or not isinstance(value, int):
-            raise PresetError(source, key, f"expected a whole number, got {_show(value)}")
+            raise PresetError(source, key, f"expected a whole number, got {quoted(value)}")
         _check_range(_as_float(value, source, key, owner, name), source, key, owner, name)
         return value
     if tp is float:
@@ -209,12 +209,12 @@ def _convert(tp: Any, value: Any, source: str, key: str, owner: str) -> Any:
         choices = [m.value for m in tp]
         if not isinstance(value, str) or value not in choices:
             raise PresetError(
-                source, key, f"expected one of {', '.join(map(repr, choices))}, got {_show(value)}"
+                source, key, f"expected one of {', '.join(map(repr, choices))}, got {quoted(value)}"
             )
         return tp(value)
     if tp is str:
         if not isinstance(value, str):
-            raise PresetError(source, key, f"expected a string, got {_show(value)}")
+            raise PresetError(source, key, f"expected a string, got {quoted(value)}")
         if not _is_utf8(value):
             raise PresetError(source, key, "expected UTF-8 text, got an undecodable byte")
         return value
@@ -223,7 +223,7 @@ def _convert(tp: Any, value: Any, source: str, key: str, owner: str) -> Any:
 
 def _convert_dataclass(tp: Any, value: Any, source: str, key: str) -> Any:
     if not isinstance(value, dict):
-        raise PresetError(source, key or "(top level)", f"expected a table, got {_show(value)}")
+        raise PresetError(source, key or "(top level)", f"expected a table, got {quoted(value)}")
     hints = typing.get_type_hints(tp)
     fields = {f.name for f in dataclasses.fields(tp)}
     kwargs: dict[str, Any] = {}
@@ -239,7 +239,7 @@ def _convert_dataclass(tp: Any, value: Any, source: str, key: str) -> Any:
 
 def _convert_number(value: Any, source: str, key: str, owner: str, name: str) -> float:
     if isinstance(value, bool) or not isinstance(value, int | float):
-        raise PresetError(source, key, f"expected a number, got {_show(value)}")
+        raise PresetError(source, key, f"expected a number, got {quoted(value)}")
     x = _as_float(value, source, key, owner, name)
     if not math.isfinite(x):
         raise PresetError(source, key, f"expected a finite number, got {value}")
@@ -252,7 +252,7 @@ def _as_float(value: int | float, source: str, key: str, owner: str, name: str) 
     holds integers up to about 1.8e308; beyond, float() would raise)."""
     if isinstance(value, int) and _digits(value) > MAX_INT_DIGITS:
         raise PresetError(source, key, f"expected {range_of(owner, name).describe()}, "
-                          f"got {_show(value)}")
+                          f"got {quoted(value)}")
     return float(value)
 
 
@@ -281,16 +281,17 @@ def _convert_vec3(value: Any, source: str, key: str, owner: str, name: str) -> t
         value = [value, value, value]  # a single number is a grey
     if not isinstance(value, list) or len(value) != 3:
         what = "an RGB colour [r, g, b] or a number" if name in COLOUR_FIELDS else "[x, y, z]"
-        raise PresetError(source, key, f"expected {what}, got {_show(value)}")
+        raise PresetError(source, key, f"expected {what}, got {quoted(value)}")
     out = tuple(
         _convert_number(c, source, f"{key}[{i}]", owner, name) for i, c in enumerate(value)
     )
     if (owner, name) in DIRECTION_FIELDS and _norm(out) <= 1e-12:
-        raise PresetError(source, key, f"expected a non-zero vector, got {_show(value)}")
+        raise PresetError(source, key, f"expected a non-zero vector, got {quoted(value)}")
     return out
 
 
-def _show(value: Any) -> str:
+def quoted(value: Any) -> str:
+    """A value as an error line quotes it: short, TOML-spelt, never a huge integer."""
     if isinstance(value, int) and not isinstance(value, bool) and _digits(value) > 20:
         return f"{'-' if value < 0 else ''}a {_digits(value)}-digit integer"
     if isinstance(value, list | dict) and len(value) > 8:
