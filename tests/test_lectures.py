@@ -375,7 +375,9 @@ def test_lecture_export_writes_one_page_per_step_with_the_renders_picture(
     assert main(["lecture", "export", "lighting", "-o", str(handout), "--notes", "--size",
                  f"{SMALL[0]}x{SMALL[1]}", "--samples", "0"]) == 0
     # Replacing a file the lab did not write needs --force; ours too (a PDF carries no mark).
+    before = handout.read_bytes()
     assert main(["lecture", "export", "lighting", "-o", str(handout)]) == 2
+    assert handout.read_bytes() == before, "refused, and the file is as it was"
 
 
 def test_the_slide_draws_heading_caption_and_notes_only_for_a_handout(
