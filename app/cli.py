@@ -19,6 +19,7 @@ from app.render.gl_limits import OptionError
 from app.render.programs import ShaderCompileError
 from app.scenefiles import presets
 from app.scenefiles.presets import PresetError
+from app.version import version
 
 DEFAULT_PRESET = "phong-full"
 EXIT_USER_ERROR = 2
@@ -99,8 +100,12 @@ def parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(
         prog="lightlab", description="Lighting Lab: the Phong illumination model, live."
     )
+    p.add_argument("-V", "--version", action="version", version=f"lightlab {version()}")
     p.set_defaults(func=_cmd_default, preset=None)
     sub = p.add_subparsers(title="commands", metavar="COMMAND")
+
+    ls = sub.add_parser("presets", help="the lab's presets with their titles, then the user's own")
+    ls.set_defaults(func=_cmd_presets)
 
     r = sub.add_parser("render", help="render presets to PNG files, headless")
     r.add_argument("presets", nargs="+", metavar="PRESET",
@@ -214,6 +219,23 @@ def _cmd_render(args: argparse.Namespace) -> int:
         print(printable(targets[0]))  # a name with a newline stays one line
     else:
         print(f"{len(scenes)} images in {printable(out)}")
+    return 0
+
+
+def _cmd_presets(args: argparse.Namespace) -> int:
+    from app.scenefiles import user_presets
+
+    teaching = [(name, presets.find(name)) for name in presets.names()]
+    mine = [(p.stem, p) for p in user_presets.listing()]
+    width = max((len(printable(name)) for name, _ in teaching + mine), default=0)
+    for group, own in ((teaching, False), (mine, True)):
+        for name, path in group:
+            try:
+                title = presets.load(path).title or "(no title)"
+            except PresetError as e:  # one bad file does not hide the others
+                title = f"(cannot be read: {printable(e)})"
+            where = f"  [{printable(path)}]" if own else ""
+            print(f"{printable(name):<{width}}  {printable(title)}{where}")
     return 0
 
 

@@ -5,6 +5,7 @@ from __future__ import annotations
 import io
 import subprocess
 import sys
+import tomllib
 from pathlib import Path
 
 import imageio.v2 as imageio
@@ -79,3 +80,20 @@ def test_sweep_and_frames() -> None:
     frames = list(scene.frames(seconds=0.4, fps=10, orbit_light=0, size=(32, 24), samples=0))
     assert len(frames) == 4 and frames[0].shape == (24, 32, 3)
     assert np.array_equal(frames[0], scene.render(32, 24)), "frame 0 is the scene itself"
+
+
+def test_import_lightlab_is_the_api_from_any_folder(tmp_path: Path) -> None:
+    """`import lightlab` is the public name (docs/api.md): the same objects as
+    app.api, from a folder that holds no lab, so it is the installed package."""
+    import subprocess
+    import sys
+
+    script = ("import lightlab, app.api as api\n"
+              "assert sorted(set(lightlab.__all__) - {'__version__'}) == sorted(api.__all__)\n"
+              "assert all(getattr(lightlab, n) is getattr(api, n) for n in api.__all__)\n"
+              "print(lightlab.__version__, lightlab.load('course-init').render(16, 12).shape)\n")
+    run = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True,
+                         cwd=tmp_path, timeout=120)
+    assert run.returncode == 0, run.stderr
+    version = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]["version"]
+    assert run.stdout.split() == [version, "(12,", "16,", "3)"]

@@ -32,13 +32,13 @@ LAYERS: list[tuple[str, ...]] = [
     ("model",),        # the scene as data
     ("files",),        # the one write path (app/files.py)
     ("disk",),         # safe reads, PNG chunks, messages, file kinds
-    ("base",),         # arrays, resources, progress
+    ("base",),         # arrays, resources, progress, version
 ]
 ROOT_UNITS = {
     "__init__": "base", "__main__": "entry", "cli": "entry", "api": "entry",
     "content_cli": "entry", "lecture_cli": "entry", "cli_args": "entry", "files": "files",
     "arrays": "base",
-    "resources": "base", "progress": "base",
+    "resources": "base", "progress": "base", "version": "base",
 }
 MAX_LINES = 500
 # ModernGL constructors: whoever calls one owns a GL object, and only app/render may.

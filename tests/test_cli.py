@@ -134,3 +134,46 @@ def test_an_output_named_like_a_file_is_not_made_a_folder(tmp_path: Path) -> Non
     code, _, err = run_cli("render", "phong-full", "-o", str(tmp_path / "v1.obj"),
                              "--size", "8x8")
     assert code == 0 and (tmp_path / "v1.obj" / "phong-full.png").is_file(), err
+
+
+def test_show_writes_each_vector_on_one_line() -> None:
+    run = lightlab("show", "course-init")
+    assert run.returncode == 0, run.stderr
+    text = run.stdout
+    assert "eye = [0.0, 0.0, 5.0]" in text and "background = [0.0, 0.0, 0.0]" in text
+    lines = text.splitlines()
+    assert not [ln for ln in lines if ln.strip() in {"[", "]"} or ln.endswith("= [")], \
+        "no array of numbers is spread over several lines"
+    assert presets.loads(text) == presets.load(PRESETS / "course-init.toml")
+
+
+def test_version_is_pyprojects() -> None:
+    import tomllib
+
+    declared = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]["version"]
+    run = lightlab("--version")
+    assert run.returncode == 0, run.stderr
+    assert run.stdout.strip() == f"lightlab {declared}"
+
+
+def test_presets_lists_every_preset_with_the_title_its_file_holds(tmp_path: Path) -> None:
+    import os
+    import tomllib
+
+    mine = tmp_path / "mine"
+    mine.mkdir()
+    (mine / "my-sun.toml").write_text('title = "My own sun"\n')
+    (mine / "broken.toml").write_text("title = \n")
+    env = {**os.environ, "LIGHTLAB_USER_PRESETS": str(mine)}
+    run = subprocess.run([sys.executable, "-m", "app", "presets"], capture_output=True,
+                         text=True, cwd=ROOT, env=env, timeout=120)
+    assert run.returncode == 0, run.stderr
+    listed = {ln.split()[0]: ln for ln in run.stdout.splitlines()}
+    teaching = sorted(PRESETS.glob("*.toml"))
+    for path in teaching:
+        title = tomllib.loads(path.read_text())["title"]
+        assert listed[path.stem].split(None, 1)[1] == title, path.stem
+    assert "My own sun" in listed["my-sun"] and str(mine / "my-sun.toml") in listed["my-sun"]
+    assert "cannot be read" in listed["broken"], "a bad file is named, the others still listed"
+    names = [ln.split()[0] for ln in run.stdout.splitlines()]
+    assert names == [p.stem for p in teaching] + ["broken", "my-sun"], "the lab's first, sorted"

@@ -67,12 +67,11 @@ def _rewritten(lecture: Lecture, steps: list[dict[str, Any]]) -> Lecture:
 
 def dumps(lecture: Lecture) -> str:
     """The lecture as a file says it (the lab's header first: its own file)."""
-    import tomli_w
-
+    from app.disk import toml_text
     from app.files import lab_header
 
     data: dict[str, Any] = {"title": lecture.title}
     if lecture.description:
         data["description"] = lecture.description
     data["steps"] = _written(lecture)
-    return lab_header(f"the lecture {lecture.title} (docs/lectures.md)") + tomli_w.dumps(data)
+    return lab_header(f"the lecture {lecture.title} (docs/lectures.md)") + toml_text.dumps(data)

@@ -19,9 +19,8 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
-import tomli_w
-
 from app import files
+from app.disk import toml_text
 
 ENV_FILE = "LIGHTLAB_SETTINGS"
 MAX_BYTES = 64 << 10  # a settings file is a few hundred bytes
@@ -128,7 +127,7 @@ def save(settings: Settings, where: Path | None = None) -> str | None:
     if settings.last_folder is not None:
         data["last_folder"] = settings.last_folder
     where = where or path()
-    text = "# Lighting Lab's settings, written at exit.\n" + tomli_w.dumps(data)
+    text = "# Lighting Lab's settings, written at exit.\n" + toml_text.dumps(data)
     try:
         files.write_file(where, text)
     except files.ForeignFileError:

@@ -246,4 +246,4 @@ def load_preset(name: str) -> Scene:
 
 
 def preset_names() -> list[str]:
-    return sorted(p.stem for p in presets.preset_dir().glob("*.toml"))
+    return presets.names()

@@ -20,8 +20,8 @@ from types import NoneType, UnionType
 from typing import Any
 
 import numpy as np
-import tomli_w
 
+from app.disk import toml_text
 from app.files import FileReadError, read_limited
 from app.model import limits
 from app.model.errors import PresetError as PresetError  # its home is below geometry
@@ -411,7 +411,7 @@ def to_dict(scene: Scene) -> dict[str, Any]:
 
 
 def dumps(scene: Scene) -> str:
-    return tomli_w.dumps(to_dict(scene))
+    return toml_text.dumps(to_dict(scene))
 
 
 def _plain(value: Any) -> Any:
@@ -435,6 +435,11 @@ def preset_dir() -> Path:
     from app.resources import presets_path
 
     return presets_path()
+
+
+def names() -> list[str]:
+    """The teaching presets' names, sorted (the picker's and `lightlab presets`' list)."""
+    return sorted(p.stem for p in preset_dir().glob("*.toml"))
 
 
 def find(name: str) -> Path:

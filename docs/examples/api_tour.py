@@ -1,4 +1,4 @@
-"""A tour of Lighting Lab's Python API (docs/api.md); the test suite runs it.
+"""A tour of Lighting Lab's Python API (docs/lightlab.md); the test suite runs it.
 
     python docs/examples/api_tour.py [OUTPUT_FOLDER]
 
@@ -15,14 +15,14 @@ from pathlib import Path
 import numpy as np
 import trimesh
 
-from app import api
+import lightlab
 
 
 def main(out: Path) -> None:
     out.mkdir(parents=True, exist_ok=True)
 
     # 1. A preset, changed through the same key paths as `lightlab render --set`.
-    teapot = api.load("teapot-brass").set("material.shininess", 120)
+    teapot = lightlab.load("teapot-brass").set("material.shininess", 120)
     pixels = teapot.render(320, 240)
     print(f"teapot: {pixels.shape}, mean level {pixels.mean():.1f}")
     teapot.save(out / "teapot.png", 320, 240)
@@ -30,14 +30,14 @@ def main(out: Path) -> None:
     # 2. A scene built in code: a mesh file (made here with trimesh) on a floor.
     mesh_file = out / "capsule.stl"
     trimesh.creation.capsule(height=1.0, radius=0.5).export(mesh_file)
-    part = api.mesh_object(mesh_file, material=api.Material(kd=(0.2, 0.45, 0.8),
+    part = lightlab.mesh_object(mesh_file, material=lightlab.Material(kd=(0.2, 0.45, 0.8),
                                                        ks=(0.6, 0.6, 0.6), shininess=60.0),
-                           transform=api.Transform(rotation=(90.0, 0.0, 50.0)))
-    floor = api.SceneObject(mesh="plane", transform=api.Transform(position=(0.0, -1.0, 0.0),
+                           transform=lightlab.Transform(rotation=(90.0, 0.0, 50.0)))
+    floor = lightlab.SceneObject(mesh="plane", transform=lightlab.Transform(position=(0.0, -1.0, 0.0),
                                                                   scale=(3.0, 1.0, 3.0)))
-    lamp = api.Light(type=api.LightType.POINT, position=(1.5, 2.0, 2.0))
-    scene = api.build(part, floor, lights=[lamp], title="A capsule from a file",
-                      shading=api.Shading(frequency=api.Frequency.PHONG))
+    lamp = lightlab.Light(type=lightlab.LightType.POINT, position=(1.5, 2.0, 2.0))
+    scene = lightlab.build(part, floor, lights=[lamp], title="A capsule from a file",
+                      shading=lightlab.Shading(frequency=lightlab.Frequency.PHONG))
     scene.save(out / "capsule.png", 320, 240)
     ref = scene.reference(96, 72)
     inside = ref.interior(margin=1)  # away from silhouettes, where pixels straddle edges
