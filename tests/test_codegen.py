@@ -85,12 +85,10 @@ def _function(source: str, name: str) -> str:
 
 def test_course_init_is_light_c() -> None:
     """The code view's C for course-init is light.c's init(), display() and
-    reshape(): the same calls in the same order with the same numbers, but
-    for glOrtho's near and far (the lab's eye sits at z = 5, light.c's at 0;
-    the same depth range of the scene)."""
+    reshape(): the same calls in the same order with the same numbers, glOrtho's
+    near and far included (a teacher holds the book's listing beside it)."""
     ours = fixed_function_c(presets.load(PRESETS / "course-init.toml"))
     light_c = (Path(__file__).parent / "light_c.c").read_text()
     assert _function(ours, "init") == _function(light_c, "init")
     assert _function(ours, "display") == _function(light_c, "display")
-    shifted = _function(ours, "reshape").replace("-4.9, 15.0", "-10.0, 10.0")
-    assert shifted == _function(light_c, "reshape")
+    assert _function(ours, "reshape") == _function(light_c, "reshape")

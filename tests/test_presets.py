@@ -70,3 +70,67 @@ def test_defaults_are_opengls() -> None:
     scene = presets.loads("")
     assert scene == Scene()
     assert scene.lights[0].direction == (0.0, 0.0, -1.0)  # GL_POSITION (0, 0, 1, 0)
+
+
+def _outline_seen(renderer: Renderer, scene: Scene) -> float:
+    """The fraction of the objects' outline pixels (object pixels beside the
+    background) that differ from the background by at least 8/255: what the
+    class sees of an object's shape. Where the object is comes from its
+    silhouette: the same object glowing white (emission only) on black."""
+    import dataclasses
+
+    from app.model.scene import Material
+
+    size = 128
+    drawn = renderer.render_image(scene, size, size).astype(int)
+    glowing = dataclasses.replace(scene, background=(0.0, 0.0, 0.0), objects=tuple(
+        dataclasses.replace(o, material=Material(ka=(0.0,) * 3, kd=(0.0,) * 3, ks=(0.0,) * 3,
+                                                 emission=(1.0,) * 3)) for o in scene.objects))
+    background = renderer.render_image(glowing, size, size).max(axis=-1) == 0
+    beside = np.zeros_like(background)
+    beside[1:-1, 1:-1] = (background[:-2, 1:-1] | background[2:, 1:-1]
+                          | background[1:-1, :-2] | background[1:-1, 2:])
+    outline = ~background & beside
+    assert outline.sum() > 20, "the object is in the picture"
+    own = np.round(np.asarray(scene.background) * 255.0)
+    return float((np.abs(drawn[outline] - own).max(axis=-1) >= 8).mean())
+
+
+@pytest.mark.parametrize("path", sorted(PRESETS.glob("*.toml")), ids=lambda p: p.stem)
+def test_every_objects_outline_shows_against_the_background(renderer: Renderer,
+                                                            path: Path) -> None:
+    """diffuse-lambert on black showed the class a half-moon: an unlit side as
+    dark as the background has no outline. Each object but a floor (a plane
+    may fade out where no light reaches, as a spot's floor does) and a glass
+    (it shows what lies behind it: on black, black) is drawn
+    alone, with the preset's lights (the lab's lighting has no shadows, so it
+    is lit the same), and at least 95 % of its outline must show."""
+    import dataclasses
+
+    scene = presets.load(path)
+    for i, obj in enumerate(scene.objects):
+        if obj.mesh == "plane" or max(obj.material.transmission) > 0.0:
+            continue
+        alone = dataclasses.replace(scene, objects=(obj,))
+        seen = _outline_seen(renderer, alone)
+        assert seen >= 0.95, f"{path.stem}: object {i}: {seen:.0%} of its outline shows"
+
+
+def test_the_outline_check_sees_a_half_moon(renderer: Renderer) -> None:
+    """The control: diffuse-lambert drawn on black, as it was, fails the check."""
+    import dataclasses
+
+    scene = presets.load(PRESETS / "diffuse-lambert.toml")
+    assert _outline_seen(renderer, dataclasses.replace(scene, background=(0.0, 0.0, 0.0))) < 0.8
+
+
+def test_the_lab_opens_on_a_scene_without_an_energy_warning() -> None:
+    """The Material panel warns in orange where kd + ks > 1; the default scene,
+    the first thing a class sees, must not start with a warning to explain."""
+    from app.cli import DEFAULT_PRESET
+    from app.model.materials import energy_excess
+
+    scene = presets.load(PRESETS / f"{DEFAULT_PRESET}.toml")
+    for obj in scene.objects:
+        kd, ks = np.asarray(obj.material.kd), np.asarray(obj.material.ks)
+        assert (kd + ks <= 1.0).all() and energy_excess(obj.material) == ()

@@ -33,6 +33,14 @@ PAGE_MARGIN = 0.04  # of the page's width, around everything
 LABEL_GAP_PX = 6
 
 
+def shown_labels(scene: Scene, labels: Sequence[str] = ()) -> tuple[str, ...]:
+    """The texts under the objects: a lecture step's own, else the scene's
+    (each object's `label`, as specular-falloff names its n)."""
+    if any(labels):
+        return tuple(labels)
+    return tuple(obj.label for obj in scene.objects)
+
+
 def label_anchors(scene: Scene, width: int, height: int) -> list[tuple[float, float] | None]:
     """Where each object's label goes, in pixels from the top left: centred
     under the object's lowest point on screen (its bounding box's corners
@@ -75,7 +83,7 @@ def draw_labels(pixels: np.ndarray, scene: Scene, labels: Sequence[str]) -> np.n
 
 def step_picture(step: Step, draw: Draw, size: tuple[int, int] = PICTURE_SIZE) -> np.ndarray:
     """The step as the class sees it: its scene (the motion's start) and its labels."""
-    return draw_labels(draw(step.scene, *size), step.scene, step.labels)
+    return draw_labels(draw(step.scene, *size), step.scene, shown_labels(step.scene, step.labels))
 
 
 def step_png(lecture: Lecture, step: Step, pixels: np.ndarray) -> bytes:

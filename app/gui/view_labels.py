@@ -13,7 +13,7 @@ from collections.abc import Sequence
 import numpy as np
 from imgui_bundle import imgui
 
-from app.content.slides import label_anchors
+from app.content.slides import label_anchors, shown_labels
 from app.gui import instruments, picking, widgets
 from app.gui.instruments import SplitMode, TermMode
 from app.gui.state import AppState
@@ -47,14 +47,16 @@ def _anchors(scene: Scene, width: int, height: int) -> list[tuple[float, float] 
 
 def _object_labels(state: AppState, draw_list: imgui.ImDrawList, ox: float, oy: float,
                    width: int, height: int) -> None:
-    """A lecture's labels ("n = 5"), each under its object, in the type the
-    slides use (app.content.slides draws the same labels into their pictures)."""
-    if not state.labels:
+    """A lecture's labels or the scene's own ("n = 5"), each under its object,
+    in the type the slides use (app.content.slides draws the same labels into
+    their pictures)."""
+    texts = shown_labels(state.scene, state.labels)
+    if not any(texts):
         return
     imgui.push_font(None, imgui.get_style().font_size_base * LABEL_SCALE)
     white = imgui.get_color_u32(imgui.ImVec4(1.0, 1.0, 1.0, 1.0))
     view = (ox, oy, ox + width, oy + height)
-    for text, at in zip(state.labels, _anchors(state.scene, width, height), strict=False):
+    for text, at in zip(texts, _anchors(state.scene, width, height), strict=False):
         if text and at is not None:
             half = imgui.calc_text_size(text).x / 2.0
             label(draw_list, ox + at[0] - half, oy + at[1], white, text, inside=view)

@@ -140,6 +140,9 @@ class SceneObject:
     hash: str = ""
     crease_angle: float = 30.0
     keep_size: bool = False
+    # Text the view and the slides print under the object ("n = 5"): what a
+    # side-by-side preset compares, named where the class sees it. "": none.
+    label: str = ""
 
 
 @dataclass(frozen=True)

@@ -29,6 +29,7 @@ from app.model.limits import COLOUR_FIELDS, DIRECTION_FIELDS, MIN_SCALE, range_o
 from app.model.scene import MAX_LIGHTS, Camera, LightType, Projection, Scene, SceneObject
 
 MAX_OBJECTS = 64
+MAX_LABEL = 40  # an object's label is printed under it in the view: a few words
 MAX_PRESET_BYTES = 1 << 20
 # Lists whose length is checked before any item is converted.
 MAX_ITEMS = {"lights": MAX_LIGHTS, "objects": MAX_OBJECTS}
@@ -95,6 +96,10 @@ def check(scene: Scene, source: str) -> None:
         raise PresetError(source, "objects", f"at most {MAX_OBJECTS} objects")
     for i, obj in enumerate(scene.objects):
         key = f"objects[{i}]"
+        if len(obj.label) > MAX_LABEL or not obj.label.isprintable():
+            raise PresetError(source, f"{key}.label", f"expected one line of at most {MAX_LABEL} "
+                              f"characters, got {len(obj.label)}" + ("" if obj.label.isprintable()
+                                                                    else " with a control character"))
         for k, s in enumerate(obj.transform.scale):
             if s < MIN_SCALE:
                 raise PresetError(
