@@ -97,9 +97,10 @@ def check(scene: Scene, source: str) -> None:
     for i, obj in enumerate(scene.objects):
         key = f"objects[{i}]"
         if len(obj.label) > MAX_LABEL or not obj.label.isprintable():
-            raise PresetError(source, f"{key}.label", f"expected one line of at most {MAX_LABEL} "
-                              f"characters, got {len(obj.label)}" + ("" if obj.label.isprintable()
-                                                                    else " with a control character"))
+            why = "a control character" if not obj.label.isprintable() else \
+                f"{len(obj.label)} characters"
+            raise PresetError(source, f"{key}.label",
+                              f"expected one line of at most {MAX_LABEL} characters, got {why}")
         for k, s in enumerate(obj.transform.scale):
             if s < MIN_SCALE:
                 raise PresetError(
