@@ -385,7 +385,10 @@ class Lab:
         try:
             path = screenshots.next_path(self.screenshot_dir)
             pixels = viewport.screenshot_pixels(state.scene, size[0], size[1])
-            save_png(path, pixels, state.scene)
+            # The picture carries its scene: an edited preset's is titled as
+            # an edit, as Save As titles it, so that reopened it claims nothing
+            # untrue ("light.c, exactly") of the edit.
+            save_png(path, pixels, documents.retitled(state, path))
         except (ImageWriteError, OSError) as e:
             state.status = f"Screenshot not saved: {e}"
             return None

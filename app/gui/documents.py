@@ -146,9 +146,10 @@ def save_to(state: AppState, path: Path, *, replace: bool = False) -> bool:
 
 
 def retitled(state: AppState, path: Path) -> Scene:
-    """The scene to save: an edited preset saved under a name of its own no
-    longer claims the preset's title and description ("The course's init():
-    ... exactly"), which would be untrue of the edit; it says what it is."""
+    """The scene to save or to carry in a screenshot: an edited preset saved
+    under a name of its own no longer claims the preset's title and
+    description ("The course's init(): ... exactly"), which would be untrue of
+    the edit; it says what it is."""
     scene, origin = state.scene, state.origin_scene
     if (state.preset_name is None or scene == origin or scene.title != origin.title
             or scene.description != origin.description):

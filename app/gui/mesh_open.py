@@ -6,9 +6,12 @@ from dataclasses import replace
 from pathlib import Path
 
 from app.geometry import mesh_files
+from app.geometry.object_placement import place_new
 from app.gui.state import AppState
 from app.model.scene import SceneObject
 from app.scenefiles.presets import MAX_OBJECTS, PresetError
+
+DEFAULT_ASPECT = 16 / 9  # before the view has been drawn once
 
 
 def add_mesh_file(state: AppState, path: Path) -> bool:
@@ -24,13 +27,18 @@ def add_mesh_file(state: AppState, path: Path) -> bool:
     except PresetError as e:
         state.status = f"Not added: {e}"
         return False
-    state.edit(replace(scene, objects=(*scene.objects, obj)))
+    # Beside the scene's objects and in view, not inside the sphere at the
+    # origin where every mesh is fitted (app.geometry.object_placement).
+    obj, camera = place_new(scene, obj, state.view_aspect or DEFAULT_ASPECT)
+    state.edit(replace(scene, objects=(*scene.objects, obj), camera=camera))
     state.selected_object = len(state.scene.objects) - 1
+    state.opened_files.append(path)
     normals = ("its own normals" if loaded.own_normals
                else f"smooth normals split at {obj.crease_angle:g} degrees")
     notes = f" ({'; '.join(loaded.notes)})" if loaded.notes else ""
+    framed = "; the camera framed to show it" if camera != scene.camera else ""
     state.status = (f"Added {path.name}: {len(loaded.mesh.triangles):,} triangles, "
-                    f"{normals}{notes}")
+                    f"{normals}{notes}{framed}")
     return True
 
 

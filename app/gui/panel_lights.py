@@ -133,6 +133,8 @@ def _editor(state: AppState, index: int) -> None:
         if changed and math.hypot(*d) > 1e-6:
             widgets.edit_light(state, index, "direction", direction=d)
         widgets.help_marker("The way the light travels; the renderer normalises it.")
+        if light.type is LightType.DIRECTIONAL:
+            _gl_position(state, index, light)
     if light.type is not LightType.AMBIENT:
         changed, amb = widgets.colour("Own ambient", light.ambient, "Light", "ambient",
                                       hdr=True)
@@ -155,6 +157,19 @@ def _editor(state: AppState, index: int) -> None:
             widgets.edit_light(state, index, "spot_exponent", spot_exponent=p)
         widgets.help_marker("Warn's model: I cos^p(gamma) inside the cutoff cone, 0 outside.")
     imgui.pop_id()
+
+
+def _gl_position(state: AppState, index: int, light: Light) -> None:
+    """The same light as the course's code gives it: GL_POSITION's (x, y, z)
+    with w = 0 points towards the light, minus the lab's Direction (a teacher
+    typing the slide's {1, 1, 1, 0} gets the slide's light). One undo key with
+    Direction: both edit the one field."""
+    towards = (0.0 - light.direction[0], 0.0 - light.direction[1], 0.0 - light.direction[2])
+    changed, typed = widgets.drag3("GL_POSITION, w = 0", towards, "Light", "direction", 0.01)
+    tooltips.tip("light.gl_position")
+    if changed and math.hypot(*typed) > 1e-6:
+        widgets.edit_light(state, index, "direction",
+                           direction=(0.0 - typed[0], 0.0 - typed[1], 0.0 - typed[2]))
 
 
 def _attenuation(state: AppState, index: int, light: Light) -> None:

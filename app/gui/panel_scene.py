@@ -90,6 +90,8 @@ def _description(state: AppState) -> None:
 def _recent(state: AppState, recent: RecentFiles) -> None:
     """The recent files, newest first; one no longer there is said so, in the
     status line, and dropped from the list."""
+    while state.opened_files:
+        recent.note(state.opened_files.pop(0))
     recent.note(state.path)
     imgui.set_next_item_width(-1)
     shown = f"Recent files ({len(recent.paths)})" if recent.paths else "Recent files (none yet)"

@@ -92,6 +92,9 @@ class AppState:
     show_heatmap: bool = False  # the view shows the measured error's heat map
     want_exit_dialog: bool = False
     want_lecture: tuple[Path, int] | None = None  # a lecture file and its step (from 1) to open
+    # Files opened that are not the document: a mesh added to the scene, for
+    # the recent files (which note the document itself, state.path, too).
+    opened_files: list[Path] = field(default_factory=list)
     want_lecture_closed: bool = False
     # While a lecture's step is on show: "Lighting, step 3 of 24" (the picker and title say it).
     lecture_label: str | None = None

@@ -36,7 +36,12 @@ TIPS: dict[str, str] = {
     "light.intensity": "Scales Ld and Ls: Ld = Ls = colour·intensity",
     "light.position": "Where a point or spot light is: L = normalize(position - P), and "
                       "d = |position - P| in att",
-    "light.direction": "The way a directional light travels: L = -direction (normalised)",
+    "light.direction": "The way a directional light travels: L = -direction (normalised). "
+                       "OpenGL's GL_POSITION (x, y, z, 0) is the opposite: towards the light",
+    "light.gl_position": "glLightfv(GL_LIGHTi, GL_POSITION, {x, y, z, 0}), as the course's "
+                         "code writes it: w = 0 makes (x, y, z) the direction towards the "
+                         "light, minus Direction. light.c's {1, 1, 1, 0} is Direction "
+                         "(-1, -1, -1)",
     "light.axis": "The spot's axis D: spot = max(-L·D, 0)^p inside the cutoff cone",
     "light.ambient": "La: this light's own ambient, in att·spot·La·ka",
     "light.kc": "kc: constant term of att = 1 / (kc + kl·d + kq·d²)",

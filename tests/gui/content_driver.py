@@ -47,10 +47,16 @@ def step_drop_mesh(ctx: Ctx, lab: Lab, out: Path) -> dict[str, Any]:
     mesh.vertex_normals  # noqa: B018 - so the export carries them
     mesh.export(path)
     before = len(lab.state.scene.objects)
+    camera = lab.state.scene.camera
+    np.save(out / "before-drop-view.npy", view_pixels(ctx, lab))
     dropped = drop_files(lab, [path])
     ctx.yield_(3)
     added = len(lab.state.scene.objects) - before
     status = lab.state.status
+    # What the class sees the moment it is added, and where it was put.
+    np.save(out / "dropped-view.npy", view_pixels(ctx, lab))
+    (out / "dropped-scene.toml").write_text(presets.dumps(lab.state.scene))
+    recent = [str(p) for p in lab.recent.paths]
     # Only the dropped mesh, tilted to show its lobes: Remove the sphere.
     lab.state.selected_object = 0
     ctx.set_ref("//Controls")
@@ -58,14 +64,15 @@ def step_drop_mesh(ctx: Ctx, lab: Lab, out: Path) -> dict[str, Any]:
     ctx.item_click("**/Remove object")
     ctx.yield_(3)
     obj = lab.state.scene.objects[0]
-    lab.state.edit(replace(lab.state.scene, objects=(replace(
-        obj, transform=replace(obj.transform, rotation=(-60.0, 20.0, 0.0))),)))
+    lab.state.edit(replace(lab.state.scene, camera=camera, objects=(replace(
+        obj, transform=replace(obj.transform, position=(0.0, 0.0, 0.0),
+                               rotation=(-60.0, 20.0, 0.0))),)))
     lab.state.selected_object = 0
     ctx.yield_(5)
     pixels = view_pixels(ctx, lab)
     np.save(out / "mesh-view.npy", pixels)
     (out / "mesh-scene.toml").write_text(presets.dumps(lab.state.scene))
-    return {"dropped": dropped, "added": added, "status": status,
+    return {"dropped": dropped, "added": added, "status": status, "recent": recent,
             "mesh": lab.state.scene.objects[0].mesh,
             "path": lab.state.scene.objects[0].path, "objects": len(lab.state.scene.objects)}
 

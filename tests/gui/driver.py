@@ -120,10 +120,12 @@ def step_screenshot(ctx: Ctx, lab: Lab, out: Path) -> dict[str, Any]:
     shot = lab.last_screenshot
     scene_file = out / "scene-at-screenshot.toml"
     scene_file.write_text(presets.dumps(state.scene))
+    preset_title = load_preset(state.preset_name).title if state.preset_name else None
     view_file = out / "view-with-glyphs.npy"
     np.save(view_file, view)
     result = {"path": str(shot.resolve()) if shot else None, "scene": str(scene_file),
-              "view": str(view_file), "status": state.status}
+              "view": str(view_file), "status": state.status, "preset": state.preset_name,
+              "preset_title": preset_title}
     # A folder that cannot be made (a file is in the way): a status, not a crash.
     blocker = out / "blocker"
     blocker.write_text("")
@@ -164,8 +166,10 @@ def step_reopen(ctx: Ctx, lab: Lab, out: Path) -> dict[str, Any]:
     _open_by_typing(ctx, bad)
     bad_status, bad_kept = state.status, state.scene == before_bad
     _open_by_typing(ctx, shot) if shot else None
-    return {"restored": state.scene == expected, "status": state.status,
-            "bad_status": bad_status, "bad_kept_scene": bad_kept}
+    same = replace(state.scene, title=expected.title, description=expected.description)
+    return {"restored": same == expected, "status": state.status,
+            "bad_status": bad_status, "bad_kept_scene": bad_kept, "title": state.scene.title,
+            "picker": state.document_label(long=True)}
 
 
 def _open_by_typing(ctx: Ctx, path: Path) -> None:

@@ -41,6 +41,32 @@ def test_a_dropped_mesh_file_is_added_and_drawn_as_render_draws_it(
     assert (off > 2).mean() < 0.002, "the window shows what lightlab render draws"
 
 
+def test_a_dropped_mesh_lands_beside_the_scene_in_view(run: dict[str, Any],
+                                                      renderer: Renderer) -> None:
+    """Every mesh is fitted into the unit sphere at the origin, where the
+    preset's sphere is: it must be put beside it, where the class sees it, and
+    the file joins the recent files."""
+    import dataclasses
+
+    data = step(run, "drop_mesh")
+    out = Path(run["_out"])
+    scene = presets.loads((out / "dropped-scene.toml").read_text())
+    view = np.load(out / "dropped-view.npy").astype(int)
+    h, w = view.shape[:2]
+    # The view as drawn equals the scene, and the mesh alone covers a good part
+    # of it where the rest of the scene does not: beside the sphere, not in it.
+    assert np.abs(view - renderer.render_image(scene, w, h).astype(int)).max() <= 2
+    without = dataclasses.replace(scene, objects=scene.objects[:-1])
+    only = dataclasses.replace(scene, objects=scene.objects[-1:], background=(0.0, 0.0, 0.0))
+    mesh_px = renderer.render_image(only, w, h).max(axis=-1) > 10
+    rest_px = (renderer.render_image(dataclasses.replace(without, background=(1.0, 0.0, 1.0)),
+                                     w, h).astype(int) != [255, 0, 255]).any(axis=-1)
+    free = mesh_px & ~rest_px
+    assert free.mean() > 0.03, f"only {free.mean():.1%} of the view shows the mesh"
+    assert (mesh_px & rest_px).sum() < 0.1 * mesh_px.sum(), "it hides behind nothing"
+    assert data["recent"] and data["recent"][0].endswith("bunny.obj")
+
+
 def test_the_sweep_dialog_writes_a_sheet_of_the_current_scene(run: dict[str, Any]) -> None:
     data = step(run, "sweep_dialog")
     assert len(data["sheets"]) == 1 and "Sweep sheet of 7 tiles" in data["status"]

@@ -92,11 +92,22 @@ def test_unwritable_screenshot_folder_is_reported(lab_run: dict[str, Any]) -> No
 
 
 def test_screenshot_reopens_to_the_same_scene(lab_run: dict[str, Any]) -> None:
-    shot = Path(step(lab_run, "screenshot")["path"])
-    scene = presets.load(lab_run["screenshot"]["scene"])
-    assert load_scene_from_png(shot) == scene
+    """The scene comes back; an edited preset's picture is titled as the edit
+    (as Save As titles it), never with the preset's own claims."""
+    import dataclasses
+
+    taken = step(lab_run, "screenshot")
+    shot = Path(taken["path"])
+    scene = presets.load(taken["scene"])
+    carried = load_scene_from_png(shot)
+    assert dataclasses.replace(carried, title=scene.title,
+                               description=scene.description) == scene
+    assert taken["preset"] and carried.title == f"{shot.stem}: edited from the " \
+        f"{taken['preset']} preset"
     data = step(lab_run, "reopen")
     assert data["restored"], data["status"]
+    assert data["title"] == carried.title
+    assert taken["preset_title"] not in data["picker"], data["picker"]
     assert data["bad_kept_scene"] and data["bad_status"].startswith("Not opened:")
 
 
