@@ -49,8 +49,8 @@ def place_new(scene: Scene, obj: SceneObject, aspect: float) -> tuple[SceneObjec
     sides = [(right, 1.0), (-right, 1.0), (up, VERTICAL_COST), (-up, VERTICAL_COST)]
     at = _nearest_side(middle, sides, others, margin)
     offset = at - alone.centre
-    moved = replace(obj, transform=replace(obj.transform, position=tuple(
-        float(obj.transform.position[k] + offset[k]) for k in range(3))))
+    moved = replace(obj, transform=replace(
+        obj.transform, position=_vec(np.asarray(obj.transform.position) + offset)))
     placed = Bounds(alone.low + offset, alone.high + offset, alone.radius)
     if _all_in_view(cam, aspect, [placed]):
         return moved, cam
