@@ -67,6 +67,9 @@ TITLE = "Lighting Lab"
 PANEL_EM = 27.0  # the side panel's width in font heights
 VIEW_WINDOW = "3D view"
 PANEL_WINDOW = "Controls"
+PANEL_EDGE_WINDOW = "##panel edge"
+MIN_PANEL_EM = 18.0  # a narrower panel cuts its sliders' labels
+MAX_PANEL_SHARE = 0.8  # of the window's width: the view keeps a fifth
 STATUS_WINDOW = "Status"
 # Frames per second with nothing happening. hello_imgui wakes at once on any
 # input, so this only paces the idle redraws; each costs a whole window on a
@@ -194,6 +197,9 @@ class Lab:
 
     def confirm_exit(self) -> bool:
         # Called outside the ImGui frame: only raise a flag, the frame asks.
+        if self.exercise.dirty:  # an unsaved answer: the Exercise window asks about it
+            self.exercise.window_open = self.exercise.asking_close = True
+            return False
         if not self.state.unsaved_work:  # a camera moved is not work to lose
             return True
         self.state.want_exit_dialog = True
@@ -229,7 +235,8 @@ class Lab:
         # Presenting, the panel shows only what a lecture step's instruments need.
         presented = self.desk.presented_sections() if state.presentation else ()
         panel_w = 0.0 if state.presentation and not presented else min(
-            hello_imgui.em_size(PANEL_EM), display.x * 0.5)
+            hello_imgui.em_size(state.panel_em or PANEL_EM),
+            display.x * (MAX_PANEL_SHARE if state.panel_em else 0.5))
         # A lecture's caption has a band of its own under the view: never over the object.
         caption_h = min(panel_lecture.caption_height(self.desk.player, display.x - panel_w),
                         display.y * 0.4)
@@ -240,6 +247,8 @@ class Lab:
             self._panel_window(view_w, panel_w, view_h + caption_h, presented)
         self.desk.probe(state, self.viewport.size if self.viewport is not None else (0, 0))
         self._view_window(view_w, view_h)
+        if panel_w > 0.0:
+            self._panel_edge(view_w, view_h + caption_h, display.x)
         self.desk.caption_window(view_h, view_w, caption_h)
         if not state.presentation:
             self._status_window(display.y - status_h, display.x, status_h)
@@ -288,6 +297,30 @@ class Lab:
             self.viewport.show(self.state, max(int(w), 1), max(int(h), 1), self.frame_ms)
         imgui.end()
         imgui.pop_style_var(2)
+
+    def _panel_edge(self, x: float, h: float, display_w: float) -> None:
+        """The side panel's left edge, dragged to make it wider (the Code view's
+        long lines at 2x) or narrower: a grip window of its own over the view's
+        edge, so that the drag is not the camera's orbit."""
+        grip = hello_imgui.em_size(0.5)
+        imgui.set_next_window_pos(imgui.ImVec2(x - grip / 2, 0))
+        imgui.set_next_window_size(imgui.ImVec2(grip, h))
+        imgui.push_style_var(imgui.StyleVar_.window_padding, imgui.ImVec2(0, 0))
+        imgui.begin(PANEL_EDGE_WINDOW, None, NO_DECORATION | imgui.WindowFlags_.no_background)
+        imgui.invisible_button("##panel-edge", imgui.ImVec2(grip, h))
+        if imgui.is_item_hovered() or imgui.is_item_active():
+            imgui.set_mouse_cursor(imgui.MouseCursor_.resize_ew)
+            colour = imgui.get_color_u32(imgui.Col_.separator_hovered)
+            imgui.get_window_draw_list().add_line(imgui.ImVec2(x, 0), imgui.ImVec2(x, h), colour,
+                                                  max(2.0, grip / 3))
+        if imgui.is_item_active():
+            em = hello_imgui.em_size(1.0)
+            width = display_w - imgui.get_io().mouse_pos.x
+            width = min(max(width, MIN_PANEL_EM * em), display_w * MAX_PANEL_SHARE)
+            self.state.panel_em = width / em
+        imgui.set_item_tooltip("Drag to widen or narrow the panel")
+        imgui.end()
+        imgui.pop_style_var()
 
     def _panel_window(self, x: float, w: float, h: float, only: tuple[str, ...] = ()) -> None:
         """The side panel's sections; with `only`, just those, held open."""

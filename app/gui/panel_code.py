@@ -50,10 +50,64 @@ def draw(state: AppState, sources: tuple[str, str, str] | None) -> None:
             if title.startswith("GLSL") and sources is not None:
                 imgui.same_line()
                 imgui.text_disabled(f"variant: {sources[0]}")
+            imgui.same_line()
+            _, state.code_wrap = imgui.checkbox(f"Wrap lines##{title}", state.code_wrap)
+            imgui.set_item_tooltip("Long lines continue on the next one, indented, instead "
+                                   "of running past the panel's edge (which scrolls sideways: "
+                                   "the scroll bar, or Shift + the wheel)")
             state.code_view_text = text
-            with fonts.monospace():
-                imgui.input_text_multiline(f"##{title}", text,
-                                           imgui.ImVec2(-1, hello_imgui.em_size(22.0)),
-                                           imgui.InputTextFlags_.read_only)
+            _code_box(title, text, state.code_wrap)
             imgui.end_tab_item()
     imgui.end_tab_bar()
+
+
+def _code_box(title: str, text: str, wrap: bool) -> None:
+    """The code in a scrolling box of its own. A line wider than the panel
+    (light.c's glOrtho at 2x) either scrolls sideways (a horizontal scroll
+    bar; Shift + wheel) or wraps, each continuation indented under its line:
+    a read-only text field, as it was, could neither and cut lines mid-token."""
+    with fonts.monospace():
+        imgui.begin_child(f"##code-{title}", imgui.ImVec2(-1, hello_imgui.em_size(22.0)),
+                          imgui.ChildFlags_.borders,
+                          0 if wrap else imgui.WindowFlags_.horizontal_scrollbar)
+        if wrap:
+            for line in text.splitlines() or [""]:
+                _wrapped_line(line)
+        else:
+            imgui.text_unformatted(text)
+        imgui.end_child()
+
+
+def _wrapped_line(line: str) -> None:
+    """One line of code wrapped at the box's edge; its continuations start
+    under the line's own indentation plus two characters."""
+    body = line.lstrip(" ")
+    indent = imgui.calc_text_size(" " * (len(line) - len(body) + 2)).x if body else 0.0
+    width = imgui.get_content_region_avail().x
+    first = True
+    while True:
+        room = max(width - (0.0 if first else indent), imgui.calc_text_size("MMMM").x)
+        cut = _fitting(line, room)
+        if not first:
+            imgui.set_cursor_pos_x(imgui.get_cursor_pos_x() + indent)
+        imgui.text_unformatted(line[:cut])
+        line, first = line[cut:], False
+        if not line:
+            return
+
+
+def _fitting(line: str, room: float) -> int:
+    """How many characters of `line` fit in `room` pixels (at least one), cut
+    after a space or a comma where one is near the edge, never mid-token when
+    it can be helped."""
+    if imgui.calc_text_size(line).x <= room:
+        return len(line)
+    low, high = 1, len(line)
+    while low < high:  # the longest prefix that fits
+        mid = (low + high + 1) // 2
+        if imgui.calc_text_size(line[:mid]).x <= room:
+            low = mid
+        else:
+            high = mid - 1
+    breaks = [i + 1 for i, ch in enumerate(line[:low]) if ch in " ,(" and i + 1 > low // 2]
+    return breaks[-1] if breaks else low

@@ -37,6 +37,7 @@ from app.gui.state import AppState
 from app.teaching.probe import probe
 
 WINDOW = "Exercise"
+CLOSE_POPUP = "Unsaved answer###exercise-close"
 RECHECK_AFTER_S = 0.8  # quiet typing time before the text is graded again
 POLL_S = 0.5  # how often the file on disk is looked at
 TIME_LIMIT_S = 30.0
@@ -66,6 +67,7 @@ class ExercisePanel:
         self.path_text = ""
         self.path: Path | None = None
         self.window_open = False
+        self.asking_close = False  # the window's X was pressed with unsaved edits
         self.editor: ed.TextEditor | None = None
         self.disk_text = ""  # the file's text as last loaded or saved
         self._disk_stamp: tuple[float, int] | None = None
@@ -305,7 +307,10 @@ class ExercisePanel:
         if imgui.button("Window##exercise"):
             self.window_open = True
         if self.grade is not None:
-            imgui.text_wrapped(f"Last check: {self.grade.status}")
+            # A check grades the editor's text: say so when the file holds other text.
+            unsaved = self.checked_text is not None and self.checked_text != self.disk_text
+            imgui.text_wrapped(f"Last check: {self.grade.status}"
+                               + (" (of the editor's unsaved text)" if unsaved else ""))
         if self.message:
             imgui.text_wrapped(self.message)
 
@@ -325,7 +330,12 @@ class ExercisePanel:
         imgui.set_next_window_bg_alpha(1.0)  # opaque: the panels behind would show through
         expanded, still_open = imgui.begin(f"{WINDOW}: {self.exercise.title}###{WINDOW}",
                                            self.window_open)
-        self.window_open = bool(still_open)
+        if not still_open and self.dirty:
+            # The window's X with an unsaved answer: the file still holds the
+            # last saved text, which `lightlab grade` reads. Ask, as the scene does.
+            self.asking_close = True
+        else:
+            self.window_open = bool(still_open)
         if expanded:
             left = imgui.get_content_region_avail().x * 0.5
             imgui.begin_child("##exercise-left", imgui.ImVec2(left, 0))
@@ -336,6 +346,37 @@ class ExercisePanel:
             self._draw_results_side()
             imgui.end_child()
         imgui.end()
+        self._draw_close_question()
+
+    def _draw_close_question(self) -> None:
+        """Save, discard or keep editing: closing never drops what the student typed."""
+        if self.asking_close:
+            imgui.open_popup(CLOSE_POPUP)
+            self.asking_close = False
+        opened, _ = imgui.begin_popup_modal(CLOSE_POPUP, None,
+                                            imgui.WindowFlags_.always_auto_resize)
+        if not opened:
+            return
+        where = self.path.name if self.path is not None else "the answer"
+        imgui.text(f"{where} has changes that are not saved.")
+        imgui.text_disabled("The file still holds the last saved text: that is what "
+                            "`lightlab grade` checks.")
+        if imgui.button("Save and close"):
+            if self.save():
+                self.window_open = False
+            imgui.close_current_popup()
+        imgui.same_line()
+        if imgui.button("Discard changes"):
+            # Back to the file's text: the editor, and what a check reports, agree with it.
+            self._editor().set_text(self.disk_text)
+            self._last_text, self.checked_text, self.grade = self.disk_text, None, None
+            self.message = f"Changes to {where} discarded"
+            self.window_open = False
+            imgui.close_current_popup()
+        imgui.same_line()
+        if imgui.button("Keep editing"):
+            imgui.close_current_popup()
+        imgui.end_popup()
 
     def _draw_editor_side(self) -> None:
         ex = self.exercise

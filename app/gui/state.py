@@ -85,6 +85,8 @@ class AppState:
     plot_marks: dict[str, tuple[float, float] | None] = field(default_factory=dict)
     code_view_text: str = ""  # the Code view's tab on show (for tests)
     code_tab: str = ""  # a Code view tab to bring to the front (a lecture step's), once
+    panel_em: float | None = None  # the side panel's width as dragged, in font heights
+    code_wrap: bool = False  # the Code view wraps long lines (else it scrolls sideways)
     code_lines: tuple[int, int] | None = None  # only these lines, numbered (a lecture step's)
     # Requests the frame loop carries out (they need GL or the window).
     want_screenshot: bool = False

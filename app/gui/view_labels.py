@@ -25,19 +25,24 @@ from app.teaching.termviews import COOLWARM
 BACKING = imgui.ImVec4(0.0, 0.0, 0.0, 0.72)
 PROBE_COLOUR = imgui.ImVec4(1.0, 1.0, 0.0, 1.0)
 LABEL_SCALE = 1.4  # a lecture's object labels, in UI font heights
+Box = tuple[float, float, float, float]  # x, y, width, height
 TERM_NAMES = {TermMode.N_DOT_L: "N·L", TermMode.R_DOT_V: "R·V", TermMode.N_DOT_H: "N·H"}
 
 
 def draw(state: AppState, ox: float, oy: float, width: int, height: int) -> None:
     draw_list = imgui.get_window_draw_list()
     scale = imgui.get_font_size() / 15.0
-    _probe(state, draw_list, ox, oy, width, height, scale)
-    _split(state, draw_list, ox, oy, width, height)
-    _term_key(state, draw_list, ox, oy, height, scale)
-    _object_labels(state, draw_list, ox, oy, width, height)
+    # Every text's box drawn this frame: the light markers, drawn last, slide
+    # along the view's edge clear of them (they covered the probe's angles).
+    taken: list[Box] = []
+    _probe(state, draw_list, ox, oy, width, height, scale, taken)
+    _split(state, draw_list, ox, oy, width, height, taken)
+    taken += _term_key(state, draw_list, ox, oy, height, scale)
+    _object_labels(state, draw_list, ox, oy, width, height, taken)
     if state.show_glyphs:
         for light_index, (x, y), colour in off_view_markers(state.scene, width, height):
-            _edge_marker(draw_list, ox, oy, width, height, x, y, colour, scale, light_index)
+            _edge_marker(draw_list, ox, oy, width, height, x, y, colour, scale, light_index,
+                         taken)
 
 
 @functools.lru_cache(maxsize=4)
@@ -46,7 +51,7 @@ def _anchors(scene: Scene, width: int, height: int) -> list[tuple[float, float] 
 
 
 def _object_labels(state: AppState, draw_list: imgui.ImDrawList, ox: float, oy: float,
-                   width: int, height: int) -> None:
+                   width: int, height: int, taken: list[Box]) -> None:
     """A lecture's labels or the scene's own ("n = 5"), each under its object,
     in the type the slides use (app.content.slides draws the same labels into
     their pictures)."""
@@ -59,7 +64,8 @@ def _object_labels(state: AppState, draw_list: imgui.ImDrawList, ox: float, oy: 
     for text, at in zip(texts, _anchors(state.scene, width, height), strict=False):
         if text and at is not None:
             half = imgui.calc_text_size(text).x / 2.0
-            label(draw_list, ox + at[0] - half, oy + at[1], white, text, inside=view)
+            taken.append(label(draw_list, ox + at[0] - half, oy + at[1], white, text,
+                               inside=view))
     imgui.pop_font()
 
 
@@ -68,9 +74,10 @@ def _rgba(rgb: Sequence[float]) -> imgui.ImVec4:
 
 
 def label(draw_list: imgui.ImDrawList, x: float, y: float, colour: int, text: str,
-          inside: tuple[float, float, float, float] | None = None) -> None:
+          inside: tuple[float, float, float, float] | None = None) -> Box:
     """Text at (x, y) on a dark box a little larger than it; moved inside the
-    rectangle `inside` (x0, y0, x1, y1: the view) where it would run out."""
+    rectangle `inside` (x0, y0, x1, y1: the view) where it would run out.
+    Returns the box drawn (x, y, width, height)."""
     pad = max(2.0, imgui.get_font_size() * 0.15)
     size = imgui.calc_text_size(text)
     if inside is not None:
@@ -80,9 +87,8 @@ def label(draw_list: imgui.ImDrawList, x: float, y: float, colour: int, text: st
                               imgui.ImVec2(x + size.x + pad, y + size.y + pad * 0.5),
                               imgui.get_color_u32(BACKING), pad)
     draw_list.add_text(imgui.ImVec2(x, y), colour, text)
+    return (x - pad, y - pad * 0.5, size.x + 2 * pad, size.y + pad)
 
-
-Box = tuple[float, float, float, float]  # x, y, width, height
 
 
 def spread(wanted: Sequence[Box], inside: tuple[float, float, float, float]) -> list[Box]:
@@ -104,7 +110,7 @@ def _overlap(a: Box, b: Box) -> bool:
 
 
 def _probe(state: AppState, draw_list: imgui.ImDrawList, ox: float, oy: float, width: int,
-           height: int, scale: float) -> None:
+           height: int, scale: float, taken: list[Box]) -> None:
     result = state.current_probe()
     if result is None or state.probe_pixel is None:
         return
@@ -137,18 +143,19 @@ def _probe(state: AppState, draw_list: imgui.ImDrawList, ox: float, oy: float, w
     # put their tips together: the labels must not print over each other.
     for (name, col), (x, y, _, _) in zip(names, spread(wanted, (ox, oy, ox + width, oy + height)),
                                          strict=True):
-        label(draw_list, x + pad, y + pad * 0.5, col, name)
+        taken.append(label(draw_list, x + pad, y + pad * 0.5, col, name))
     # The angles in the view's top left corner (below the split line's
     # names), where they cover no arrow.
     pad = imgui.get_font_size() * 0.6
     top = oy + pad + (imgui.get_font_size() * 1.6 if state.split_mode is not SplitMode.OFF
                       else 0.0)
-    label(draw_list, ox + pad, top, cross, instruments.angle_label(result, state.selected_light),
-          (ox, oy, ox + width, oy + height))
+    taken.append(label(draw_list, ox + pad, top, cross,
+                       instruments.angle_label(result, state.selected_light),
+                       (ox, oy, ox + width, oy + height)))
 
 
 def _split(state: AppState, draw_list: imgui.ImDrawList, ox: float, oy: float, width: int,
-           height: int) -> None:
+           height: int, taken: list[Box]) -> None:
     if state.split_mode is SplitMode.OFF or state.split_difference:
         return
     x = ox + state.split_x * width
@@ -159,14 +166,14 @@ def _split(state: AppState, draw_list: imgui.ImDrawList, ox: float, oy: float, w
     draw_list.add_line(imgui.ImVec2(x, oy), imgui.ImVec2(x, oy + height), white, thick)
     a, b = str(state.split_mode.value).split(" | ")
     gap = imgui.get_font_size() * 0.6
-    label(draw_list, x - gap - imgui.calc_text_size(a).x, oy + gap, white, a)
-    label(draw_list, x + gap, oy + gap, white, b)
+    taken.append(label(draw_list, x - gap - imgui.calc_text_size(a).x, oy + gap, white, a))
+    taken.append(label(draw_list, x + gap, oy + gap, white, b))
 
 
 def _term_key(state: AppState, draw_list: imgui.ImDrawList, ox: float, oy: float,
-              height: int, scale: float) -> None:
+              height: int, scale: float) -> list[Box]:
     """The false colours' key in a corner of the view, so the class can read
-    a term view without the panel (presentation mode)."""
+    a term view without the panel (presentation mode). Returns its box."""
     font = imgui.get_font_size()
     pad = font * 0.5
     x0, y1 = ox + pad, oy + height - pad
@@ -178,6 +185,7 @@ def _term_key(state: AppState, draw_list: imgui.ImDrawList, ox: float, oy: float
         draw_list.add_rect_filled(imgui.ImVec2(x0 - pad * 0.5, top - pad * 0.5),
                                   imgui.ImVec2(x0 + bar_w + pad * 0.5, y1 + pad * 0.5),
                                   imgui.get_color_u32(BACKING), pad * 0.5)
+        box = (x0 - pad * 0.5, top - pad * 0.5, bar_w + pad, y1 - top + pad)
         draw_list.add_text(imgui.ImVec2(x0, top), white, title)
         bar_top = top + font * 1.1
         step = bar_w / (len(COOLWARM) - 1)
@@ -201,9 +209,13 @@ def _term_key(state: AppState, draw_list: imgui.ImDrawList, ox: float, oy: float
                                   imgui.ImVec2(x0 + swatch + pad + w + pad * 0.5,
                                                y1 + pad * 0.5),
                                   imgui.get_color_u32(BACKING), pad * 0.5)
+        box = (x0 - pad * 0.5, top - pad * 0.5, swatch + pad + w + pad, y1 - top + pad)
         draw_list.add_rect_filled(imgui.ImVec2(x0, top), imgui.ImVec2(x0 + swatch, top + swatch),
                                   imgui.get_color_u32(_rgba(state.marker_colour)))
         draw_list.add_text(imgui.ImVec2(x0 + swatch + pad, top), white, text)
+    else:
+        return []
+    return [box]
 
 
 # ---------------------------------------------------------------- lights out of view
@@ -255,8 +267,10 @@ def off_view_markers(scene: Scene, width: int, height: int
 
 def _edge_marker(draw_list: imgui.ImDrawList, ox: float, oy: float, width: int, height: int,
                  dx: float, dy: float, colour: tuple[float, float, float], scale: float,
-                 light_index: int) -> None:
-    """A triangle just inside the view's edge, pointing out towards the light."""
+                 light_index: int, taken: list[Box]) -> None:
+    """A triangle just inside the view's edge, pointing out towards the light,
+    with its name; both slid along the edge, clear of every text in `taken`
+    (the probe's angles, another marker's name), which they join."""
     size = 14.0 * scale
     margin = size * 1.3
     cx, cy = width / 2.0, height / 2.0
@@ -265,6 +279,12 @@ def _edge_marker(draw_list: imgui.ImDrawList, ox: float, oy: float, width: int, 
     ty = (cy - margin) / abs(dy) if abs(dy) > 1e-9 else math.inf
     t = max(min(tx, ty), 0.0)
     x, y = ox + cx + dx * t, oy + cy + dy * t
+    text = f"light {light_index}"
+    tw = imgui.calc_text_size(text)
+    # The name beside the triangle, on its inner side, clear of it.
+    away = size * 0.6 + abs(dx) * tw.x / 2 + abs(dy) * tw.y / 2 + size * 0.3
+    view = (ox, oy, ox + width, oy + height)
+    x, y = _clear_spot(x, y, dx, dy, size, away, tw, view, taken)
     px, py = -dy, dx
     tip = imgui.ImVec2(x + dx * size, y + dy * size)
     left = imgui.ImVec2(x - dx * size * 0.3 + px * size * 0.6,
@@ -275,12 +295,37 @@ def _edge_marker(draw_list: imgui.ImDrawList, ox: float, oy: float, width: int, 
     dark = imgui.get_color_u32(BACKING)
     draw_list.add_triangle_filled(tip, left, right, col)
     draw_list.add_triangle(tip, left, right, dark, max(1.0, scale))
-    text = f"light {light_index}"
-    tw = imgui.calc_text_size(text)
-    # The name beside the triangle, on its inner side, clear of it.
-    away = size * 0.6 + abs(dx) * tw.x / 2 + abs(dy) * tw.y / 2 + size * 0.3
-    label(draw_list, x - dx * away - tw.x / 2, y - dy * away - tw.y / 2, col, text,
-          (ox, oy, ox + width, oy + height))
+    taken.append((x - size, y - size, 2 * size, 2 * size))
+    taken.append(label(draw_list, x - dx * away - tw.x / 2, y - dy * away - tw.y / 2, col, text,
+                       view))
+
+
+def _marker_boxes(x: float, y: float, dx: float, dy: float, size: float, away: float,
+                  tw: imgui.ImVec2) -> list[Box]:
+    """The triangle's and its name's boxes for a marker at (x, y)."""
+    pad = max(2.0, imgui.get_font_size() * 0.15)
+    lx, ly = x - dx * away - tw.x / 2, y - dy * away - tw.y / 2
+    return [(x - size, y - size, 2 * size, 2 * size),
+            (lx - pad, ly - pad, tw.x + 2 * pad, tw.y + 2 * pad)]
+
+
+def _clear_spot(x: float, y: float, dx: float, dy: float, size: float, away: float,
+                tw: imgui.ImVec2, view: tuple[float, float, float, float],
+                taken: list[Box]) -> tuple[float, float]:
+    """(x, y), or the nearest place along the view's edge from it, in steps of
+    a marker's size, where neither the triangle nor its name covers a text."""
+    margin = size * 1.3
+    # Along the edge the marker sits on: vertical on a side, horizontal on top or bottom.
+    on_side = abs(x - view[0] - margin) < 1.0 or abs(view[2] - margin - x) < 1.0
+    ex, ey = (0.0, 1.0) if on_side else (1.0, 0.0)
+    step = size * 1.2
+    for k in (0, 1, -1, 2, -2, 3, -3, 4, -4, 5, -5, 6, -6, 8, -8, 10, -10):
+        cx = min(max(x + ex * k * step, view[0] + margin), view[2] - margin)
+        cy = min(max(y + ey * k * step, view[1] + margin), view[3] - margin)
+        if not any(_overlap(a, b) for a in _marker_boxes(cx, cy, dx, dy, size, away, tw)
+                   for b in taken):
+            return cx, cy
+    return x, y  # a view too crowded: where it points, as before
 
 
 def keep_probe(state: AppState, before: tuple[int, int], after: tuple[int, int]) -> None:

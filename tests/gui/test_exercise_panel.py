@@ -41,6 +41,7 @@ def _drive(out: Path) -> int:
     from imgui_bundle import imgui
 
     from app.gui.runner import run_with_test
+    from tests.gui.screen import shown_text
     from tests.gui.steps_loop import start_lab
 
     lab = start_lab(out, "phong-full", chdir=True, warm_up=False)
@@ -158,6 +159,32 @@ def _drive(out: Path) -> int:
             results["shot_2x"] = shot("exercise-2x")
             lab.state.ui_scale = 1.0
             ctx.yield_(5)
+            # A student types, the check runs on the editor's text, and the
+            # window's X is pressed: nothing typed may go without a question.
+            saved_text = target.read_text()
+            ctx.mouse_move_to_pos(imgui.ImVec2(ex + 80, ey + 40))
+            ctx.mouse_click(0)
+            ctx.key_press(imgui.Key.mod_ctrl | imgui.Key.end)
+            ctx.key_chars("\n// my note")
+            results["unsaved_status"] = wait_for_grade(ctx)
+            results["unsaved_section"] = shown_text(ctx)
+            ctx.item_click("//###Exercise/#CLOSE")
+            ctx.yield_(3)
+            results["asked"] = {"window_open": panel.window_open, "buttons": [
+                b for b in ("Save and close", "Discard changes", "Keep editing")
+                if ctx.item_exists(f"//###exercise-close/{b}")]}
+            results["shot_asked"] = shot("exercise-close-asked")
+            ctx.item_click("//###exercise-close/Keep editing")
+            ctx.yield_(3)
+            results["kept"] = {"window_open": panel.window_open,
+                               "typed_kept": panel.text().rstrip().endswith("// my note"),
+                               "file_unchanged": target.read_text() == saved_text}
+            ctx.item_click("//###Exercise/#CLOSE")
+            ctx.yield_(3)
+            ctx.item_click("//###exercise-close/Save and close")
+            ctx.yield_(3)
+            results["saved_and_closed"] = {"window_open": panel.window_open,
+                                           "file": target.read_text()}
         except Exception:
             results["exception"] = traceback.format_exc()
 
@@ -239,6 +266,19 @@ def test_an_outside_change_reloads_and_a_compile_error_is_clickable(
     assert run["errors"] and "diffuse.glsl:3: error: syntax error" in run["errors"][0]
     line = int(run["errors"][0].split("diffuse.glsl:", 1)[1].split(":", 1)[0])
     assert run["cursor_after"] == line - 1 != run["cursor_before"]
+
+
+def test_closing_the_window_with_an_unsaved_answer_asks(run: dict[str, Any]) -> None:
+    """The X on the Exercise window asked nothing and dropped the typing,
+    while the panel said "Last check: pass" of a file that held other text."""
+    assert run["unsaved_status"] == "pass"
+    assert "Last check: pass (of the editor's unsaved text)" in run["unsaved_section"]
+    asked = run["asked"]
+    assert asked["window_open"], "the window stays while the question is open"
+    assert asked["buttons"] == ["Save and close", "Discard changes", "Keep editing"]
+    assert run["kept"] == {"window_open": True, "typed_kept": True, "file_unchanged": True}
+    closed = run["saved_and_closed"]
+    assert not closed["window_open"] and closed["file"].rstrip().endswith("// my note")
 
 
 def test_screenshots_at_1x_and_2x_exist(run: dict[str, Any]) -> None:
