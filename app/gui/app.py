@@ -307,6 +307,10 @@ class Lab:
         imgui.set_next_window_size(imgui.ImVec2(grip, h))
         imgui.push_style_var(imgui.StyleVar_.window_padding, imgui.ImVec2(0, 0))
         imgui.begin(PANEL_EDGE_WINDOW, None, NO_DECORATION | imgui.WindowFlags_.no_background)
+        # Above the panel it straddles, whichever window was brought forward
+        # last; never above a popup or a dialog.
+        if not imgui.is_popup_open("", imgui.PopupFlags_.any_popup_id):
+            imgui.internal.bring_window_to_display_front(imgui.internal.get_current_window())
         imgui.invisible_button("##panel-edge", imgui.ImVec2(grip, h))
         if imgui.is_item_hovered() or imgui.is_item_active():
             imgui.set_mouse_cursor(imgui.MouseCursor_.resize_ew)
