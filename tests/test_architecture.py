@@ -32,13 +32,13 @@ LAYERS: list[tuple[str, ...]] = [
     ("model",),        # the scene as data
     ("files",),        # the one write path (app/files.py)
     ("disk",),         # safe reads, PNG chunks, messages, file kinds
-    ("base",),         # arrays, resources, progress, version
+    ("base",),         # arrays, resources, progress, version, memo
 ]
 ROOT_UNITS = {
     "__init__": "base", "__main__": "entry", "cli": "entry", "api": "entry",
     "content_cli": "entry", "lecture_cli": "entry", "cli_args": "entry", "files": "files",
     "arrays": "base",
-    "resources": "base", "progress": "base", "version": "base",
+    "resources": "base", "progress": "base", "version": "base", "memo": "base",
 }
 MAX_LINES = 500
 # ModernGL constructors: whoever calls one owns a GL object, and only app/render may.
@@ -284,3 +284,22 @@ def test_the_private_use_check_sees_each_form() -> None:
             'monkeypatch.setattr("app.render.context._SHARED", [])\n')
     assert sorted(private_uses(ast.parse(code))) == [
         (2, "import _SHARED"), (3, "cli._cmd_check"), (6, "'app.render.context._SHARED'")]
+
+
+def test_last_result_answers_again_only_for_the_same_arguments() -> None:
+    """app.memo.last_result: the GUI's per-frame questions of one frozen
+    scene, answered once; a new (even equal) scene object is asked afresh."""
+    from app.memo import last_result
+
+    calls: list[object] = []
+
+    @last_result
+    def area(box: tuple[int, int], scale: float) -> float:
+        calls.append(box)
+        return box[0] * box[1] * scale
+
+    box = (3, 4)
+    assert area(box, 2.0) == area(box, 2.0) == 24.0 and len(calls) == 1
+    assert area(box, 3.0) == 36.0 and len(calls) == 2, "another number is another question"
+    other = tuple([3, 4])
+    assert other is not box and area(other, 3.0) == 36.0 and len(calls) == 3

@@ -29,6 +29,7 @@ from app.gui import (
     panel_camera,
     panel_code,
     panel_compare,
+    panel_edge,
     panel_energy,
     panel_exercise,
     panel_help,
@@ -58,18 +59,14 @@ from app.gui.recent import RecentFiles
 from app.gui.recorder import Recorder
 from app.gui.recovery import Recovery, RecoveryPrompt, leftovers
 from app.gui.section_scroll import SectionScroll
-from app.gui.state import SHOT_SIZES, AppState
+from app.gui.state import AppState
 from app.gui.viewport import Viewport
 from app.render.context import GL_REQUIRED, NoOpenGLError, window_context
-from app.scenefiles.images import ImageWriteError, save_png
 
 TITLE = "Lighting Lab"
 PANEL_EM = 27.0  # the side panel's width in font heights
 VIEW_WINDOW = "3D view"
 PANEL_WINDOW = "Controls"
-PANEL_EDGE_WINDOW = "##panel edge"
-MIN_PANEL_EM = 18.0  # a narrower panel cuts its sliders' labels
-MAX_PANEL_SHARE = 0.8  # of the window's width: the view keeps a fifth
 STATUS_WINDOW = "Status"
 # Frames per second with nothing happening. hello_imgui wakes at once on any
 # input, so this only paces the idle redraws; each costs a whole window on a
@@ -236,7 +233,7 @@ class Lab:
         presented = self.desk.presented_sections() if state.presentation else ()
         panel_w = 0.0 if state.presentation and not presented else min(
             hello_imgui.em_size(state.panel_em or PANEL_EM),
-            display.x * (MAX_PANEL_SHARE if state.panel_em else 0.5))
+            display.x * (panel_edge.MAX_PANEL_SHARE if state.panel_em else 0.5))
         # A lecture's caption has a band of its own under the view: never over the object.
         caption_h = min(panel_lecture.caption_height(self.desk.player, display.x - panel_w),
                         display.y * 0.4)
@@ -248,7 +245,7 @@ class Lab:
         self.desk.probe(state, self.viewport.size if self.viewport is not None else (0, 0))
         self._view_window(view_w, view_h)
         if panel_w > 0.0:
-            self._panel_edge(view_w, view_h + caption_h, display.x)
+            panel_edge.draw(state, view_w, view_h + caption_h, display.x)
         self.desk.caption_window(view_h, view_w, caption_h)
         if not state.presentation:
             self._status_window(display.y - status_h, display.x, status_h)
@@ -297,34 +294,6 @@ class Lab:
             self.viewport.show(self.state, max(int(w), 1), max(int(h), 1), self.frame_ms)
         imgui.end()
         imgui.pop_style_var(2)
-
-    def _panel_edge(self, x: float, h: float, display_w: float) -> None:
-        """The side panel's left edge, dragged to make it wider (the Code view's
-        long lines at 2x) or narrower: a grip window of its own over the view's
-        edge, so that the drag is not the camera's orbit."""
-        grip = hello_imgui.em_size(0.5)
-        imgui.set_next_window_pos(imgui.ImVec2(x - grip / 2, 0))
-        imgui.set_next_window_size(imgui.ImVec2(grip, h))
-        imgui.push_style_var(imgui.StyleVar_.window_padding, imgui.ImVec2(0, 0))
-        imgui.begin(PANEL_EDGE_WINDOW, None, NO_DECORATION | imgui.WindowFlags_.no_background)
-        # Above the panel it straddles, whichever window was brought forward
-        # last; never above a popup or a dialog.
-        if not imgui.is_popup_open("", imgui.PopupFlags_.any_popup_id):
-            imgui.internal.bring_window_to_display_front(imgui.internal.get_current_window())
-        imgui.invisible_button("##panel-edge", imgui.ImVec2(grip, h))
-        if imgui.is_item_hovered() or imgui.is_item_active():
-            imgui.set_mouse_cursor(imgui.MouseCursor_.resize_ew)
-            colour = imgui.get_color_u32(imgui.Col_.separator_hovered)
-            imgui.get_window_draw_list().add_line(imgui.ImVec2(x, 0), imgui.ImVec2(x, h), colour,
-                                                  max(2.0, grip / 3))
-        if imgui.is_item_active():
-            em = hello_imgui.em_size(1.0)
-            width = display_w - imgui.get_io().mouse_pos.x
-            width = min(max(width, MIN_PANEL_EM * em), display_w * MAX_PANEL_SHARE)
-            self.state.panel_em = width / em
-        imgui.set_item_tooltip("Drag to widen or narrow the panel")
-        imgui.end()
-        imgui.pop_style_var()
 
     def _panel_window(self, x: float, w: float, h: float, only: tuple[str, ...] = ()) -> None:
         """The side panel's sections; with `only`, just those, held open."""
@@ -413,24 +382,11 @@ class Lab:
     # ------------------------------------------------------------ actions
 
     def take_screenshot(self) -> Path | None:
-        """The 3D view without glyphs, offscreen through Renderer.render_image,
-        into a new file; the status line says where it went."""
-        state, viewport = self.state, self.viewport
-        if viewport is None:
+        """The 3D view without glyphs into a new file (app.gui.screenshots.take)."""
+        if self.viewport is None:
             return None
-        size = SHOT_SIZES[state.shot_size] or viewport.size
-        try:
-            path = screenshots.next_path(self.screenshot_dir)
-            pixels = viewport.screenshot_pixels(state.scene, size[0], size[1])
-            # The picture carries its scene: an edited preset's is titled as
-            # an edit, as Save As titles it, so that reopened it claims nothing
-            # untrue ("light.c, exactly") of the edit.
-            save_png(path, pixels, documents.retitled(state, path))
-        except (ImageWriteError, OSError) as e:
-            state.status = f"Screenshot not saved: {e}"
-            return None
-        self.last_screenshot = path
-        state.status = f"Screenshot {size[0]}x{size[1]} saved to {path.resolve()}"
+        path = screenshots.take(self.state, self.viewport, self.screenshot_dir)
+        self.last_screenshot = path or self.last_screenshot
         return path
 
     def reload_shaders(self) -> bool:

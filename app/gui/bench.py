@@ -57,10 +57,14 @@ def measure(preset: str = "phong-full", lights: int = 4, size: tuple[int, int] =
         env = {**os.environ, "DISPLAY": display,
                "PYTHONPATH": os.pathsep.join(filter(None, [str(root),
                                                             os.environ.get("PYTHONPATH")]))}
+        # The yardstick before and after the lab, its faster run kept: the
+        # machine's pace drifts, and both sides of the lab's run see it.
+        yard = [_yardstick(env, preset, size, seconds)]
         started = time.time()
         proc = subprocess.run([sys.executable, "-m", "app.gui.bench", "--child", args],
                               env=env, capture_output=True, text=True,
                               timeout=3 * seconds + TIMEOUT_MARGIN_S)
+        yard.append(_yardstick(env, preset, size, seconds))
     lines = [line for line in proc.stdout.splitlines() if line.startswith("{")]
     if proc.returncode != 0 or not lines:
         raise RuntimeError(f"the bench's lab failed (exit {proc.returncode}): "
@@ -75,6 +79,9 @@ def measure(preset: str = "phong-full", lights: int = 4, size: tuple[int, int] =
         # The same, with the view held at full resolution while it moves.
         "fps_full_resolution": child["fps_full_resolution"],
         "fps_cached_scene": child["fps_cached_scene"],
+        # A bare window with the lab's fonts drawing the same view texture
+        # (app.gui.yardstick): the frame before the lab adds its panels.
+        "fps_yardstick": max(yard),
         "cold_start_s": child["first_frame_wall"] - started,
         "preset": preset, "lights": lights, "size": list(size),
         "variant": child["variant"], "renderer": child["renderer"],
@@ -82,6 +89,18 @@ def measure(preset: str = "phong-full", lights: int = 4, size: tuple[int, int] =
         # A click never waits for a compiler (issue 12): click to frame.
         "click_to_frame": measure_clicks(preset, lights, size),
     }
+
+
+def _yardstick(env: dict[str, str], preset: str, size: tuple[int, int],
+               seconds: float) -> float:
+    args = json.dumps({"preset": preset, "size": list(size), "seconds": seconds})
+    proc = subprocess.run([sys.executable, "-m", "app.gui.yardstick", args], env=env,
+                          capture_output=True, text=True, timeout=2 * seconds + TIMEOUT_MARGIN_S)
+    lines = [line for line in proc.stdout.splitlines() if line.startswith("{")]
+    if proc.returncode != 0 or not lines:
+        raise RuntimeError(f"the GUI's yardstick failed (exit {proc.returncode}): "
+                           f"{proc.stderr.strip()[-2000:]}")
+    return float(json.loads(lines[-1])["fps"])
 
 
 # Click to frame (issue 12): each structural click, after the lab has had

@@ -31,24 +31,20 @@ from app.files import FileWriteError, write_file
 from app.grading import catalogue, runner
 from app.grading.catalogue import Exercise, ExerciseError
 from app.grading.grading import Grade
-from app.gui import fonts
-from app.gui.exercise_pictures import difference_rgb, draw_picture, reflow, split_rgb
+from app.gui import exercise_window, fonts
+from app.gui.exercise_pictures import reflow
+from app.gui.exercise_window import PixelReport
 from app.gui.state import AppState
 from app.teaching.probe import probe
 
 WINDOW = "Exercise"
-CLOSE_POPUP = "Unsaved answer###exercise-close"
+# Lines the results column keeps beside the picture: the verdict, a table of
+# checks, the picture's controls and the probe's report.
+RESULTS_LINES = 17.0
 RECHECK_AFTER_S = 0.8  # quiet typing time before the text is graded again
 POLL_S = 0.5  # how often the file on disk is looked at
 TIME_LIMIT_S = 30.0
 _ERROR_LINE_COLOUR = 0xFF4040FF  # ImU32 ABGR: red
-
-
-@dataclass
-class PixelReport:
-    x: int
-    y: int
-    lines: list[str]
 
 
 @dataclass
@@ -91,6 +87,7 @@ class ExercisePanel:
         # Where the picture was last drawn, screen pixels (x, y, side): what a
         # test reads back from the screen.
         self.picture_rect: tuple[float, float, float] | None = None
+        self.picture_side = 0.0  # the comparison's side, from the column's height
         self.editor_pos: tuple[float, float] | None = None
         self._sized_for = 0.0
         self._runs = 0
@@ -174,6 +171,13 @@ class ExercisePanel:
         self.disk_text, self._disk_stamp = text, _stamp(self.path)
         self.message = f"Saved {self.path}"
         return True
+
+    def discard_changes(self) -> None:
+        """Back to the file's text: the editor, and what a check reports, agree with it."""
+        where = self.path.name if self.path is not None else "the answer"
+        self._editor().set_text(self.disk_text)
+        self._last_text, self.checked_text, self.grade = self.disk_text, None, None
+        self.message = f"Changes to {where} discarded"
 
     def text(self) -> str:
         return self._editor().get_text() if self.editor is not None else ""
@@ -346,37 +350,7 @@ class ExercisePanel:
             self._draw_results_side()
             imgui.end_child()
         imgui.end()
-        self._draw_close_question()
-
-    def _draw_close_question(self) -> None:
-        """Save, discard or keep editing: closing never drops what the student typed."""
-        if self.asking_close:
-            imgui.open_popup(CLOSE_POPUP)
-            self.asking_close = False
-        opened, _ = imgui.begin_popup_modal(CLOSE_POPUP, None,
-                                            imgui.WindowFlags_.always_auto_resize)
-        if not opened:
-            return
-        where = self.path.name if self.path is not None else "the answer"
-        imgui.text(f"{where} has changes that are not saved.")
-        imgui.text_disabled("The file still holds the last saved text: that is what "
-                            "`lightlab grade` checks.")
-        if imgui.button("Save and close"):
-            if self.save():
-                self.window_open = False
-            imgui.close_current_popup()
-        imgui.same_line()
-        if imgui.button("Discard changes"):
-            # Back to the file's text: the editor, and what a check reports, agree with it.
-            self._editor().set_text(self.disk_text)
-            self._last_text, self.checked_text, self.grade = self.disk_text, None, None
-            self.message = f"Changes to {where} discarded"
-            self.window_open = False
-            imgui.close_current_popup()
-        imgui.same_line()
-        if imgui.button("Keep editing"):
-            imgui.close_current_popup()
-        imgui.end_popup()
+        exercise_window.close_question(self)
 
     def _draw_editor_side(self) -> None:
         ex = self.exercise
@@ -425,6 +399,13 @@ class ExercisePanel:
         imgui.end_child()
 
     def _draw_results_side(self) -> None:
+        # The picture's side from the whole column, fixed room kept for the
+        # verdict, the table and the probe's lines: the same size after every
+        # check (it followed the table's length and jumped between checks).
+        avail = imgui.get_content_region_avail()
+        line = imgui.get_text_line_height_with_spacing()
+        self.picture_side = max(min(avail.x, avail.y - RESULTS_LINES * line),
+                                hello_imgui.em_size(8))
         g = self.grade
         if g is None:
             imgui.text_wrapped("Not checked yet: press Check, or type (Check as I type).")
@@ -452,45 +433,7 @@ class ExercisePanel:
             imgui.end_table()
         if not self.pictures:
             return
-        self._draw_pictures()
-
-    def _draw_pictures(self) -> None:
-        ex = self.exercise
-        assert ex is not None
-        count = len(self.pictures)
-        self.scene_index = min(self.scene_index, count - 1)
-        for i in range(count):
-            if i:
-                imgui.same_line()
-            if imgui.radio_button(f"shown {i + 1}", self.scene_index == i):
-                self.scene_index, self.pixel = i, None
-        imgui.same_line()
-        _, self.difference = imgui.checkbox("Difference", self.difference)
-        if not self.difference:
-            _, self.split = imgui.slider_float("Split##exercise", self.split, 0.0, 1.0,
-                                               "student | reference")
-        student, expected, covered = self.pictures[self.scene_index]
-        rgb = difference_rgb(student, expected, covered, ex.tolerance) if self.difference \
-            else split_rgb(student, expected, self.split)
-        # Room below for the probe's lines: the comparison must stay in view.
-        avail = imgui.get_content_region_avail()
-        side = max(min(avail.x, avail.y - 7.5 * imgui.get_text_line_height_with_spacing()),
-                   hello_imgui.em_size(8))
-        origin = imgui.get_cursor_screen_pos()
-        self.picture_rect = (origin.x, origin.y, side)
-        clicked = draw_picture(rgb, side, None if self.difference else self.split)
-        if clicked is not None:
-            self.pixel = self.probe_pixel(*clicked)
-        if self.pixel is not None:  # a cross on the probed pixel
-            h, w = rgb.shape[:2]
-            cx = origin.x + (self.pixel.x + 0.5) * side / w
-            cy = origin.y + (self.pixel.y + 0.5) * side / h
-            draw, r = imgui.get_window_draw_list(), hello_imgui.em_size(0.6)
-            draw.add_line(imgui.ImVec2(cx - r, cy), imgui.ImVec2(cx + r, cy), 0xFF00FFFF, 2.0)
-            draw.add_line(imgui.ImVec2(cx, cy - r), imgui.ImVec2(cx, cy + r), 0xFF00FFFF, 2.0)
-        if self.pixel is not None:
-            for line in self.pixel.lines:
-                imgui.text(line)
+        exercise_window.comparison(self)
 
     def probe_pixel(self, x: int, y: int) -> PixelReport:
         """The reference's probe at (x, y) of the shown scene, and the student's value."""

@@ -10,6 +10,7 @@ from imgui_bundle import hello_imgui, imgui
 
 from app.gui import tooltips, widgets
 from app.gui.state import AppState
+from app.memo import last_result
 from app.model.limits import clamp
 from app.model.materials import LIBRARY, energy_excess
 from app.model.scene import Material
@@ -22,8 +23,10 @@ WARNING_COLOUR = imgui.ImVec4(1.0, 0.75, 0.2, 1.0)
 CUSTOM = "custom"  # not one of the classics (the list has them)
 
 
+@last_result
 def library_name(m: Material) -> str | None:
-    """The library material `m` is, if it is one (whatever its emission and transmission)."""
+    """The library material `m` is, if it is one (whatever its emission and
+    transmission); once per material, not on every frame."""
     return next((e.name for e in LIBRARY if e.material(m.emission, m.transmission) == m), None)
 
 

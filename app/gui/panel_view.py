@@ -16,6 +16,9 @@ def draw(state: AppState) -> None:
     _, state.show_glyphs = imgui.checkbox("Show light glyphs", state.show_glyphs)
     imgui.set_item_tooltip("Point: sphere, directional: arrow, spot: cone at its cutoff. "
                            "Never in screenshots.")
+    _, state.show_labels = imgui.checkbox("Show labels", state.show_labels)
+    imgui.set_item_tooltip("The text under each object (\"n = 5\"), from the scene or the "
+                           "lecture's step: hide it to let the class guess first.")
     _, state.motion_resolution = imgui.checkbox("Lower resolution while moving",
                                                 state.motion_resolution)
     imgui.set_item_tooltip("Keeps drags and the orbiting light smooth on a slow renderer; "

@@ -23,6 +23,21 @@ from app.render.context import NoOpenGLError
 
 def runner_params(lab: Lab, size: tuple[int, int] = (1400, 860), *,
                   fps_idle: float = IDLE_FPS) -> hello_imgui.RunnerParams:
+    params = window_params(size, fps_idle=fps_idle)
+    params.callbacks.show_gui = lab.gui
+    params.callbacks.post_init = lab.post_init
+    params.callbacks.before_exit = lab.before_exit
+    params.callbacks.after_swap = lab.after_swap
+    params.callbacks.confirm_exit = lab.confirm_exit
+    lab.runner_params = params
+    return params
+
+
+def window_params(size: tuple[int, int], *,
+                  fps_idle: float = IDLE_FPS) -> hello_imgui.RunnerParams:
+    """The lab's window without the lab: its size, GL version, no MSAA, its
+    fonts and style, no imgui.ini (the GUI's yardstick, app.gui.yardstick,
+    starts the same window with nothing in it)."""
     params = hello_imgui.RunnerParams()
     params.app_window_params.window_title = TITLE
     params.app_window_params.window_geometry.size = size
@@ -39,16 +54,10 @@ def runner_params(lab: Lab, size: tuple[int, int] = (1400, 860), *,
     # (110 fps without, 41 with, for an empty window here). ImGui antialiases
     # its own shapes and text, and the 3D view is a texture drawn 1:1.
     gl.anti_aliasing_samples = 0
-    params.callbacks.show_gui = lab.gui
     params.callbacks.load_additional_fonts = fonts.load
-    params.callbacks.post_init = lab.post_init
-    params.callbacks.before_exit = lab.before_exit
-    params.callbacks.after_swap = lab.after_swap
-    params.callbacks.confirm_exit = lab.confirm_exit
     # Tab is the lab's presentation key: keep ImGui's keyboard navigation off.
     params.callbacks.setup_imgui_config = _setup_imgui_config
     params.callbacks.setup_imgui_style = _setup_imgui_style
-    lab.runner_params = params
     return params
 
 

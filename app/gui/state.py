@@ -14,6 +14,7 @@ from typing import Any
 
 from app.gui.history import History
 from app.gui.instruments import SplitMode, TermMode
+from app.memo import last_result
 from app.model.scene import Scene
 from app.scenefiles import presets
 from app.teaching.probe import Probe
@@ -57,6 +58,7 @@ class AppState:
     view_aspect: float | None = None
     # View options: not part of the scene, never saved.
     show_glyphs: bool = True
+    show_labels: bool = True  # the objects' and a lecture's labels under the objects
     # While the scene changes frame after frame (a drag, the orbiting light)
     # the view may draw at a lower resolution to keep the motion smooth; any
     # frame that holds still is drawn again at full resolution at once.
@@ -137,7 +139,7 @@ class AppState:
         """Differs in more than the camera: only this makes quitting ask. A
         look around (orbit, zoom) is saved with the scene and undoable, but
         is not work to lose."""
-        return replace(self.scene, camera=self.saved_scene.camera) != self.saved_scene
+        return _differs_but_for_camera(self.scene, self.saved_scene)
 
     def edit(self, scene: Scene, key: str | None = None, *,
              burst_s: float | None = None) -> None:
@@ -229,6 +231,12 @@ class AppState:
     def _clamp_selection(self) -> None:
         self.selected_object = min(self.selected_object, max(len(self.scene.objects) - 1, 0))
         self.selected_light = min(self.selected_light, max(len(self.scene.lights) - 1, 0))
+
+
+@last_result
+def _differs_but_for_camera(scene: Scene, saved: Scene) -> bool:
+    # Asked several times a frame (the title, the picker, the panels): once per pair.
+    return replace(scene, camera=saved.camera) != saved
 
 
 def changed_parts(before: Scene, after: Scene) -> str:

@@ -6,7 +6,6 @@ colour. Widths follow the UI scale (app.gui.widgets.ui_thickness)."""
 
 from __future__ import annotations
 
-import functools
 import math
 from collections.abc import Sequence
 
@@ -17,6 +16,7 @@ from app.content.slides import label_anchors, shown_labels
 from app.gui import instruments, picking, widgets
 from app.gui.instruments import SplitMode, TermMode
 from app.gui.state import AppState
+from app.memo import last_result
 from app.model.scene import LightType, Scene
 from app.model.transforms import projection_matrix, view_matrix
 from app.render.glyphs import ARROW_DISTANCE, ARROW_LENGTH, display_colour
@@ -45,7 +45,7 @@ def draw(state: AppState, ox: float, oy: float, width: int, height: int) -> None
                          taken)
 
 
-@functools.lru_cache(maxsize=4)
+@last_result
 def _anchors(scene: Scene, width: int, height: int) -> list[tuple[float, float] | None]:
     return label_anchors(scene, width, height)  # the meshes' bounds: once per scene and size
 
@@ -56,7 +56,7 @@ def _object_labels(state: AppState, draw_list: imgui.ImDrawList, ox: float, oy: 
     in the type the slides use (app.content.slides draws the same labels into
     their pictures)."""
     texts = shown_labels(state.scene, state.labels)
-    if not any(texts):
+    if not state.show_labels or not any(texts):
         return
     imgui.push_font(None, imgui.get_style().font_size_base * LABEL_SCALE)
     white = imgui.get_color_u32(imgui.ImVec4(1.0, 1.0, 1.0, 1.0))
@@ -238,10 +238,13 @@ def glyph_points(scene: Scene) -> list[tuple[int, np.ndarray]]:
     return out
 
 
+@last_result
 def off_view_markers(scene: Scene, width: int, height: int
-                     ) -> list[tuple[int, tuple[float, float], tuple[float, float, float]]]:
+                     ) -> tuple[tuple[int, tuple[float, float], tuple[float, float, float]], ...]:
     """(light, the direction from the view's centre towards its glyph on the
-    screen (unit, y down), its display colour) for each glyph outside the view."""
+    screen (unit, y down), its display colour) for each glyph outside the view.
+    Once per scene and size: the view and projection matrices (pyrr) took a
+    millisecond of every frame, with nothing changing."""
     cam = scene.camera
     view_proj = projection_matrix(cam, width / max(height, 1)) @ view_matrix(cam)
     out = []
@@ -262,7 +265,7 @@ def off_view_markers(scene: Scene, width: int, height: int
         dy *= height / 2.0
         n = math.hypot(dx, dy)
         out.append((i, (dx / n, dy / n), display_colour(scene.lights[i])))
-    return out
+    return tuple(out)
 
 
 def _edge_marker(draw_list: imgui.ImDrawList, ox: float, oy: float, width: int, height: int,

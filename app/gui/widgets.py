@@ -39,7 +39,9 @@ def colour(label: str, value: Vec3, owner: str, name: str, *,
     imgui.set_next_window_size_constraints(
         imgui.ImVec2(0.0, 0.0), imgui.ImVec2(display.x, max(100.0, display.y - 2 * margin)))
     changed, new = imgui.color_edit3(label, list(value), flags)
-    return changed, _clamp3(_vec(new), owner, name)
+    # Clamped only when edited: nine colour fields a frame, each clamped, cost
+    # a share of the frame's time with nothing changing.
+    return changed, _clamp3(_vec(new), owner, name) if changed else value
 
 
 # A slider's value is drawn over its grab; an opaque light grab under white
@@ -90,7 +92,7 @@ def drag3(label: str, value: Vec3, owner: str, name: str, speed: float = 0.01) -
     imgui.same_line(0, spacing)
     imgui.text(label.split("##")[0])
     imgui.end_group()
-    return changed, _clamp3(_vec(new), owner, name)
+    return changed, _clamp3(_vec(new), owner, name) if changed else value
 
 
 def slider(label: str, value: float, owner: str, name: str, *, high: float | None = None,

@@ -400,11 +400,21 @@ def format_gui(g: dict[str, Any],
         f"{'met' if fps >= 60 else 'MISSED'}; the view at its motion resolution)",
         f"  same, view at full size     {g.get('fps_full_resolution') or 0:6.1f} fps",
         f"  nothing changing            {g['fps_cached_scene']:6.1f} fps  (GUI alone, view reused)",
+        *(_yardstick_lines(g) if g.get("fps_yardstick") else []),
         f"  cold start to first frame   {cold:6.2f} s    (target <= 1.5 s: "
         f"{'met' if cold <= 1.5 else 'MISSED'})",
         *(format_clicks(g["click_to_frame"])
           if format_clicks is not None and "click_to_frame" in g else []),
     ]
+
+
+def _yardstick_lines(g: dict[str, Any]) -> list[str]:
+    """The lab's frame beside a bare window drawing the same view texture."""
+    lab_ms, bare_ms = 1e3 / g["fps_cached_scene"], 1e3 / g["fps_yardstick"]
+    return [f"  yardstick: bare window      {g['fps_yardstick']:6.1f} fps  (the lab's fonts, "
+            f"the same view texture, no panels)",
+            f"  the GUI's own cost          {lab_ms - bare_ms:6.2f} ms/frame "
+            f"({lab_ms:.2f} against {bare_ms:.2f}; lab / yardstick {lab_ms / bare_ms:.2f})"]
 
 
 def format_variants(v: dict[str, Any]) -> list[str]:

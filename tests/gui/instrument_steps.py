@@ -29,7 +29,7 @@ def clean_scene(ctx: Ctx, lab: Lab, name: str = "phong-full") -> None:
     state = lab.state
     state.edit(load_preset(name))
     state.selected_object = state.selected_light = 0
-    state.show_glyphs = False
+    state.show_glyphs = state.show_labels = False
     state.probe_pixel = None
     state.split_mode, state.term_mode = SplitMode.OFF, TermMode.OFF
     state.split_difference = False

@@ -188,6 +188,12 @@ def test_normals_show_and_hide(lab_run: dict[str, Any]) -> None:
     assert data["shown"] and data["changed_pixels"] > 500 and data["back"]
 
 
+def _lines(text: str) -> str:
+    """The text's non-blank lines, one per line: what was drawn, whatever
+    blank lines the log puts between the lines of a multi-line text."""
+    return "\n".join(line for line in text.splitlines() if line.strip())
+
+
 def test_code_view_shows_the_fixed_function_c_and_the_variant_glsl(
         lab_run: dict[str, Any]) -> None:
     data = step(lab_run, "code_view")
@@ -197,9 +203,10 @@ def test_code_view_shows_the_fixed_function_c_and_the_variant_glsl(
     assert data["clipboard"] == data["c"], "Copy puts the C on the clipboard"
     expected = assemble("mesh.frag", variant_for(scene).defines()).text
     assert data["glsl"] == data["variant_fragment"] == expected
-    # The text boxes SHOW that text (ImGui's log of what it drew) ...
-    assert expected_c in _section(data["c_shown"], "Code view")
-    assert expected in _section(data["glsl_shown"], "Code view")
+    # The text boxes SHOW that text (ImGui's log of what it drew, line by
+    # line: the code box logs each line as it draws it) ...
+    assert _lines(expected_c) in _lines(_section(data["c_shown"], "Code view"))
+    assert _lines(expected) in _lines(_section(data["glsl_shown"], "Code view"))
     # ... and not another scene's (control: the C of shininess 61, not 60).
     obj = scene.objects[0]
     other = replace(scene, objects=(replace(obj, material=replace(

@@ -55,6 +55,8 @@ def test_the_code_view_at_2x_scrolls_sideways_and_wraps(walk: dict[str, Any]) ->
 
 def test_the_panel_edge_drags_wider(walk: dict[str, Any]) -> None:
     data = step(walk, "panel_edge")
+    assert data["hovered"] == "##panel edge" and data["inside"] == "Controls", \
+        "the grip is thin: 12 px inside, the panel's own buttons take the mouse"
     assert data["width_after"] > data["width_before"] + 150
     assert data["view_after"] < data["view_before"] - 150
 

@@ -138,6 +138,11 @@ def step_panel_edge(ctx: Ctx, lab: Lab, out: Path) -> dict[str, Any]:
     panel = imgui.internal.find_window_by_name(PANEL_WINDOW)
     width_before, view_before = float(panel.size.x), lab.viewport.size[0] if lab.viewport else 0
     edge = imgui.ImVec2(panel.pos.x, panel.pos.y + panel.size.y / 2)
+    # A little inside the panel is the panel's, not the grip's.
+    ctx.mouse_move_to_pos(imgui.ImVec2(edge.x + 12, edge.y))
+    settle(ctx, 2)
+    inside = imgui.get_current_context().hovered_window
+    inside_name = inside.name if inside is not None else None
     ctx.mouse_move_to_pos(edge)
     settle(ctx, 2)
     hovered = imgui.get_current_context().hovered_window
@@ -150,7 +155,8 @@ def step_panel_edge(ctx: Ctx, lab: Lab, out: Path) -> dict[str, Any]:
     result = {"width_before": width_before, "width_after": float(panel.size.x),
               "view_before": view_before,
               "view_after": lab.viewport.size[0] if lab.viewport else 0,
-              "hovered": hovered_name, "panel_em": lab.state.panel_em}
+              "hovered": hovered_name, "inside": inside_name,
+              "panel_em": lab.state.panel_em}
     lab.state.panel_em = None
     settle(ctx, 4)
     return result
