@@ -4,6 +4,7 @@ PresetError (a ValueError), never a moderngl, numpy or Python traceback."""
 
 from __future__ import annotations
 
+import re
 import threading
 from pathlib import Path
 
@@ -129,3 +130,70 @@ def test_whole_number_takes_ascii_digits_only() -> None:
     for text in ("", "-1", "1.5", "²", " 1"):
         with pytest.raises(PresetError):
             budgets.whole_number(text, "x", "n")
+
+
+def _polygon_files(folder: Path) -> dict[str, bytes]:
+    """Twelve faces of 100 vertices each (12 x 98 = 1,176 triangles) in every
+    format that can say so, one OBJ face joined over two lines with `\\`."""
+    import struct
+
+    import numpy as np
+    import trimesh
+
+    n, faces = 100, 12
+    angle = np.linspace(0.0, 2.0 * np.pi, n, endpoint=False)
+    points = np.column_stack([np.cos(angle), np.sin(angle), np.zeros(n)])
+    ring = " ".join(str(i + 1) for i in range(n))
+    half = ring.index(" 41 ")
+    obj = "".join(f"v {x:.6f} {y:.6f} {z:.6f}\n" for x, y, z in points)
+    obj += f"f {ring[:half]} \\\n{ring[half:]}\n" + f"f {ring}\n" * (faces - 1)
+    head = (f"ply\nformat {{}} 1.0\nelement vertex {n}\nproperty float x\nproperty float y\n"
+            f"property float z\nelement face {faces}\nproperty list uchar int vertex_indices\n"
+            "end_header\n")
+    rows = "".join(f"{x:.6f} {y:.6f} {z:.6f}\n" for x, y, z in points)
+    rows += f"{n} {' '.join(map(str, range(n)))}\n" * faces
+    record = struct.pack("<B", n) + np.arange(n, dtype="<i4").tobytes()
+    fan = np.array([[0, i, i + 1] for i in range(1, n - 1)] * faces)
+    return {
+        "poly.obj": obj.encode(),
+        "poly.ply": (head.format("ascii") + rows).encode(),
+        "binary.ply": (head.format("binary_little_endian").encode()
+                       + points.astype("<f4").tobytes() + record * faces),
+        "facets.stl": trimesh.exchange.stl.export_stl_ascii(
+            trimesh.Trimesh(points, fan, process=False)).encode(),
+    }
+
+
+@pytest.mark.parametrize("block", [1 << 20, 97], ids=["whole-lines", "lines-over-blocks"])
+def test_triangles_are_counted_from_polygon_sizes_before_trimesh_parses(
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch, block: int) -> None:
+    """Before: the OBJ pre-count counted face lines (12,000 faces of 1,000
+    vertices took 1.1 GiB before "has 11,976,000 triangles"), PLY counted its
+    faces, and an ASCII STL was not counted at all (2.1 M facets: 14 to 32 s in
+    1.8 GiB). Now each is what trimesh will make of it, k - 2 a polygon, and is
+    refused over the budget before trimesh reads a byte; a block smaller than a
+    line (97 bytes) counts the same."""
+    import trimesh
+
+    from app.geometry import mesh_budget, mesh_counts, mesh_files
+
+    made = {}
+    for name, data in _polygon_files(tmp_path).items():
+        (tmp_path / name).write_bytes(data)
+        made[name] = len(trimesh.load(tmp_path / name, process=False).faces)
+    assert set(made.values()) == {12 * 98}, made  # what trimesh builds, fan by fan
+
+    def parse(*_: object, **__: object) -> None:
+        raise AssertionError("trimesh was asked to parse it")
+
+    monkeypatch.setattr(trimesh, "load", parse)
+    monkeypatch.setattr(mesh_counts, "_BLOCK", block)
+    monkeypatch.setattr(mesh_budget, "MAX_TRIANGLES", 12 * 98 - 1)  # 12 faces: 12 lines pass
+    for name in made:
+        mesh_files.forget_loaded()
+        with pytest.raises(PresetError) as e:
+            mesh_files.load(mesh_files.file_object(tmp_path / name))
+        # Counting stops once past the budget: a small block may stop before the end.
+        said = "has 1,176" if block == 1 << 20 else "has (at least )?1,176"
+        assert re.search(f"{name}: {said} triangles; the lab draws at most 1,175 triangles "
+                         "per object$", _one_line(e)), e.value

@@ -284,7 +284,7 @@ def test_face_counts_are_checked_before_trimesh_parses(
                 "property float y\nproperty float z\nelement face {}\n"
                 "property list uchar int vertex_indices\nend_header\n")
     files = {
-        "many.obj": (("f 1 2 3\n" + tri) * 2 + "f 1 2 3\n" * 6, "has 8 faces"),
+        "many.obj": (("f 1 2 3\n" + tri) * 2 + "f 1 2 3\n" * 6, "has 8 triangles"),
         "lying.ply": (ply_head.format(10**12) + "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n",
                       "declares 1,000,000,000,000 faces"),
         "minus.ply": (ply_head.format(-1), "its header declares -1 face elements"),

@@ -35,7 +35,7 @@ from app.disk.messages import printable
 from app.geometry import mesh_budget  # the limits, read where used: one home for each
 from app.geometry.mesh_budget import MeshFileError as MeshFileError
 from app.geometry.mesh_budget import (
-    check_declared_count,
+    check_triangle_count,
     content_hash,
     has_content,
     limited_resolver,
@@ -226,7 +226,7 @@ def _load(path_text: str, mtime_ns: int, size: int, crease_angle: float,
                             f"{mesh_budget.MAX_FILE_BYTES >> 20} MiB")
     if size == 0:
         raise MeshFileError(path, "is empty")
-    check_declared_count(path)  # app.geometry.mesh_budget
+    check_triangle_count(path)  # app.geometry.mesh_budget, before trimesh reads a byte
     positions, normals, triangles = _read(path)
     if len(triangles) == 0:
         raise MeshFileError(path, "contains no triangles")
