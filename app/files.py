@@ -7,11 +7,11 @@ Writing (no other module opens a file for writing):
   (`.ll-XXXXXXXX.tmp`, so any target name the file system accepts works)
   in the target's folder, is fsync'ed, then renamed over the target. A crash
   leaves the old file or the new one, never a truncated one. The temporary
-  is removed on any exception, and on SIGINT, SIGTERM and SIGHUP: while a
-  write is in flight (main thread), handlers do what the signal did before:
-  a Python handler (SIGINT's KeyboardInterrupt) unwinds through the writer,
-  which removes its temporary; the default action first removes every live
-  temporary, then ends the process by that signal.
+  is removed on any exception, and on SIGINT, SIGTERM and SIGHUP: every
+  temporary is made by app.disk.temporaries.new, whose handlers are
+  installed while any is live (that module says how each signal ends).
+- `write_via_temp_path(path, fn)`: the same for a tool that writes to a path
+  itself (ffmpeg): `fn(tmp)` fills a temporary with the target's suffix.
 - Foreign files: a file that exists and that the lab did not write is never
   replaced unless `force=True` (`--force` on the command line; in the GUI,
   the user's answer to a question). `ForeignFileError` says so in one line.
@@ -78,7 +78,6 @@ import errno
 import io
 import os
 import stat
-import tempfile
 from collections.abc import Callable
 from pathlib import Path
 from types import TracebackType
@@ -227,9 +226,7 @@ def write_stream(path: Path, write: Writer, *, force: bool = False) -> None:
     flush it to disk, then rename it over `path`."""
     if not force:
         check_target(path)
-    with temporaries.guard_signals():
-        tmp = _stage(path, write)
-        _commit(tmp, path)
+    _commit(_stage(path, write), path)
 
 
 def _through_link(path: Path) -> Path:
@@ -238,21 +235,32 @@ def _through_link(path: Path) -> Path:
     return Path(os.path.realpath(path)) if path.is_symlink() else path
 
 
-def _stage(path: Path, write: Writer) -> str:
-    """The temporary file, written and fsync'ed; registered until renamed."""
-    path = _through_link(path)
+def _temporary(path: Path, suffix: str) -> tuple[int, str]:
+    """A live temporary beside `path` (app.disk.temporaries.new: the signals
+    remove it until it is renamed), with an ordinary file's permissions."""
     directory = path.parent if str(path.parent) else Path(".")
     try:
         directory.mkdir(parents=True, exist_ok=True)
         # A short temporary name: any target name the file system accepts
         # must work, and a long target name plus a suffix might not.
-        fd, tmp = tempfile.mkstemp(prefix=TEMP_PREFIX, suffix=TEMP_SUFFIX, dir=directory)
+        fd, tmp = temporaries.new(directory, TEMP_PREFIX, suffix)
     except OSError as e:
         raise FileWriteError(f"{_where(path)}: cannot write here ({e.strerror})") from None
-    temporaries.live.add(tmp)
     try:
         # mkstemp makes the file private (0600); the lab's files are ordinary files.
         os.chmod(tmp, 0o666 & ~_umask())
+    except BaseException:
+        os.close(fd)
+        temporaries.drop(tmp)
+        raise
+    return fd, tmp
+
+
+def _stage(path: Path, write: Writer) -> str:
+    """The temporary file, written and fsync'ed; live until renamed."""
+    path = _through_link(path)
+    fd, tmp = _temporary(path, TEMP_SUFFIX)
+    try:
         with os.fdopen(fd, "wb") as f:
             write(f)
             f.flush()
@@ -275,7 +283,7 @@ def _commit(tmp: str, path: Path) -> None:
     except BaseException:
         temporaries.drop(tmp)
         raise
-    temporaries.live.discard(tmp)
+    temporaries.renamed(tmp)
 
 
 def _umask() -> int:
@@ -311,7 +319,6 @@ class Plan:
         self._first: dict[Path, bytes] = {}  # the first line the target will start with
         self.written: list[Path] = []
         self._staged: list[tuple[str, Path, bool]] = []  # (temporary, target, existed)
-        self._guard: contextlib.AbstractContextManager[None] | None = None
 
     def add(self, target: Path, source: str = "", first_line: str | None = None) -> None:
         """A target and what makes it; `first_line` (a CSV's header, a title),
@@ -354,13 +361,10 @@ class Plan:
         self._staged.append((_stage(named, write), named, existed))
 
     def __enter__(self) -> Plan:
-        self._guard = temporaries.guard_signals()
-        self._guard.__enter__()
         return self
 
     def __exit__(self, kind: type[BaseException] | None, error: BaseException | None,
                  tb: TracebackType | None) -> None:
-        assert self._guard is not None
         failed: FileWriteError | None = None
         try:
             # Without an error every staged file goes into place; after one,
@@ -371,7 +375,6 @@ class Plan:
             failed = e
         finally:
             self._drop_staged()
-            self._guard.__exit__(None, None, None)
         cause = error if error is not None else failed
         if isinstance(cause, Exception):
             raise BatchError(f"{printable(cause)}; {self.summary()}") from cause
@@ -445,31 +448,25 @@ def write_via_temp_path(path: Path, write: Callable[[Path], object]) -> None:
     """For a library that must write to a path itself (ffmpeg): `write(tmp)`
     fills a temporary file beside `path` (with the same suffix, which such
     tools read the format from); it is then flushed to disk and renamed over
-    `path`. A failed or interrupted write leaves `path` as it was."""
+    `path`. A failed or interrupted write (an exception, or SIGINT, SIGTERM
+    and SIGHUP, as for every temporary) leaves `path` as it was."""
     path = _through_link(path)
-    directory = path.parent if str(path.parent) else Path(".")
-    try:
-        directory.mkdir(parents=True, exist_ok=True)
-        fd, name = tempfile.mkstemp(prefix=".ll-", suffix=path.suffix, dir=directory)
-        os.close(fd)
-    except OSError as e:
-        raise FileWriteError(f"{path}: cannot write here ({e.strerror})") from None
+    fd, name = _temporary(path, path.suffix)
+    os.close(fd)
     tmp = Path(name)
     try:
-        os.chmod(tmp, 0o666 & ~_umask())
         write(tmp)
         with tmp.open("rb") as f:
             os.fsync(f.fileno())
         os.replace(tmp, path)
     except OSError as e:
-        with contextlib.suppress(OSError):
-            os.unlink(tmp)
+        temporaries.drop(name)
         raise FileWriteError(f"{printable(path)}: could not be written "
-                             f"({_tool_failure(e, directory)})") from None
+                             f"({_tool_failure(e, path.parent)})") from None
     except BaseException:
-        with contextlib.suppress(OSError):
-            os.unlink(tmp)
+        temporaries.drop(name)
         raise
+    temporaries.renamed(name)
 
 
 def _tool_failure(error: OSError, directory: Path) -> str:

@@ -117,7 +117,7 @@ from app import files
 signal.signal(signal.SIGINT, signal.default_int_handler)
 signal.signal(signal.SIGHUP, signal.SIG_DFL)
 signal.signal(signal.SIGTERM, signal.SIG_DFL)
-target = Path(sys.argv[1])
+target, writer = Path(sys.argv[1]), sys.argv[2]
 def slow(f):
     for _ in range(10_000):
         f.write(b"x" * (1 << 16))
@@ -125,29 +125,40 @@ def slow(f):
         if _ == 2:
             print("writing", flush=True)
         time.sleep(0.005)
-files.write_stream(target, slow, force=True)
+if writer == "write_stream":
+    files.write_stream(target, slow, force=True)
+else:  # as ffmpeg writes a video for animate: to the temporary's path
+    def tool(tmp):
+        with tmp.open("ab") as f:
+            slow(f)
+    files.write_via_temp_path(target, tool)
 """
 
 
 @pytest.mark.parametrize("sig", [signal.SIGTERM, signal.SIGINT, signal.SIGHUP],
                          ids=lambda s: s.name)
-def test_a_signal_during_a_large_save_leaves_no_temporary(tmp_path: Path,
-                                                          sig: signal.Signals) -> None:
-    target = tmp_path / "big.png"
+@pytest.mark.parametrize(("writer", "name"), [("write_stream", "big.png"),
+                                              ("write_via_temp_path", "clip.mp4")])
+def test_a_signal_during_a_large_save_leaves_no_temporary(
+        tmp_path: Path, sig: signal.Signals, writer: str, name: str) -> None:
+    """Every writer's temporary is made where the handlers are (before:
+    write_via_temp_path installed none, and SIGTERM or SIGHUP during animate
+    left .ll-XXXXXXXX.mp4 behind)."""
+    target = tmp_path / name
     target.write_bytes(b"the old file")  # replaced only by a whole new one
     env = {**os.environ, "PYTHONPATH": str(ROOT)}
-    proc = subprocess.Popen([sys.executable, "-c", SLOW_SAVE, str(target)], env=env,
+    proc = subprocess.Popen([sys.executable, "-c", SLOW_SAVE, str(target), writer], env=env,
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     assert proc.stdout is not None
     assert proc.stdout.readline().strip() == "writing"
-    assert len(temporaries(tmp_path)) == 1, "the save is under way"
+    assert len(list(tmp_path.glob(".ll-*"))) == 1, "the save is under way"
     time.sleep(0.05)
     proc.send_signal(sig)
     proc.wait(timeout=20)
     # The process ends by the signal, as it would without the lab's handlers
     # (SIGINT through Python's KeyboardInterrupt, which exits by SIGINT).
     assert proc.returncode == -sig
-    assert temporaries(tmp_path) == []
+    assert list(tmp_path.glob(".ll-*")) == []
     assert target.read_bytes() == b"the old file"
 
 
