@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import re
 import threading
+from collections.abc import Callable
 from pathlib import Path
 
 import pytest
@@ -118,13 +119,6 @@ def test_an_index_of_five_thousand_digits_is_out_of_range() -> None:
     assert "list index out of range" in _one_line(e)
 
 
-def test_settings_nested_five_thousand_deep_are_a_bad_file() -> None:
-    raw = ("ui_scale = " + "[" * 5000 + "]" * 5000 + "\n").encode()
-    with pytest.raises(settings.SettingsError) as e:
-        settings.parse(raw)
-    assert "not a settings file" in _one_line(e)
-
-
 def test_whole_number_takes_ascii_digits_only() -> None:
     assert budgets.whole_number("042", "x", "n") == 42
     for text in ("", "-1", "1.5", "²", " 1"):
@@ -197,3 +191,94 @@ def test_triangles_are_counted_from_polygon_sizes_before_trimesh_parses(
         said = "has 1,176" if block == 1 << 20 else "has (at least )?1,176"
         assert re.search(f"{name}: {said} triangles; the lab draws at most 1,175 triangles "
                          "per object$", _one_line(e)), e.value
+
+
+_DEEP = "x = " + "[" * 5000 + "]" * 5000 + "\n"  # 20 KB
+
+
+def _settings(folder: Path) -> str:
+    (folder / "settings.toml").write_text("ui_scale = 1.0\n" + _DEEP)
+    used, said = settings.load(folder / "settings.toml")
+    assert used == settings.Settings() and not (folder / "settings.toml").exists()
+    return said or ""
+
+
+def _preset(folder: Path) -> str:
+    (folder / "scene.toml").write_text(_DEEP)
+    with pytest.raises(PresetError) as e:
+        presets.load(folder / "scene.toml")
+    return str(e.value)
+
+
+def _recovery(folder: Path) -> str:
+    from app.gui import recovery
+
+    (folder / f"{recovery.PREFIX}999999999.toml").write_text(_DEEP)  # no such process
+    (left,) = recovery.leftovers(folder)
+    assert left.scene is None
+    return left.error or ""
+
+
+def _lecture(folder: Path) -> str:
+    from app.content import lectures
+
+    (folder / "talk.toml").write_text('title = "t"\n' + _DEEP)
+    with pytest.raises(PresetError) as e:
+        lectures.load(folder / "talk.toml")
+    return str(e.value)
+
+
+def _exercise(folder: Path) -> str:
+    from app.grading import catalogue
+
+    (folder / "deep.toml").write_text(_DEEP)
+    with pytest.MonkeyPatch.context() as patch:
+        patch.setattr(catalogue, "exercise_dir", lambda: folder)
+        with pytest.raises(catalogue.ExerciseError) as e:
+            catalogue.load("deep")
+    return str(e.value)
+
+
+def _set_value(folder: Path) -> str:
+    from app.model.scene import Scene
+
+    with pytest.raises(PresetError) as e:  # the value is refused before any scene is touched
+        presets.apply_override(Scene(), "material.kd=" + _DEEP.removeprefix("x = ").strip())
+    return str(e.value)
+
+
+@pytest.mark.parametrize(("read", "words"), [
+    (_settings, "not a settings file: arrays or tables nested more than 16 deep); kept as"),
+    (_preset, "scene.toml: is not valid TOML: arrays or tables nested more than 16 deep"),
+    (_recovery, "is not valid TOML: arrays or tables nested more than 16 deep"),
+    (_lecture, "talk.toml: is not valid TOML: arrays or tables nested more than 16 deep"),
+    (_exercise, "deep.toml: not TOML (arrays or tables nested more than 16 deep)"),
+    (_set_value, "material.kd: expected a value a preset can hold"),
+], ids=["settings", "preset", "recovery", "lecture", "exercise", "set-value"])
+def test_every_toml_reader_refuses_deep_nesting_before_parsing(
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
+        read: Callable[[Path], str], words: str) -> None:
+    """Before: tomllib's RecursionError, which the settings reader did not
+    catch (the lab did not start) and each other reader caught in its own list.
+    Now every reader goes through app.disk.toml_text: refused in one line by a
+    scan, before tomllib sees a character."""
+    from app.disk import toml_text
+
+    parsed: list[str] = []
+    monkeypatch.setattr(toml_text.tomllib, "loads", parsed.append)
+    message = read(tmp_path)
+    assert words in message and "\n" not in message, message
+    assert parsed == [], "the deep file was parsed"
+
+
+def test_anything_tomllib_raises_is_a_bad_file(monkeypatch: pytest.MonkeyPatch) -> None:
+    from app.disk import toml_text
+
+    def broken(text: str) -> None:
+        raise MemoryError
+
+    monkeypatch.setattr(toml_text.tomllib, "loads", broken)
+    with pytest.raises(settings.SettingsError, match="not a settings file: MemoryError"):
+        settings.parse(b"ui_scale = 1.0\n")
+    with pytest.raises(PresetError, match="is not valid TOML: MemoryError"):
+        presets.loads("title = 't'\n", "p.toml")

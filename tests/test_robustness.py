@@ -19,6 +19,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from app import files
+from app.disk import toml_text
 from app.model.scene import Scene
 from app.scenefiles import presets
 from app.scenefiles.images import load_scene_from_png
@@ -134,13 +135,16 @@ def test_huge_and_deep_files_are_refused_quickly(tmp_path: Path,
     big = tmp_path / "big.toml"
     big.write_bytes(b"# " + b"x" * (10 << 20))
     parsed: list[int] = []
-    real_loads = presets.tomllib.loads
-    monkeypatch.setattr(presets.tomllib, "loads",
+    real_loads = toml_text.tomllib.loads
+    monkeypatch.setattr(toml_text.tomllib, "loads",
                         lambda text: parsed.append(len(text)) or real_loads(text))
     with pytest.raises(PresetError, match="at most 1 MiB"):
         presets.load(big)
     assert parsed == [], "the 10 MiB file was parsed before it was refused"
     deep = "x = " + "[" * 5000 + "]" * 5000
-    with pytest.raises(PresetError):
+    with pytest.raises(PresetError, match="nested more than 16 deep"):
         presets.loads(deep, "deep.toml")
-    assert parsed == [len(deep)], "control: a small file is parsed"
+    assert parsed == [], "the deep file was parsed before it was refused"
+    shallow = "[[objects]]\nmaterial.kd = [1, 0, 0]\n"
+    presets.loads(shallow, "shallow.toml")
+    assert parsed == [len(shallow)], "control: a small file is parsed"

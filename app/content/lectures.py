@@ -17,13 +17,13 @@ from __future__ import annotations
 
 import contextlib
 import math
-import tomllib
 from collections.abc import Iterator
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any, TypeVar
 
 from app.content import sweep
+from app.disk import toml_text
 from app.disk.messages import printable
 from app.files import FileReadError, read_limited
 from app.model.errors import PresetError
@@ -160,12 +160,9 @@ def loads(raw: bytes | str, source: str = "<lecture>", path: Path | None = None)
     except UnicodeDecodeError as e:
         raise PresetError(source, "", f"is not UTF-8 text (byte {e.start})") from None
     try:
-        data = tomllib.loads(text.removeprefix("\ufeff"))
-    except tomllib.TOMLDecodeError as e:
+        data = toml_text.parse(text.removeprefix("\ufeff"))
+    except toml_text.TomlError as e:  # tomllib's complaint, too deep, or anything it raised
         raise PresetError(source, "", f"is not valid TOML: {e}") from None
-    except (RecursionError, ValueError):
-        raise PresetError(source, "", "is not valid TOML (nested too deeply, or a huge number)"
-                          ) from None
     return from_dict(data, source, path)
 
 

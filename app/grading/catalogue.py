@@ -12,11 +12,11 @@ from __future__ import annotations
 
 import random
 import re
-import tomllib
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
+from app.disk import toml_text
 from app.model.scene import LightType, Scene, SpecularModel
 from app.resources import exercises_path
 from app.scenefiles import presets
@@ -245,9 +245,9 @@ def load(name: str) -> Exercise:
     if len(raw) > MAX_EXERCISE_BYTES:
         raise ExerciseError(f"{path}: larger than {MAX_EXERCISE_BYTES} bytes")
     try:
-        data = tomllib.loads(raw.decode("utf-8"))
+        data = toml_text.parse(raw.decode("utf-8"))
         return _parse(name, data, str(path))
-    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as e:
+    except (toml_text.TomlError, UnicodeDecodeError) as e:
         raise ExerciseError(f"{path}: not TOML ({e})") from None
     except (KeyError, TypeError, ValueError) as e:
         if isinstance(e, PresetError):

@@ -82,8 +82,7 @@ def lecture_at(path: Path) -> tuple[Path, int] | None:
         where, number = found
         return (where if where.is_file() else lectures.find(where.name), number)
     if path.suffix.lower() == ".toml" and path.is_file():
-        import tomllib
-
+        from app.disk import toml_text
         from app.files import FileReadError, read_limited
 
         try:  # FIFOs and devices refused, the size checked before reading
@@ -91,8 +90,8 @@ def lecture_at(path: Path) -> tuple[Path, int] | None:
         except FileReadError:
             return None
         try:
-            data = tomllib.loads(raw.decode("utf-8", "replace"))
-        except (tomllib.TOMLDecodeError, RecursionError, ValueError):
+            data = toml_text.parse(raw.decode("utf-8", "replace"))
+        except toml_text.TomlError:
             return None
         if isinstance(data.get("steps"), list):
             return (path, 1)

@@ -14,7 +14,6 @@ from __future__ import annotations
 
 import os
 import sys
-import tomllib
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
@@ -22,6 +21,7 @@ from typing import Any
 import tomli_w
 
 from app import files
+from app.disk import toml_text
 
 ENV_FILE = "LIGHTLAB_SETTINGS"
 MAX_BYTES = 64 << 10  # a settings file is a few hundred bytes
@@ -93,13 +93,12 @@ def _set_aside(where: Path, why: str) -> str:
 
 def parse(raw: bytes) -> Settings:
     try:
-        data = tomllib.loads(raw.decode("utf-8"))
-    except (UnicodeDecodeError, tomllib.TOMLDecodeError) as e:
+        data = toml_text.parse(raw.decode("utf-8"))
+    except (UnicodeDecodeError, toml_text.TomlSyntaxError) as e:
         raise SettingsError(f"not TOML: {e}") from None
-    except (RecursionError, ValueError, MemoryError):
+    except toml_text.TomlError as e:
         # Arrays nested 5000 deep, an integer of 5000 digits: a bad file all the same.
-        raise SettingsError("not a settings file (nested too deeply, or a number too long)"
-                            ) from None
+        raise SettingsError(f"not a settings file: {e}") from None
     s = Settings()
     scale = data.get("ui_scale", s.ui_scale)
     if not isinstance(scale, int | float) or isinstance(scale, bool) \

@@ -11,7 +11,6 @@ from __future__ import annotations
 import dataclasses
 import math
 import os
-import tomllib
 import typing
 from collections.abc import Iterator
 from enum import StrEnum
@@ -22,6 +21,7 @@ from typing import Any
 import numpy as np
 import tomli_w
 
+from app.disk import toml_text
 from app.files import FileReadError, read_limited
 from app.model import limits
 from app.model.errors import PresetError as PresetError  # its home is below geometry
@@ -68,13 +68,11 @@ def loads(raw: bytes | str, source: str = "<preset>") -> Scene:
     if not _is_utf8(text):
         raise PresetError(source, "", "is not UTF-8 text (an undecodable byte)")
     try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as e:
+        data = toml_text.parse(text)
+    except toml_text.TomlSyntaxError as e:
         raise PresetError(source, "", f"is not valid TOML: {e}") from None
-    except RecursionError:
-        raise PresetError(source, "", "is nested too deeply") from None
-    except ValueError as e:  # int() beyond Python's digit limit, inside tomllib
-        raise PresetError(source, "", f"is not valid TOML: {str(e).split(';')[0]}") from None
+    except toml_text.TomlError as e:  # nested too deeply; int() beyond its digit limit in tomllib
+        raise PresetError(source, "", f"is not valid TOML: {e}") from None
     return from_dict(data, source)
 
 
@@ -316,10 +314,10 @@ def apply_override(scene: Scene, assignment: str, source: str = "--set") -> Scen
     if not _is_utf8(assignment):
         raise PresetError(source, path, "expected UTF-8 text, got an undecodable byte")
     try:
-        value = tomllib.loads(f"v = {text}")["v"]
-    except tomllib.TOMLDecodeError:
+        value = toml_text.parse(f"v = {text}")["v"]
+    except toml_text.TomlSyntaxError:
         value = text  # a bare word: an enum value or a title
-    except (ValueError, RecursionError):  # beyond int()'s digit limit; nested too deeply
+    except toml_text.TomlError:  # beyond int()'s digit limit; nested too deeply
         raise PresetError(source, _long_path(path), "expected a value a preset can hold"
                           ) from None
     return apply_value(scene, path, value, source)
