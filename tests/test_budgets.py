@@ -282,3 +282,79 @@ def test_anything_tomllib_raises_is_a_bad_file(monkeypatch: pytest.MonkeyPatch) 
         settings.parse(b"ui_scale = 1.0\n")
     with pytest.raises(PresetError, match="is not valid TOML: MemoryError"):
         presets.loads("title = 't'\n", "p.toml")
+
+
+def _glb_outside(folder: Path) -> Path:
+    import json
+    import struct
+
+    (folder / "sub").mkdir()
+    data = struct.pack("<9f", 0, 0, 0, 1, 0, 0, 0, 1, 0)
+    (folder / "x.bin").write_bytes(data)
+    gltf = {"asset": {"version": "2.0"}, "buffers": [{"byteLength": len(data), "uri": "../x.bin"}],
+            "bufferViews": [{"buffer": 0, "byteLength": len(data)}],
+            "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3",
+                           "min": [0, 0, 0], "max": [1, 1, 0]}],
+            "meshes": [{"primitives": [{"attributes": {"POSITION": 0}}]}],
+            "nodes": [{"mesh": 0}], "scenes": [{"nodes": [0]}]}
+    (folder / "sub" / "tri.gltf").write_text(json.dumps(gltf))
+    return folder / "sub" / "tri.gltf"
+
+
+def _inf_vertex(folder: Path) -> Path:
+    (folder / "inf.obj").write_text("v inf 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n")
+    return folder / "inf.obj"
+
+
+@pytest.mark.parametrize(("make", "words"), [
+    (_inf_vertex, "inf.obj: has vertex positions that are not finite numbers"),
+    (_glb_outside, "tri.gltf: refers to ../x.bin outside its folder; the lab reads only "
+                   "files beside the glTF"),
+], ids=["inf-vertex", "gltf-outside"])
+def test_a_mesh_files_error_is_one_line_with_nothing_of_the_libraries_before_it(
+        tmp_path: Path, make: Callable[[Path], Path], words: str) -> None:
+    """Before: numpy's "invalid value encountered in matmul" printed before the
+    inf vertex's error (two lines), and the glTF's advised "pass
+    FilePathResolver(path, allow_anywhere=True)", trimesh's internals."""
+    from tests.helpers import lightlab
+
+    mesh = make(tmp_path)
+    scene = tmp_path / "scene.toml"
+    scene.write_text(f'[[objects]]\nmesh = "file"\npath = "{mesh.relative_to(tmp_path)}"\n')
+    run = lightlab("show", str(scene))
+    assert run.returncode == 2
+    assert run.stderr.count("\n") == 1 and words in run.stderr, run.stderr
+    assert "FilePathResolver" not in run.stderr
+
+
+def test_what_trimesh_warns_is_folded_into_the_line(
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    import logging
+    import warnings
+
+    import trimesh
+
+    from app.geometry import mesh_files
+
+    path = tmp_path / "m.obj"
+    path.write_text("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n")
+    real = trimesh.load
+
+    def noisy(*args: object, **kwargs: object) -> object:
+        logging.getLogger("trimesh").warning("odd header\nsecond line")
+        warnings.warn("a library's own warning", UserWarning, stacklevel=1)
+        if fail:
+            raise ValueError("cannot read it")
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(trimesh, "load", noisy)
+    fail = True
+    with pytest.raises(PresetError) as e:
+        mesh_files.load(mesh_files.file_object(path))
+    assert _one_line(e).endswith("m.obj: is not a mesh trimesh can read (ValueError: cannot "
+                                 "read it; trimesh warned: odd header)")
+    fail = False
+    with warnings.catch_warnings(record=True) as said:
+        warnings.simplefilter("always")
+        mesh_files.load(mesh_files.file_object(path))
+    assert [str(w.message) for w in said] == ["m.obj: trimesh warned: odd header (and 1 more)"]

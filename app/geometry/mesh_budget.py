@@ -68,10 +68,12 @@ def limited_resolver(path: Path) -> Any:
         used = 0
 
         def get(self, name: str) -> bytes:
+            outside = False
             for candidate in (name.strip(), name.strip().lstrip("/"), Path(name).name):
                 try:
                     target = self.absolute(candidate)
-                except ValueError:
+                except ValueError:  # trimesh's resolver refuses a path out of the folder
+                    outside = True
                     continue
                 if not target.exists():
                     continue
@@ -82,6 +84,11 @@ def limited_resolver(path: Path) -> Any:
                                         " (for all the files of one mesh)") from None
                 Limited.used += len(data)
                 return data
+            if outside:  # trimesh's own words name its internals (FilePathResolver)
+                kind = {".gltf": "glTF", ".glb": "glTF", ".obj": "OBJ"}.get(
+                    path.suffix.lower(), "mesh file")
+                raise MeshFileError(path, f"refers to {printable(name)} outside its folder; "
+                                    f"the lab reads only files beside the {kind}")
             return bytes(super().get(name))  # trimesh's own error for a missing file
 
     return Limited(str(path))

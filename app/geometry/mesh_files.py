@@ -21,10 +21,13 @@ beside the picture and says in one line when it is missing or changed
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import functools
+import logging
 import stat
 import warnings
+from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -227,7 +230,21 @@ def _load(path_text: str, mtime_ns: int, size: int, crease_angle: float,
     if size == 0:
         raise MeshFileError(path, "is empty")
     check_triangle_count(path)  # app.geometry.mesh_budget, before trimesh reads a byte
-    positions, normals, triangles = _read(path)
+    with _libraries_heard() as heard:
+        mesh, notes, own = _built(path, crease_angle, keep_size, heard)
+    if heard:  # the mesh is drawn: what trimesh said is worth a note, in the notes' form
+        more = f" (and {len(heard) - 1} more)" if len(heard) > 1 else ""
+        notes.append(f"{path.name}: trimesh warned: {heard[0]}{more}")
+    for note in notes:
+        warnings.warn(note, MeshInputWarning, stacklevel=4)
+    return LoadedMesh(mesh, content_hash(path), tuple(notes), own)
+
+
+def _built(path: Path, crease_angle: float, keep_size: bool,
+           heard: list[str]) -> tuple[MeshData, list[str], bool]:
+    """The mesh ready to draw, the notes on what was repaired, and whether
+    the normals are the file's own."""
+    positions, normals, triangles = _read(path, heard)
     if len(triangles) == 0:
         raise MeshFileError(path, "contains no triangles")
     if len(triangles) > mesh_budget.MAX_TRIANGLES:
@@ -258,14 +275,47 @@ def _load(path_text: str, mtime_ns: int, size: int, crease_angle: float,
         mesh = _fitted(mesh)
     for array in (mesh.positions, mesh.normals, mesh.triangles):
         array.flags.writeable = False
-    for note in notes:
-        warnings.warn(note, MeshInputWarning, stacklevel=4)
-    return LoadedMesh(mesh, content_hash(path), tuple(notes), own)
+    return mesh, notes, own
 
 
-def _read(path: Path) -> tuple[np.ndarray, np.ndarray | None, np.ndarray]:
+@contextlib.contextmanager
+def _libraries_heard() -> Iterator[list[str]]:
+    """What numpy and trimesh would print while a mesh is read (Python
+    warnings, trimesh's log at WARNING and above), kept instead, one line
+    each: the lab says what matters in its own one line, and folds them into
+    it only where trimesh's failure is the message. numpy's floating-point
+    warnings are not raised at all (an inf vertex printed "invalid value
+    encountered in matmul" before the lab's own error): the lab checks the
+    numbers itself. The lab's own notes are warned after the block."""
+    heard: list[str] = []
+
+    class Heard(logging.Handler):
+        def emit(self, record: logging.LogRecord) -> None:
+            heard.append(_one_line(record.getMessage()))
+
+    def shown(message: Warning | str, *_: Any, **__: Any) -> None:
+        heard.append(_one_line(str(message)))
+
+    log = logging.getLogger("trimesh")
+    handler = Heard(logging.WARNING)
+    log.addHandler(handler)  # a handler: Python's last resort no longer prints to stderr
+    try:
+        with warnings.catch_warnings(), np.errstate(all="ignore"):
+            warnings.simplefilter("always")
+            warnings.showwarning = shown
+            yield heard
+    finally:
+        log.removeHandler(handler)
+
+
+def _one_line(text: str) -> str:
+    return printable((text.strip().splitlines() or [""])[0][:120])
+
+
+def _read(path: Path, heard: list[str]) -> tuple[np.ndarray, np.ndarray | None, np.ndarray]:
     """Positions, the file's own vertex normals (or None) and triangles, every
-    part of a glTF scene placed by its node transform."""
+    part of a glTF scene placed by its node transform. A file trimesh cannot
+    read says why in one line, with the first thing trimesh warned of."""
     import trimesh
 
     try:
@@ -278,9 +328,11 @@ def _read(path: Path) -> tuple[np.ndarray, np.ndarray | None, np.ndarray]:
         raise MeshFileError(path, f"reading it needs the Python package {e.name!r}, which is "
                                   "not installed (reinstall Lighting Lab)") from None
     except Exception as e:  # trimesh raises anything from a broken file
-        first = (str(e).splitlines() or [""])[0][:120]
+        first = _one_line(str(e))
+        warned = f"; trimesh warned: {heard[0]}" if heard else ""
         raise MeshFileError(path, f"is not a mesh trimesh can read "
-                            f"({type(e).__name__}{': ' + first if first else ''})") from None
+                            f"({type(e).__name__}{': ' + first if first else ''}{warned})"
+                            ) from None
     # (mesh, node transform) pairs; a glTF scene may place one mesh many times.
     placed: list[tuple[Any, np.ndarray]] = []
     if isinstance(loaded, trimesh.Scene):
