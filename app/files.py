@@ -163,9 +163,25 @@ def written_by_lab(path: Path, first_line: bytes | None = None) -> bool:
     return first_line is not None and line.rstrip(b"\r") == first_line.rstrip(b"\r") != b""
 
 
+STANDARD_OUTPUT = Path("-")
+
+
+def check_not_standard_output(path: Path) -> None:
+    """`-o -` means standard output, where a command writes text (`exercise
+    new NAME -o -`); every other output path is refused here, in one line,
+    before anything is written (it made a file, or a folder, named "-"). A file
+    really named "-" is still written by its absolute path."""
+    if not path.is_absolute() and path.parts[:1] == STANDARD_OUTPUT.parts:
+        raise FileWriteError(f"{_where(path)}: '-' is standard output, which only a command "
+                             "that writes text takes (exercise new NAME -o -); give a file or "
+                             "folder name")
+
+
 def check_target(path: Path, *, force: bool = False, first_line: bytes | None = None) -> None:
     """Raise ForeignFileError if `path` exists, the lab did not write it and
-    `force` is off; FileWriteError if it is a folder or not a regular file."""
+    `force` is off; FileWriteError if it is a folder or not a regular file,
+    or standard output."""
+    check_not_standard_output(path)
     try:
         st = path.stat()
     except FileNotFoundError:
@@ -185,6 +201,7 @@ def check_target(path: Path, *, force: bool = False, first_line: bytes | None = 
 def check_folder(path: Path) -> None:
     """Raise FileWriteError unless a file could be made at `path`: its folder
     exists and is writable, or can be made (nothing but folders on the way)."""
+    check_not_standard_output(path)
     folder = path.parent if str(path.parent) else Path(".")
     probe = folder
     while True:
@@ -238,6 +255,7 @@ def _through_link(path: Path) -> Path:
 def _temporary(path: Path, suffix: str) -> tuple[int, str]:
     """A live temporary beside `path` (app.disk.temporaries.new: the signals
     remove it until it is renamed), with an ordinary file's permissions."""
+    check_not_standard_output(path)  # the last gate every write passes, --force or not
     directory = path.parent if str(path.parent) else Path(".")
     try:
         directory.mkdir(parents=True, exist_ok=True)
@@ -323,6 +341,7 @@ class Plan:
     def add(self, target: Path, source: str = "", first_line: str | None = None) -> None:
         """A target and what makes it; `first_line` (a CSV's header, a title),
         if known, lets check() recognise the lab's earlier output by it."""
+        check_not_standard_output(target)
         key = Path(os.path.abspath(target))
         other = self.targets.get(key)
         if other is not None and other != source:

@@ -11,7 +11,7 @@ from pathlib import Path
 
 import pytest
 
-from app import api
+from app import api, files
 from app.content import animate, sweep
 from app.gui import settings
 from app.model import budgets
@@ -358,3 +358,37 @@ def test_what_trimesh_warns_is_folded_into_the_line(
         warnings.simplefilter("always")
         mesh_files.load(mesh_files.file_object(path))
     assert [str(w.message) for w in said] == ["m.obj: trimesh warned: odd header (and 1 more)"]
+
+
+def test_dash_is_standard_output_where_text_is_written_and_refused_elsewhere(
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """Before: `exercise new diffuse -o -` wrote a file named "-"; render,
+    report and lecture render made a folder of that name. Now "-" is standard
+    output for the command that writes text, and every other output path
+    meets app.files.check_not_standard_output (or its command's own check of
+    the suffix first): one line, nothing made."""
+    from app.grading import catalogue
+    from tests.files_support import one_line_error, run_cli
+
+    monkeypatch.chdir(tmp_path)
+    code, out, err = run_cli("exercise", "new", "diffuse", "-o", "-")
+    assert (code, err) == (0, "") and out == catalogue.load("diffuse").template()
+    sweep_args = ("sweep", "course-init", "--vary", "material.shininess=1:10:2")
+    refusals = {
+        ("render", "course-init", "-o", "-"): "'-' is standard output",
+        ("report", "-o", "-"): "'-' is standard output",
+        (*sweep_args, "-o", "s.png", "--tiles", "-"): "'-' is standard output",
+        ("lecture", "render", "lighting", "-o", "-"): "'-' is standard output",
+        (*sweep_args, "-o", "-"): "the sheet is a .png file",
+        ("animate", "course-init", "--orbit-light", "0", "-o", "-"): "expected a .mp4",
+        ("lecture", "export", "lighting", "-o", "-"): "the slides are a .pdf file",
+        ("grade", "x.glsl", "--report", "-"): "a report is .md or .csv",
+    }
+    for args, words in refusals.items():
+        code, _, err = run_cli(*args)
+        assert code == 2 and words in one_line_error(err), (args, err)
+    assert list(tmp_path.iterdir()) == []
+    with pytest.raises(files.FileWriteError, match="'-' is standard output"):
+        files.write_file(Path("-"), "text", force=True)
+    files.write_file(tmp_path / "-", "a file named '-', by its whole path\n")
+    assert (tmp_path / "-").is_file()

@@ -43,7 +43,8 @@ def add_commands(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-
     ls.set_defaults(func=_cmd_list)
     new = esub.add_parser("new", help="write an exercise's template to a .glsl file")
     new.add_argument("name", metavar="NAME")
-    new.add_argument("-o", "--output", type=Path, required=True, metavar="FILE.glsl")
+    new.add_argument("-o", "--output", required=True, metavar="FILE.glsl",
+                     help="the template's file, or - for standard output")
     new.set_defaults(func=_cmd_new)
     sol = esub.add_parser("solution", help="print the teacher's solution")
     sol.add_argument("name", metavar="NAME")
@@ -76,8 +77,11 @@ def _cmd_new(args: argparse.Namespace) -> int:
     ex = _load(args.name)
     if ex is None:
         return EXIT_BAD_INPUT
-    out: Path = args.output
     text = ex.template()
+    if args.output == "-":  # standard output (anywhere else app.files refuses "-")
+        sys.stdout.write(text)
+        return 0
+    out = Path(args.output)
     if out.exists():
         from app.files import read_limited
 
