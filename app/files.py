@@ -337,6 +337,10 @@ class Plan:
         self._first: dict[Path, bytes] = {}  # the first line the target will start with
         self.written: list[Path] = []
         self._staged: list[tuple[str, Path, bool]] = []  # (temporary, target, existed)
+        # Folders known to be there (when checked, or made by this batch), and
+        # those it made: one that vanishes is not made again (_folder_for).
+        self._seen: set[Path] = set()
+        self._made: list[Path] = []
 
     def add(self, target: Path, source: str = "", first_line: str | None = None) -> None:
         """A target and what makes it; `first_line` (a CSV's header, a title),
@@ -363,6 +367,10 @@ class Plan:
         for key, target in self._named.items():
             check_folder(target)
             check_target(target, force=self.force, first_line=self._first.get(key))
+            folder = key.parent
+            while not folder.is_dir() and folder.parent != folder:
+                folder = folder.parent
+            self._seen.add(folder)  # the nearest folder there now: its going is noticed
 
     def write_file(self, target: Path, data: bytes | str) -> None:
         payload = data.encode("utf-8") if isinstance(data, str) else data
@@ -377,7 +385,33 @@ class Plan:
         if existed:
             check_target(named, force=self.force,
                          first_line=first_line or self._first.get(key))
+        self._folder_for(key)
         self._staged.append((_stage(named, write), named, existed))
+
+    def _folder_for(self, key: Path) -> None:
+        """The target's folder, made once if the batch needs it. A folder that
+        was there (when checked, or made by this batch) and is gone is not made
+        again: someone removed the output midway, and the batch stops in one
+        line (a sweep made its emptied tiles folder again and left it)."""
+        missing: list[Path] = []
+        folder = key.parent
+        while not folder.is_dir() and folder.parent != folder:
+            if folder in self._seen:
+                raise FileWriteError(f"{_where(folder)}: was removed while the command ran; "
+                                     "not making it again")
+            missing.append(folder)
+            folder = folder.parent
+        for made in reversed(missing):
+            try:
+                made.mkdir()
+            except FileExistsError:
+                pass  # made since, or a file: _stage says which
+            except OSError as e:
+                raise FileWriteError(f"{_where(made)}: cannot make this folder "
+                                     f"({e.strerror})") from None
+            else:
+                self._made.append(made)
+            self._seen.add(made)
 
     def __enter__(self) -> Plan:
         return self
@@ -394,6 +428,8 @@ class Plan:
             failed = e
         finally:
             self._drop_staged()
+            if error is not None or failed is not None:
+                self._remove_made_folders()
         cause = error if error is not None else failed
         if isinstance(cause, Exception):
             raise BatchError(f"{printable(cause)}; {self.summary()}") from cause
@@ -416,6 +452,13 @@ class Plan:
             _commit(tmp, target)
             self._staged.pop(0)
             self.written.append(target)
+
+    def _remove_made_folders(self) -> None:
+        """The folders this batch made and left empty, after a failure: a
+        failed run leaves nothing behind (rmdir removes only an empty one)."""
+        for folder in reversed(self._made):
+            with contextlib.suppress(OSError):
+                folder.rmdir()
 
     def _drop_staged(self) -> None:
         for tmp, _, _ in self._staged:

@@ -392,3 +392,42 @@ def test_dash_is_standard_output_where_text_is_written_and_refused_elsewhere(
         files.write_file(Path("-"), "text", force=True)
     files.write_file(tmp_path / "-", "a file named '-', by its whole path\n")
     assert (tmp_path / "-").is_file()
+
+
+@pytest.mark.parametrize("removed", ["out-before-the-sheet", "out-after-the-sheet",
+                                     "tiles-after-a-tile"])
+def test_a_folder_removed_midway_is_not_made_again(tmp_path: Path, removed: str) -> None:
+    """Before: a sweep whose output folder was removed midway ended in one
+    line but made its tiles folder again, and left it empty. Now a batch
+    (files.Plan) makes a folder at most once, and one that was there and is
+    gone stops it in one line; the folders it made are not left behind."""
+    import shutil
+    from collections.abc import Iterable, Iterator
+
+    import numpy as np
+
+    out = tmp_path / "out"
+    out.mkdir()
+    scene = presets.load(presets.find("course-init"))
+    layout = sweep.tiles(scene, [sweep.parse_vary("material.shininess=1:10:3")])
+    pixels = [np.zeros((8, 8, 3), np.uint8) for _ in layout]
+    batch = sweep.plan(out / "s.png", layout, out / "tiles")  # checked: out is there
+    gone = tmp_path / "out" / ("tiles" if removed.startswith("tiles") else "")
+
+    def tiles() -> Iterator[np.ndarray]:  # written after the sheet, one by one
+        for n, tile in enumerate(pixels):
+            if n == (1 if removed.startswith("tiles") else 0):
+                shutil.rmtree(gone)  # someone removes it while the sweep writes
+            yield tile
+
+    images: Iterable[np.ndarray] = tiles()
+    if removed == "out-before-the-sheet":  # while the tiles are drawn, before any write
+        shutil.rmtree(gone)
+        images = pixels
+    with pytest.raises(files.FileWriteError) as e:
+        sweep.write(out / "s.png", sweep.contact_sheet(pixels, layout), scene, layout,
+                    images, out / "tiles", checked=batch)  # the tiles, as they come
+    assert f"{gone}: was removed while the command ran; not making it again" in _one_line(e)
+    assert not gone.exists(), "made again"
+    left = sorted(p.relative_to(tmp_path).as_posix() for p in tmp_path.rglob("*"))
+    assert left == (["out", "out/s.png"] if removed.startswith("tiles") else []), left
