@@ -53,7 +53,7 @@ def test_a_failed_save_keeps_the_file_and_the_edits(tmp_path: Path, failure: str
         monkeypatch.setattr(files.os, "fsync", _disk_full)
         expected = "No space left on device"
     else:
-        monkeypatch.setattr(files.tempfile, "mkstemp", _no_permission)
+        monkeypatch.setattr(tempfile, "mkstemp", _no_permission)
         expected = "Permission denied"
     # Ctrl+S on a .toml the user saved: in place, through documents.save_to.
     Dialogs(native=False).save(state)
