@@ -18,18 +18,9 @@ Writing (no other module opens a file for writing):
 - `png_bytes(pixels, texts)`: a PNG encoded in memory (Pillow), for
   `write_file`; `app.scenefiles.images.save_png` adds the scene chunk.
 
-How the lab recognises its own files (`written_by_lab`):
-
-- a PNG with a text chunk (tEXt, zTXt or iTXt) whose keyword starts with
-  `lightlab-`: the scene (`lightlab-scene`) in renders and screenshots,
-  `lightlab-file` in the report's plot; read from the chunk list
-  (app.disk.pngfile), never by decoding pixels;
-- a text file whose first line contains `MARK` ("Lighting Lab"): the lab's
-  TOML (saves, autosaves), Markdown and GLSL begin with a comment naming it
-  (`lab_header(...)` makes the comment for each format);
-- a text file whose first line is exactly the first line about to be written
-  (a CSV's column header: `sweep.csv` from an earlier run), so formats without
-  comments need no marker.
+How the lab recognises its own files, and the checks of a target before it is
+written (foreign files, folders, "-" for standard output): app.disk.targets,
+re-exported here.
 
 Batches (`Plan`): resolve and check every target before the first write.
 
@@ -77,7 +68,6 @@ import datetime as dt
 import errno
 import io
 import os
-import stat
 from collections.abc import Callable
 from pathlib import Path
 from types import TracebackType
@@ -96,28 +86,27 @@ from app.disk.reading import FileReadError as FileReadError
 from app.disk.reading import file_size as file_size
 from app.disk.reading import open_regular as open_regular
 from app.disk.reading import read_limited as read_limited
+
+# Re-exported: the checks of a target (whose file it is, "-") live in app.disk.targets.
+from app.disk.targets import FIRST_LINE_BYTES as FIRST_LINE_BYTES
+from app.disk.targets import MARK as MARK
+from app.disk.targets import PNG_KEY_PREFIX as PNG_KEY_PREFIX
+from app.disk.targets import PNG_MARK as PNG_MARK
+from app.disk.targets import STANDARD_OUTPUT as STANDARD_OUTPUT
+from app.disk.targets import FileWriteError as FileWriteError
+from app.disk.targets import ForeignFileError as ForeignFileError
+from app.disk.targets import check_folder as check_folder
+from app.disk.targets import check_not_standard_output as check_not_standard_output
+from app.disk.targets import check_target as check_target
+from app.disk.targets import lab_header as lab_header
+from app.disk.targets import written_by_lab as written_by_lab
 from app.disk.temporaries import remove_live_temporaries as remove_live_temporaries
 
 Writer = Callable[[BinaryIO], object]
 # write_file's shape, and Plan.write_file's: for functions that can write either way.
 FileWriter = Callable[[Path, "bytes | str"], None]
 
-MARK = "Lighting Lab"
-# A PNG text chunk whose keyword starts with this marks the lab's PNGs
-# (renders and screenshots carry "lightlab-scene", report plots PNG_MARK).
-PNG_KEY_PREFIX = "lightlab-"
-PNG_MARK = "lightlab-file"
-# How much of an existing file is read to see whether the lab wrote it.
-FIRST_LINE_BYTES = 4096
 TEMP_PREFIX, TEMP_SUFFIX = ".ll-", ".tmp"
-
-
-class FileWriteError(OSError):
-    """Why a file could not be written, in one line."""
-
-
-class ForeignFileError(FileWriteError):
-    """The target exists and the lab did not write it."""
 
 
 class Interrupted(KeyboardInterrupt):
@@ -130,97 +119,6 @@ class BatchError(FileWriteError):
 
 def _where(path: Path) -> str:
     return printable(path)
-
-
-# ---------------------------------------------------------------- ownership
-
-
-def lab_header(what: str, style: str = "#") -> str:
-    """The first line that marks a text file as the lab's: `style` is the
-    format's comment opener ("#" TOML, "//" GLSL, "<!--" Markdown)."""
-    close = " -->" if style == "<!--" else ""
-    return f"{style} Written by {MARK}: {printable(what)}{close}\n"
-
-
-def written_by_lab(path: Path, first_line: bytes | None = None) -> bool:
-    """Whether `path` is a file the lab wrote (module docstring). `first_line`
-    is the first line of what is about to be written, if known."""
-    from app.disk import pngfile
-
-    try:
-        with open_regular(path) as f:
-            head = f.read(FIRST_LINE_BYTES)
-    except (OSError, FileReadError):
-        return False
-    if head.startswith(pngfile.SIGNATURE):
-        try:
-            return pngfile.read(path).marked
-        except pngfile.PngError:
-            return False
-    line = head.split(b"\n", 1)[0]
-    if MARK.encode() in line:
-        return True
-    return first_line is not None and line.rstrip(b"\r") == first_line.rstrip(b"\r") != b""
-
-
-STANDARD_OUTPUT = Path("-")
-
-
-def check_not_standard_output(path: Path) -> None:
-    """`-o -` means standard output, where a command writes text (`exercise
-    new NAME -o -`); every other output path is refused here, in one line,
-    before anything is written (it made a file, or a folder, named "-"). A file
-    really named "-" is still written by its absolute path."""
-    if not path.is_absolute() and path.parts[:1] == STANDARD_OUTPUT.parts:
-        raise FileWriteError(f"{_where(path)}: '-' is standard output, which only a command "
-                             "that writes text takes (exercise new NAME -o -); give a file or "
-                             "folder name")
-
-
-def check_target(path: Path, *, force: bool = False, first_line: bytes | None = None) -> None:
-    """Raise ForeignFileError if `path` exists, the lab did not write it and
-    `force` is off; FileWriteError if it is a folder or not a regular file,
-    or standard output."""
-    check_not_standard_output(path)
-    try:
-        st = path.stat()
-    except FileNotFoundError:
-        return
-    except OSError as e:
-        raise FileWriteError(f"{_where(path)}: cannot write here ({e.strerror})") from None
-    if stat.S_ISDIR(st.st_mode):
-        raise FileWriteError(f"{_where(path)}: is a folder")
-    if not stat.S_ISREG(st.st_mode):
-        raise FileWriteError(f"{_where(path)}: is not a regular file; not replacing it")
-    if not force and not written_by_lab(path, first_line):
-        raise ForeignFileError(
-            f"{_where(path)}: exists and was not written by the lab; not replacing it "
-            "(choose another name, or pass --force)")
-
-
-def check_folder(path: Path) -> None:
-    """Raise FileWriteError unless a file could be made at `path`: its folder
-    exists and is writable, or can be made (nothing but folders on the way)."""
-    check_not_standard_output(path)
-    folder = path.parent if str(path.parent) else Path(".")
-    probe = folder
-    while True:
-        try:
-            st = probe.stat()
-        except FileNotFoundError:
-            if probe.parent == probe:
-                break
-            probe = probe.parent
-            continue
-        except OSError as e:
-            raise FileWriteError(f"{_where(path)}: cannot write here ({e.strerror})") from None
-        if not stat.S_ISDIR(st.st_mode):
-            raise FileWriteError(f"{_where(path)}: cannot write here "
-                                 f"({_where(probe)} is a file, not a folder)")
-        if not os.access(probe, os.W_OK | os.X_OK):
-            raise FileWriteError(f"{_where(path)}: cannot write here "
-                                 f"({_where(probe)} is not writable)")
-        return
 
 
 def _first_line(payload: bytes) -> bytes:
