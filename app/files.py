@@ -7,29 +7,20 @@ Writing (no other module opens a file for writing):
   (`.ll-XXXXXXXX.tmp`, so any target name the file system accepts works)
   in the target's folder, is fsync'ed, then renamed over the target. A crash
   leaves the old file or the new one, never a truncated one. The temporary
-  is removed on any exception, and on SIGINT, SIGTERM and SIGHUP: while a
-  write is in flight (main thread), handlers do what the signal did before:
-  a Python handler (SIGINT's KeyboardInterrupt) unwinds through the writer,
-  which removes its temporary; the default action first removes every live
-  temporary, then ends the process by that signal.
+  is removed on any exception, and on SIGINT, SIGTERM and SIGHUP: every
+  temporary is made by app.disk.temporaries.new, whose handlers are
+  installed while any is live (that module says how each signal ends).
+- `write_via_temp_path(path, fn)`: the same for a tool that writes to a path
+  itself (ffmpeg): `fn(tmp)` fills a temporary with the target's suffix.
 - Foreign files: a file that exists and that the lab did not write is never
   replaced unless `force=True` (`--force` on the command line; in the GUI,
   the user's answer to a question). `ForeignFileError` says so in one line.
 - `png_bytes(pixels, texts)`: a PNG encoded in memory (Pillow), for
   `write_file`; `app.scenefiles.images.save_png` adds the scene chunk.
 
-How the lab recognises its own files (`written_by_lab`):
-
-- a PNG with a text chunk (tEXt, zTXt or iTXt) whose keyword starts with
-  `lightlab-`: the scene (`lightlab-scene`) in renders and screenshots,
-  `lightlab-file` in the report's plot; read from the chunk list
-  (app.disk.pngfile), never by decoding pixels;
-- a text file whose first line contains `MARK` ("Lighting Lab"): the lab's
-  TOML (saves, autosaves), Markdown and GLSL begin with a comment naming it
-  (`lab_header(...)` makes the comment for each format);
-- a text file whose first line is exactly the first line about to be written
-  (a CSV's column header: `sweep.csv` from an earlier run), so formats without
-  comments need no marker.
+How the lab recognises its own files, and the checks of a target before it is
+written (foreign files, folders, "-" for standard output): app.disk.targets,
+re-exported here.
 
 Batches (`Plan`): resolve and check every target before the first write.
 
@@ -77,8 +68,6 @@ import datetime as dt
 import errno
 import io
 import os
-import stat
-import tempfile
 from collections.abc import Callable
 from pathlib import Path
 from types import TracebackType
@@ -97,28 +86,27 @@ from app.disk.reading import FileReadError as FileReadError
 from app.disk.reading import file_size as file_size
 from app.disk.reading import open_regular as open_regular
 from app.disk.reading import read_limited as read_limited
+
+# Re-exported: the checks of a target (whose file it is, "-") live in app.disk.targets.
+from app.disk.targets import FIRST_LINE_BYTES as FIRST_LINE_BYTES
+from app.disk.targets import MARK as MARK
+from app.disk.targets import PNG_KEY_PREFIX as PNG_KEY_PREFIX
+from app.disk.targets import PNG_MARK as PNG_MARK
+from app.disk.targets import STANDARD_OUTPUT as STANDARD_OUTPUT
+from app.disk.targets import FileWriteError as FileWriteError
+from app.disk.targets import ForeignFileError as ForeignFileError
+from app.disk.targets import check_folder as check_folder
+from app.disk.targets import check_not_standard_output as check_not_standard_output
+from app.disk.targets import check_target as check_target
+from app.disk.targets import lab_header as lab_header
+from app.disk.targets import written_by_lab as written_by_lab
 from app.disk.temporaries import remove_live_temporaries as remove_live_temporaries
 
 Writer = Callable[[BinaryIO], object]
 # write_file's shape, and Plan.write_file's: for functions that can write either way.
 FileWriter = Callable[[Path, "bytes | str"], None]
 
-MARK = "Lighting Lab"
-# A PNG text chunk whose keyword starts with this marks the lab's PNGs
-# (renders and screenshots carry "lightlab-scene", report plots PNG_MARK).
-PNG_KEY_PREFIX = "lightlab-"
-PNG_MARK = "lightlab-file"
-# How much of an existing file is read to see whether the lab wrote it.
-FIRST_LINE_BYTES = 4096
 TEMP_PREFIX, TEMP_SUFFIX = ".ll-", ".tmp"
-
-
-class FileWriteError(OSError):
-    """Why a file could not be written, in one line."""
-
-
-class ForeignFileError(FileWriteError):
-    """The target exists and the lab did not write it."""
 
 
 class Interrupted(KeyboardInterrupt):
@@ -131,80 +119,6 @@ class BatchError(FileWriteError):
 
 def _where(path: Path) -> str:
     return printable(path)
-
-
-# ---------------------------------------------------------------- ownership
-
-
-def lab_header(what: str, style: str = "#") -> str:
-    """The first line that marks a text file as the lab's: `style` is the
-    format's comment opener ("#" TOML, "//" GLSL, "<!--" Markdown)."""
-    close = " -->" if style == "<!--" else ""
-    return f"{style} Written by {MARK}: {printable(what)}{close}\n"
-
-
-def written_by_lab(path: Path, first_line: bytes | None = None) -> bool:
-    """Whether `path` is a file the lab wrote (module docstring). `first_line`
-    is the first line of what is about to be written, if known."""
-    from app.disk import pngfile
-
-    try:
-        with open_regular(path) as f:
-            head = f.read(FIRST_LINE_BYTES)
-    except (OSError, FileReadError):
-        return False
-    if head.startswith(pngfile.SIGNATURE):
-        try:
-            return pngfile.read(path).marked
-        except pngfile.PngError:
-            return False
-    line = head.split(b"\n", 1)[0]
-    if MARK.encode() in line:
-        return True
-    return first_line is not None and line.rstrip(b"\r") == first_line.rstrip(b"\r") != b""
-
-
-def check_target(path: Path, *, force: bool = False, first_line: bytes | None = None) -> None:
-    """Raise ForeignFileError if `path` exists, the lab did not write it and
-    `force` is off; FileWriteError if it is a folder or not a regular file."""
-    try:
-        st = path.stat()
-    except FileNotFoundError:
-        return
-    except OSError as e:
-        raise FileWriteError(f"{_where(path)}: cannot write here ({e.strerror})") from None
-    if stat.S_ISDIR(st.st_mode):
-        raise FileWriteError(f"{_where(path)}: is a folder")
-    if not stat.S_ISREG(st.st_mode):
-        raise FileWriteError(f"{_where(path)}: is not a regular file; not replacing it")
-    if not force and not written_by_lab(path, first_line):
-        raise ForeignFileError(
-            f"{_where(path)}: exists and was not written by the lab; not replacing it "
-            "(choose another name, or pass --force)")
-
-
-def check_folder(path: Path) -> None:
-    """Raise FileWriteError unless a file could be made at `path`: its folder
-    exists and is writable, or can be made (nothing but folders on the way)."""
-    folder = path.parent if str(path.parent) else Path(".")
-    probe = folder
-    while True:
-        try:
-            st = probe.stat()
-        except FileNotFoundError:
-            if probe.parent == probe:
-                break
-            probe = probe.parent
-            continue
-        except OSError as e:
-            raise FileWriteError(f"{_where(path)}: cannot write here ({e.strerror})") from None
-        if not stat.S_ISDIR(st.st_mode):
-            raise FileWriteError(f"{_where(path)}: cannot write here "
-                                 f"({_where(probe)} is a file, not a folder)")
-        if not os.access(probe, os.W_OK | os.X_OK):
-            raise FileWriteError(f"{_where(path)}: cannot write here "
-                                 f"({_where(probe)} is not writable)")
-        return
 
 
 def _first_line(payload: bytes) -> bytes:
@@ -227,9 +141,7 @@ def write_stream(path: Path, write: Writer, *, force: bool = False) -> None:
     flush it to disk, then rename it over `path`."""
     if not force:
         check_target(path)
-    with temporaries.guard_signals():
-        tmp = _stage(path, write)
-        _commit(tmp, path)
+    _commit(_stage(path, write), path)
 
 
 def _through_link(path: Path) -> Path:
@@ -238,21 +150,33 @@ def _through_link(path: Path) -> Path:
     return Path(os.path.realpath(path)) if path.is_symlink() else path
 
 
-def _stage(path: Path, write: Writer) -> str:
-    """The temporary file, written and fsync'ed; registered until renamed."""
-    path = _through_link(path)
+def _temporary(path: Path, suffix: str) -> tuple[int, str]:
+    """A live temporary beside `path` (app.disk.temporaries.new: the signals
+    remove it until it is renamed), with an ordinary file's permissions."""
+    check_not_standard_output(path)  # the last gate every write passes, --force or not
     directory = path.parent if str(path.parent) else Path(".")
     try:
         directory.mkdir(parents=True, exist_ok=True)
         # A short temporary name: any target name the file system accepts
         # must work, and a long target name plus a suffix might not.
-        fd, tmp = tempfile.mkstemp(prefix=TEMP_PREFIX, suffix=TEMP_SUFFIX, dir=directory)
+        fd, tmp = temporaries.new(directory, TEMP_PREFIX, suffix)
     except OSError as e:
         raise FileWriteError(f"{_where(path)}: cannot write here ({e.strerror})") from None
-    temporaries.live.add(tmp)
     try:
         # mkstemp makes the file private (0600); the lab's files are ordinary files.
         os.chmod(tmp, 0o666 & ~_umask())
+    except BaseException:
+        os.close(fd)
+        temporaries.drop(tmp)
+        raise
+    return fd, tmp
+
+
+def _stage(path: Path, write: Writer) -> str:
+    """The temporary file, written and fsync'ed; live until renamed."""
+    path = _through_link(path)
+    fd, tmp = _temporary(path, TEMP_SUFFIX)
+    try:
         with os.fdopen(fd, "wb") as f:
             write(f)
             f.flush()
@@ -275,7 +199,7 @@ def _commit(tmp: str, path: Path) -> None:
     except BaseException:
         temporaries.drop(tmp)
         raise
-    temporaries.live.discard(tmp)
+    temporaries.renamed(tmp)
 
 
 def _umask() -> int:
@@ -311,11 +235,15 @@ class Plan:
         self._first: dict[Path, bytes] = {}  # the first line the target will start with
         self.written: list[Path] = []
         self._staged: list[tuple[str, Path, bool]] = []  # (temporary, target, existed)
-        self._guard: contextlib.AbstractContextManager[None] | None = None
+        # Folders known to be there (when checked, or made by this batch), and
+        # those it made: one that vanishes is not made again (_folder_for).
+        self._seen: set[Path] = set()
+        self._made: list[Path] = []
 
     def add(self, target: Path, source: str = "", first_line: str | None = None) -> None:
         """A target and what makes it; `first_line` (a CSV's header, a title),
         if known, lets check() recognise the lab's earlier output by it."""
+        check_not_standard_output(target)
         key = Path(os.path.abspath(target))
         other = self.targets.get(key)
         if other is not None and other != source:
@@ -337,6 +265,10 @@ class Plan:
         for key, target in self._named.items():
             check_folder(target)
             check_target(target, force=self.force, first_line=self._first.get(key))
+            folder = key.parent
+            while not folder.is_dir() and folder.parent != folder:
+                folder = folder.parent
+            self._seen.add(folder)  # the nearest folder there now: its going is noticed
 
     def write_file(self, target: Path, data: bytes | str) -> None:
         payload = data.encode("utf-8") if isinstance(data, str) else data
@@ -351,16 +283,39 @@ class Plan:
         if existed:
             check_target(named, force=self.force,
                          first_line=first_line or self._first.get(key))
+        self._folder_for(key)
         self._staged.append((_stage(named, write), named, existed))
 
+    def _folder_for(self, key: Path) -> None:
+        """The target's folder, made once if the batch needs it. A folder that
+        was there (when checked, or made by this batch) and is gone is not made
+        again: someone removed the output midway, and the batch stops in one
+        line (a sweep made its emptied tiles folder again and left it)."""
+        missing: list[Path] = []
+        folder = key.parent
+        while not folder.is_dir() and folder.parent != folder:
+            if folder in self._seen:
+                raise FileWriteError(f"{_where(folder)}: was removed while the command ran; "
+                                     "not making it again")
+            missing.append(folder)
+            folder = folder.parent
+        for made in reversed(missing):
+            try:
+                made.mkdir()
+            except FileExistsError:
+                pass  # made since, or a file: _stage says which
+            except OSError as e:
+                raise FileWriteError(f"{_where(made)}: cannot make this folder "
+                                     f"({e.strerror})") from None
+            else:
+                self._made.append(made)
+            self._seen.add(made)
+
     def __enter__(self) -> Plan:
-        self._guard = temporaries.guard_signals()
-        self._guard.__enter__()
         return self
 
     def __exit__(self, kind: type[BaseException] | None, error: BaseException | None,
                  tb: TracebackType | None) -> None:
-        assert self._guard is not None
         failed: FileWriteError | None = None
         try:
             # Without an error every staged file goes into place; after one,
@@ -371,7 +326,8 @@ class Plan:
             failed = e
         finally:
             self._drop_staged()
-            self._guard.__exit__(None, None, None)
+            if error is not None or failed is not None:
+                self._remove_made_folders()
         cause = error if error is not None else failed
         if isinstance(cause, Exception):
             raise BatchError(f"{printable(cause)}; {self.summary()}") from cause
@@ -394,6 +350,13 @@ class Plan:
             _commit(tmp, target)
             self._staged.pop(0)
             self.written.append(target)
+
+    def _remove_made_folders(self) -> None:
+        """The folders this batch made and left empty, after a failure: a
+        failed run leaves nothing behind (rmdir removes only an empty one)."""
+        for folder in reversed(self._made):
+            with contextlib.suppress(OSError):
+                folder.rmdir()
 
     def _drop_staged(self) -> None:
         for tmp, _, _ in self._staged:
@@ -445,31 +408,25 @@ def write_via_temp_path(path: Path, write: Callable[[Path], object]) -> None:
     """For a library that must write to a path itself (ffmpeg): `write(tmp)`
     fills a temporary file beside `path` (with the same suffix, which such
     tools read the format from); it is then flushed to disk and renamed over
-    `path`. A failed or interrupted write leaves `path` as it was."""
+    `path`. A failed or interrupted write (an exception, or SIGINT, SIGTERM
+    and SIGHUP, as for every temporary) leaves `path` as it was."""
     path = _through_link(path)
-    directory = path.parent if str(path.parent) else Path(".")
-    try:
-        directory.mkdir(parents=True, exist_ok=True)
-        fd, name = tempfile.mkstemp(prefix=".ll-", suffix=path.suffix, dir=directory)
-        os.close(fd)
-    except OSError as e:
-        raise FileWriteError(f"{path}: cannot write here ({e.strerror})") from None
+    fd, name = _temporary(path, path.suffix)
+    os.close(fd)
     tmp = Path(name)
     try:
-        os.chmod(tmp, 0o666 & ~_umask())
         write(tmp)
         with tmp.open("rb") as f:
             os.fsync(f.fileno())
         os.replace(tmp, path)
     except OSError as e:
-        with contextlib.suppress(OSError):
-            os.unlink(tmp)
+        temporaries.drop(name)
         raise FileWriteError(f"{printable(path)}: could not be written "
-                             f"({_tool_failure(e, directory)})") from None
+                             f"({_tool_failure(e, path.parent)})") from None
     except BaseException:
-        with contextlib.suppress(OSError):
-            os.unlink(tmp)
+        temporaries.drop(name)
         raise
+    temporaries.renamed(name)
 
 
 def _tool_failure(error: OSError, directory: Path) -> str:
