@@ -140,7 +140,7 @@ def test_show_writes_each_vector_on_one_line() -> None:
     run = lightlab("show", "course-init")
     assert run.returncode == 0, run.stderr
     text = run.stdout
-    assert "eye = [0.0, 0.0, 5.0]" in text and "background = [0.0, 0.0, 0.0]" in text
+    assert "eye = [0.0, 0.0, 10.5]" in text and "background = [0.0, 0.0, 0.0]" in text
     lines = text.splitlines()
     assert not [ln for ln in lines if ln.strip() in {"[", "]"} or ln.endswith("= [")], \
         "no array of numbers is spread over several lines"

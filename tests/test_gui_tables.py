@@ -16,36 +16,38 @@ GUI = Path(__file__).resolve().parents[1] / "app" / "gui"
 
 
 def test_every_tooltip_a_panel_asks_for_exists() -> None:
+    """Each key a panel asks for is a field's path (its tip is the field's
+    declaration) or one of the few controls of the GUI's own."""
     asked = set()
     for path in GUI.glob("panel_*.py"):
         text = path.read_text()
         asked |= set(re.findall(r'tooltips\.tip\("([^"{]+)"\)', text))
         # The f-string families: tip(f"light.{name}") over kc, kl, kq etc.
         for family in re.findall(r'tooltips\.tip\(f"([\w.]+)\.\{', text):
-            assert any(k.startswith(family + ".") for k in tooltips.TIPS), family
+            assert family in {"light", "material", "shading", "shading.terms"}, family
     assert {"light.color", "light.position", "light.spot_cutoff", "material.library"} <= asked
-    missing = asked - set(tooltips.TIPS)
-    assert not missing, missing
-    # Each radio row of the Shading panel asks for shading.choice.<its field>
+    for key in asked:
+        assert tooltips.text(key), key  # a path to no field raises
+    # Each radio row of the Shading panel asks for shading.<its field>
     # (a missing one raised KeyError in the panel as soon as Flat was chosen).
     rows = re.findall(r'_radio_row\(state, "(\w+)"', (GUI / "panel_shading.py").read_text())
     assert {"frequency", "flat_normal", "sides"} <= set(rows), rows
-    for field in rows:
-        assert f"shading.choice.{field}" in tooltips.TIPS, field
-    for family, names in (("material", ("ka", "kd", "ks", "emission", "transmission")),
-                          ("light", ("kc", "kl", "kq")),
-                          ("shading", ("ambient", "diffuse", "specular", "emission")),
-                          ("shading.choice", ("frequency", "specular", "sides",
-                                              "local_viewer"))):
-        for name in names:
-            assert f"{family}.{name}" in tooltips.TIPS
+    for key in [f"shading.{f}" for f in rows] + [
+            f"material.{n}" for n in ("ka", "kd", "ks", "emission", "transmission")] + [
+            f"light.{n}" for n in ("kc", "kl", "kq")] + [
+            f"shading.terms.{n}" for n in ("ambient", "diffuse", "specular", "emission")]:
+        assert tooltips.text(key), key
 
 
-def test_each_coefficient_tooltip_names_its_symbol_and_term() -> None:
-    assert tooltips.TIPS["material.kd"] == "kd: diffuse reflectance, in Ld·kd·max(N·L, 0)"
+def test_a_fields_tooltip_is_its_declaration() -> None:
+    from app.model.fields import FIELDS
+
+    assert tooltips.text("material.kd") == "kd: diffuse reflectance, in Ld·kd·max(N·L, 0)"
+    assert tooltips.text("objects[3].material.kd") == FIELDS[("Material", "kd")].tip
+    assert tooltips.text("lights[2].position") == FIELDS[("Light", "position")].tip
     for key, symbol in (("material.ks", "ks"), ("material.ka", "ka"), ("light.kq", "kq"),
                         ("material.shininess", "n"), ("light.ambient", "La")):
-        assert tooltips.TIPS[key].startswith(symbol + ":")
+        assert tooltips.text(key).startswith(symbol + ":")
 
 
 def test_the_help_table_is_the_dispatch_table() -> None:

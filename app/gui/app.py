@@ -61,6 +61,7 @@ from app.gui.recovery import Recovery, RecoveryPrompt, leftovers
 from app.gui.section_scroll import SectionScroll
 from app.gui.state import AppState
 from app.gui.viewport import Viewport
+from app.model import paths
 from app.render.context import GL_REQUIRED, NoOpenGLError, window_context
 
 TITLE = "Lighting Lab"
@@ -442,10 +443,8 @@ class Lab:
         light = state.scene.lights[index]
         turned = orbit_light(light, state.scene.camera.target,
                              state.animation_speed * min(dt, 0.1))
-        lights = list(state.scene.lights)
-        lights[index] = turned
         # One undo step for the whole animation run.
-        state.edit(replace(state.scene, lights=tuple(lights)), key="animation")
+        state.edit(paths.replaced(state.scene, f"lights[{index}]", turned), key="animation")
 
     def _shortcuts(self) -> None:
         """The keys of app.gui.shortcuts' table (the Help panel lists the same)."""

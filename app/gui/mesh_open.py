@@ -70,7 +70,7 @@ def draw_file_controls(state: AppState, index: int, obj: SceneObject) -> None:
     _, value = imgui.slider_float("Crease angle", value, 0.0, 180.0, shown)
     _dragging[index] = value
     if imgui.is_item_deactivated_after_edit():
-        widgets.edit_object(state, index, "crease_angle", crease_angle=float(value))
+        widgets.edit_object(state, index, crease_angle=float(value))
     if not imgui.is_item_active():
         _dragging.pop(index, None)
     imgui.end_disabled()
@@ -78,5 +78,5 @@ def draw_file_controls(state: AppState, index: int, obj: SceneObject) -> None:
                            "(a sharp edge); the file's own normals, where it has them, win")
     changed, keep = imgui.checkbox("Keep the file's size", obj.keep_size)
     if changed:
-        widgets.edit_object(state, index, "keep_size", keep_size=keep)
+        widgets.edit_object(state, index, keep_size=keep)
     imgui.set_item_tooltip("Off: fitted into the unit sphere at the origin")

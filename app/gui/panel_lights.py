@@ -93,7 +93,7 @@ def _list(state: AppState) -> None:
         changed, enabled = imgui.checkbox("##on", light.enabled)
         tooltips.tip("light.enabled")
         if changed:
-            widgets.edit_light(state, index, "enabled", enabled=enabled)
+            widgets.edit_light(state, index, enabled=enabled)
         imgui.same_line()
         label = f"Light {index}: {light.type.value}{'' if light.enabled else ' (off)'}"
         chosen, _ = imgui.selectable(label, index == state.selected_light)
@@ -114,24 +114,24 @@ def _editor(state: AppState, index: int) -> None:
     changed, colour = widgets.colour("Colour", light.color, "Light", "color", hdr=True)
     tooltips.tip("light.color")
     if changed:
-        widgets.edit_light(state, index, "color", color=colour)
+        widgets.edit_light(state, index, color=colour)
     changed, value = widgets.slider("Intensity", light.intensity, "Light", "intensity",
                                     high=10.0, fmt="%.2f")
     tooltips.tip("light.intensity")
     if changed:
-        widgets.edit_light(state, index, "intensity", intensity=value)
+        widgets.edit_light(state, index, intensity=value)
     if light.type in (LightType.POINT, LightType.SPOT):
         changed, pos = widgets.drag3("Position", light.position, "Light", "position", 0.02)
         tooltips.tip("light.position")
         if changed:
-            widgets.edit_light(state, index, "position", position=pos)
+            widgets.edit_light(state, index, position=pos)
     if light.type in (LightType.DIRECTIONAL, LightType.SPOT):
         label = "Direction" if light.type is LightType.DIRECTIONAL else "Axis"
         changed, d = widgets.drag3(label, light.direction, "Light", "direction", 0.01)
         tooltips.tip("light.direction" if light.type is LightType.DIRECTIONAL else "light.axis")
         # A zero vector has no direction; the loader rejects it, so the GUI must too.
         if changed and math.hypot(*d) > 1e-6:
-            widgets.edit_light(state, index, "direction", direction=d)
+            widgets.edit_light(state, index, direction=d)
         widgets.help_marker("The way the light travels; the renderer normalises it.")
         if light.type is LightType.DIRECTIONAL:
             _gl_position(state, index, light)
@@ -140,7 +140,7 @@ def _editor(state: AppState, index: int) -> None:
                                       hdr=True)
         tooltips.tip("light.ambient")
         if changed:
-            widgets.edit_light(state, index, "ambient", ambient=amb)
+            widgets.edit_light(state, index, ambient=amb)
         widgets.help_marker("GL_AMBIENT of this light: added as Ia ka wherever it shines.")
     if light.type in (LightType.POINT, LightType.SPOT):
         _attenuation(state, index, light)
@@ -149,12 +149,12 @@ def _editor(state: AppState, index: int) -> None:
                                          fmt="%.1f deg")
         tooltips.tip("light.spot_cutoff")
         if changed:
-            widgets.edit_light(state, index, "spot_cutoff", spot_cutoff=cutoff)
+            widgets.edit_light(state, index, spot_cutoff=cutoff)
         changed, p = widgets.slider("Warn exponent p", light.spot_exponent, "Light",
                                     "spot_exponent", high=128.0, log=True, fmt="%.2f")
         tooltips.tip("light.spot_exponent")
         if changed:
-            widgets.edit_light(state, index, "spot_exponent", spot_exponent=p)
+            widgets.edit_light(state, index, spot_exponent=p)
         widgets.help_marker("Warn's model: I cos^p(gamma) inside the cutoff cone, 0 outside.")
     imgui.pop_id()
 
@@ -168,7 +168,7 @@ def _gl_position(state: AppState, index: int, light: Light) -> None:
     changed, typed = widgets.drag3("GL_POSITION, w = 0", towards, "Light", "direction", 0.01)
     tooltips.tip("light.gl_position")
     if changed and math.hypot(*typed) > 1e-6:
-        widgets.edit_light(state, index, "direction",
+        widgets.edit_light(state, index,
                            direction=(0.0 - typed[0], 0.0 - typed[1], 0.0 - typed[2]))
 
 
@@ -185,17 +185,17 @@ def _attenuation(state: AppState, index: int, light: Light) -> None:
             new[i] = v
     # kc = kl = kq = 0 divides by zero: keep at least the constant term.
     if tuple(new) != light.attenuation and any(new):
-        widgets.edit_light(state, index, "attenuation", attenuation=(new[0], new[1], new[2]))
+        widgets.edit_light(state, index, attenuation=(new[0], new[1], new[2]))
     current = next((f"range {r}" for r, c, lin, q in ATTENUATION_TABLE
                     if (c, lin, q) == light.attenuation), "custom")
     if light.attenuation == (1.0, 0.0, 0.0):
         current = "none"
     if imgui.begin_combo("Range preset", current):
         if imgui.selectable("none (1, 0, 0)", current == "none")[0]:
-            widgets.edit_light(state, index, "attenuation", attenuation=(1.0, 0.0, 0.0))
+            widgets.edit_light(state, index, attenuation=(1.0, 0.0, 0.0))
         for r, c, lin, q in ATTENUATION_TABLE:
             if imgui.selectable(f"range {r}: {c:g}, {lin:g}, {q:g}", current == f"range {r}")[0]:
-                widgets.edit_light(state, index, "attenuation", attenuation=(c, lin, q))
+                widgets.edit_light(state, index, attenuation=(c, lin, q))
         imgui.end_combo()
     tooltips.tip("light.range")
     widgets.help_marker("The Ogre/LearnOpenGL table: the light fades out near that distance.")

@@ -33,7 +33,7 @@ def _resolution(state: AppState, index: int, obj: SceneObject) -> None:
                                       imgui.SliderFlags_.logarithmic)
     if changed:
         value = max(meshes.MIN_RESOLUTION[obj.mesh], min(high, value))
-        widgets.edit_object(state, index, "resolution", resolution=value)
+        widgets.edit_object(state, index, resolution=value)
 
 
 def _glu_counts(state: AppState, index: int, obj: SceneObject) -> None:
@@ -47,7 +47,7 @@ def _glu_counts(state: AppState, index: int, obj: SceneObject) -> None:
         changed, new = imgui.slider_int(name.capitalize(), value, low, high, "%d",
                                         imgui.SliderFlags_.always_clamp)
         if changed:
-            widgets.edit_object(state, index, name, **{name: max(low, min(high, new))})
+            widgets.edit_object(state, index, **{name: max(low, min(high, new))})
 
 
 def draw(state: AppState) -> None:
@@ -84,7 +84,7 @@ def draw(state: AppState) -> None:
         for kind in meshes.MESH_KINDS:
             if imgui.selectable(kind, kind == obj.mesh)[0]:
                 # GLU's counts belong to the sphere alone.
-                widgets.edit_object(state, index, "mesh", mesh=kind, resolution=0,
+                widgets.edit_object(state, index, mesh=kind, resolution=0,
                                     slices=0, stacks=0)
         imgui.end_combo()
     obj = state.scene.objects[index]
@@ -99,11 +99,11 @@ def draw(state: AppState) -> None:
     t = obj.transform
     changed, v = widgets.drag3("Position", t.position, "Transform", "position", 0.02)
     if changed:
-        widgets.edit_transform(state, index, obj, "position", position=v)
+        widgets.edit_transform(state, index, position=v)
     changed, v = widgets.drag3("Rotation", t.rotation, "Transform", "rotation", 0.5)
     if changed:
-        widgets.edit_transform(state, index, obj, "rotation", rotation=v)
+        widgets.edit_transform(state, index, rotation=v)
     changed, v = widgets.drag3("Scale", t.scale, "Transform", "scale", 0.01)
     if changed and min(v) > 0.0:
-        widgets.edit_transform(state, index, obj, "scale", scale=v)
+        widgets.edit_transform(state, index, scale=v)
     imgui.pop_id()

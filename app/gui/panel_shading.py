@@ -45,7 +45,7 @@ def _radio_row(state: AppState, field: str, options: tuple[tuple[str, object], .
         widgets.flow(i == 0, label)
         if imgui.radio_button(label, current == value):
             _set(state, field, **{field: value})
-        tooltips.tip(f"shading.choice.{field}")
+        tooltips.tip(f"shading.{field}")
 
 
 def draw(state: AppState) -> None:
@@ -79,7 +79,7 @@ def draw(state: AppState) -> None:
     for i, name in enumerate(("ambient", "diffuse", "specular", "emission")):
         widgets.flow(i == 0, name.capitalize())
         changed, on = imgui.checkbox(name.capitalize(), getattr(terms, name))
-        tooltips.tip(f"shading.{name}")
+        tooltips.tip(f"shading.terms.{name}")
         if changed:
             _set(state, "terms", terms=replace(terms, **{name: on}))
     view = next((label for label, t in VIEWS.items() if t == terms), "Custom")

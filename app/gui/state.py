@@ -15,6 +15,7 @@ from typing import Any
 from app.gui.history import History
 from app.gui.instruments import SplitMode, TermMode
 from app.memo import last_result
+from app.model import fields, paths
 from app.model.scene import Scene
 from app.scenefiles import presets
 from app.teaching.probe import Probe
@@ -140,6 +141,15 @@ class AppState:
         look around (orbit, zoom) is saved with the scene and undoable, but
         is not work to lose."""
         return _differs_but_for_camera(self.scene, self.saved_scene)
+
+    def edit_field(self, path: str, value: Any) -> None:
+        """One field changed, by its path (app.model.paths): the edit's undo
+        key is the path, so one drag of one control is one undo step, and a
+        field declared with an undo burst (app.model.fields: the camera's
+        wheel notches) groups edits that come close together."""
+        declared = fields.declared(*paths.field_of(path, "edit"))
+        self.edit(paths.replaced(self.scene, path, value, "edit"), key=paths.canonical(path),
+                  burst_s=declared.undo_burst_s if declared is not None else None)
 
     def edit(self, scene: Scene, key: str | None = None, *,
              burst_s: float | None = None) -> None:

@@ -17,6 +17,7 @@ from imgui_bundle import imgui
 from app.gui import camera_control, instruments, picking, view_labels, warmup
 from app.gui.instruments import SplitMode
 from app.gui.state import AppState
+from app.model import paths
 from app.model.scene import Scene
 from app.model.variants import variant_for
 from app.render.compositing import Compositor
@@ -438,9 +439,8 @@ class Viewport:
             elif self._drag == "light" and self._handle is not None \
                     and self._handle.light < len(scene.lights):
                 moved = picking.drag_handle(scene, self._handle, width, height, mx, my)
-                lights = list(scene.lights)
-                lights[self._handle.light] = moved
-                state.edit(replace(scene, lights=tuple(lights)), key="view-light")
+                state.edit(paths.replaced(scene, f"lights[{self._handle.light}]", moved),
+                           key="view-light")
                 # Follow the mouse from where the handle now is.
                 fresh = [h for h in picking.handles(state.scene)
                          if (h.light, h.kind) == (self._handle.light, self._handle.kind)]

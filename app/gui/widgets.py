@@ -4,7 +4,6 @@ app.model.limits, so the GUI cannot produce a scene the preset loader would reje
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import replace
 from enum import Enum
 from typing import Any, TypeVar
 
@@ -12,8 +11,9 @@ from imgui_bundle import imgui
 
 from app.gui import tooltips
 from app.gui.state import AppState
+from app.model import paths
 from app.model.limits import clamp, control_range
-from app.model.scene import Light, Material, SceneObject, Vec3
+from app.model.scene import Light, Material, Vec3
 
 E = TypeVar("E", bound=Enum)
 
@@ -127,32 +127,41 @@ def help_marker(text: str) -> None:
 # ---------------------------------------------------------------- edits
 
 
-def edit_light(state: AppState, index: int, key: str, **changes: Any) -> None:
-    scene = state.scene
-    lights = list(scene.lights)
-    lights[index] = replace(lights[index], **changes)
-    state.edit(replace(scene, lights=tuple(lights)), key=f"light{index}.{key}")
+def edit_light(state: AppState, index: int, **changes: Any) -> None:
+    _edit(state, ("lights", index), changes)
 
 
 def set_light(state: AppState, index: int, light: Light, key: str | None) -> None:
-    lights = list(state.scene.lights)
-    lights[index] = light
-    state.edit(replace(state.scene, lights=tuple(lights)), key=key)
+    state.edit(paths.replaced(state.scene, f"lights[{index}]", light), key=key)
 
 
-def edit_object(state: AppState, index: int, key: str, **changes: Any) -> None:
-    scene = state.scene
-    objects = list(scene.objects)
-    objects[index] = replace(objects[index], **changes)
-    state.edit(replace(scene, objects=tuple(objects)), key=f"object{index}.{key}")
+def edit_object(state: AppState, index: int, **changes: Any) -> None:
+    _edit(state, ("objects", index), changes)
 
 
 def edit_material(state: AppState, index: int, key: str, material: Material) -> None:
-    edit_object(state, index, f"material.{key}", material=material)
+    """The object's whole material, keyed by the field the control edits
+    (`key`: "kd", or "library" for a classic material's four at once)."""
+    state.edit(paths.replaced(state.scene, f"objects[{index}].material", material),
+               key=f"objects[{index}].material.{key}")
 
 
-def edit_transform(state: AppState, index: int, obj: SceneObject, key: str, **changes: Any) -> None:
-    edit_object(state, index, f"transform.{key}", transform=replace(obj.transform, **changes))
+def edit_transform(state: AppState, index: int, **changes: Any) -> None:
+    _edit(state, ("objects", index, "transform"), changes)
+
+
+def _edit(state: AppState, owner: tuple[str | int, ...], changes: dict[str, Any]) -> None:
+    """Fields of one light, object or transform changed: one field is
+    AppState.edit_field (its path is the undo key); several at once (a mesh
+    and its resolution) are one step keyed by their names together."""
+    if len(changes) == 1:
+        ((name, value),) = changes.items()
+        state.edit_field(paths.text((*owner, name)), value)
+        return
+    scene = state.scene
+    for name, value in changes.items():
+        scene = paths.replaced(scene, paths.text((*owner, name)), value, "edit")
+    state.edit(scene, key=paths.text((*owner, "+".join(sorted(changes)))))
 
 
 def object_name(state: AppState, index: int) -> str:

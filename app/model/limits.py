@@ -1,68 +1,23 @@
-"""The valid range of every number in a scene.
-
-One table, read by the preset loader (to reject bad input with a clear error)
-and by the GUI (to size its sliders), so the two can never disagree.
+"""The valid range of every number in a scene, as the preset loader (to
+reject bad input with a clear error) and the GUI (to size its sliders) read
+it, so the two can never disagree: each field's range is declared with the
+field, in app.model.fields; the mesh kinds' resolutions and GLU's counts are
+here.
 """
 
 from __future__ import annotations
 
 import operator
-from dataclasses import dataclass
 
+from app.model.fields import FIELDS, LIGHT_COLOUR, MIN_NEAR, REFLECTANCE, UNBOUNDED
+from app.model.ranges import Range
 
-@dataclass(frozen=True)
-class Range:
-    low: float
-    high: float
-    low_open: bool = False  # the low end itself is not allowed (e.g. a scale of 0)
+__all__ = ["LIGHT_COLOUR", "MIN_NEAR", "REFLECTANCE", "UNBOUNDED", "Range"]  # re-exported
 
-    def contains(self, x: float) -> bool:
-        above = x > self.low if self.low_open else x >= self.low
-        return above and x <= self.high
-
-    def describe(self) -> str:
-        left = "(" if self.low_open else "["
-        return f"a number in {left}{self.low:g}, {self.high:g}]"
-
-
-UNBOUNDED = Range(-1e9, 1e9)
-# The 24-bit depth buffer resolves dz = z^2 / (near * 2^24): 1e-2 at z = 4 for
-# near = 1e-4, where lightlab check's catalogue shows a clean frame; a nearer
-# plane makes ordinary scenes z-fight (docs/lighting-model.md), and 0 leaves
-# the perspective projection singular.
-MIN_NEAR = 1e-4
-REFLECTANCE = Range(0.0, 1.0)
-LIGHT_COLOUR = Range(0.0, 1e6)
-
-# (dataclass name, field name) -> range. Vec3 fields apply it per component.
+# (dataclass name, field name) -> range, from each field's declaration
+# (app.model.fields). Vec3 fields apply it per component.
 RANGES: dict[tuple[str, str], Range] = {
-    ("Light", "color"): LIGHT_COLOUR,
-    ("Light", "intensity"): Range(0.0, 1e6),
-    ("Light", "ambient"): LIGHT_COLOUR,
-    ("Light", "diffuse"): LIGHT_COLOUR,
-    ("Light", "specular"): LIGHT_COLOUR,
-    ("Light", "attenuation"): Range(0.0, 1e6),
-    ("Light", "spot_exponent"): Range(0.0, 1e4),
-    ("Light", "spot_cutoff"): Range(0.0, 90.0),
-    ("Material", "ka"): REFLECTANCE,
-    ("Material", "kd"): REFLECTANCE,
-    ("Material", "ks"): REFLECTANCE,
-    ("Material", "shininess"): Range(0.0, 1e5),
-    ("Material", "emission"): Range(0.0, 1e3),
-    ("Material", "transmission"): REFLECTANCE,
-    ("Transform", "scale"): Range(0.0, 1e6, low_open=True),
-    ("Transform", "rotation"): Range(-3600.0, 3600.0),
-    ("SceneObject", "resolution"): Range(0, 1024),
-    ("SceneObject", "slices"): Range(0, 239),  # gluSphere's CACHE_SIZE - 1
-    ("SceneObject", "stacks"): Range(0, 239),
-    ("SceneObject", "crease_angle"): Range(0.0, 180.0),
-    ("Camera", "fov_y"): Range(1.0, 179.0),
-    ("Camera", "ortho_height"): Range(0.0, 1e6, low_open=True),
-    ("Camera", "near"): Range(MIN_NEAR, 1e6),
-    ("Camera", "far"): Range(0.0, 1e9, low_open=True),
-    ("Shading", "global_ambient"): LIGHT_COLOUR,
-    ("Scene", "background"): REFLECTANCE,
-}
+    key: d.range for key, d in FIELDS.items() if d.range is not None}
 
 # The smallest scale of an object along any axis. The normal matrix M⁻ᵀ
 # divides by it and reaches the shader in float32, where the squared length
@@ -71,13 +26,10 @@ RANGES: dict[tuple[str, str], Range] = {
 MIN_SCALE = 1e-6
 
 # Vec3 fields that are colours: a single number in a preset means grey.
-COLOUR_FIELDS = frozenset(
-    {"color", "ambient", "diffuse", "specular", "ka", "kd", "ks", "emission",
-     "transmission", "global_ambient", "background"}
-)
+COLOUR_FIELDS = frozenset(name for (_, name), d in FIELDS.items() if d.colour)
 
 # Vec3 fields that are directions: the zero vector is meaningless.
-DIRECTION_FIELDS = frozenset({("Light", "direction"), ("Camera", "up")})
+DIRECTION_FIELDS = frozenset(key for key, d in FIELDS.items() if d.direction)
 
 
 def range_of(owner: str, name: str) -> Range:

@@ -22,7 +22,7 @@ import numpy as np
 
 from app.disk import toml_text
 from app.files import FileReadError, read_limited
-from app.model import limits
+from app.model import limits, paths
 from app.model.errors import PresetError as PresetError  # its home is below geometry
 from app.model.limits import COLOUR_FIELDS, DIRECTION_FIELDS, MIN_SCALE, range_of
 from app.model.scene import MAX_LIGHTS, Camera, LightType, Projection, Scene, SceneObject
@@ -343,11 +343,7 @@ def apply_value(scene: Scene, path: str, value: Any, source: str = "--set") -> S
 
 
 def _long_path(path: str) -> str:
-    if path.startswith("material."):
-        return "objects[0]." + path
-    if path.startswith("light."):
-        return "lights[0]." + path[len("light."):]
-    return path
+    return paths.canonical(path)
 
 
 def differences(base: Scene, scene: Scene) -> dict[str, Any]:
@@ -372,20 +368,7 @@ def _differ(a: Any, b: Any, path: str, out: dict[str, Any]) -> None:
 
 
 def _split_path(path: str, source: str) -> Iterator[str | int]:
-    for part in path.split("."):
-        name, _, rest = part.partition("[")
-        if not name:
-            raise PresetError(source, path, "expected a key path like objects[0].material.kd")
-        yield name
-        while rest:
-            index, _, rest = rest.partition("]")
-            # ASCII digits only: str.isdigit() also takes "²" and "٣".
-            if not (index.isascii() and index.isdigit()):
-                raise PresetError(source, path, f"expected a list index, got [{index}]")
-            if len(index) > MAX_INT_DIGITS:  # 5000 nines: int() refuses past 4300 digits
-                raise PresetError(source, path, "list index out of range")
-            yield int(index)
-            rest = rest.removeprefix("[")
+    return iter(paths.parse(path, source))  # the one parser of the scene path language
 
 
 def _assign(data: Any, parts: list[str | int], value: Any, source: str, path: str) -> None:

@@ -34,6 +34,7 @@ from PIL import Image  # noqa: E402
 from app.gui import fonts, shortcuts, tooltips  # noqa: E402
 from app.gui.app import PANEL_WINDOW, Lab  # noqa: E402
 from app.gui.state import AppState, load_preset  # noqa: E402
+from app.model.fields import FIELDS  # noqa: E402
 from app.model.scene import Camera, Light, LightType, Material, SceneObject  # noqa: E402
 from tests.gui.frames import Ctx, view_pixels  # noqa: E402
 from tests.gui.steps_loop import run_steps, settle, start_lab  # noqa: E402
@@ -164,7 +165,7 @@ def step_every_string(ctx: Ctx, lab: Lab, out: Path) -> dict[str, Any]:
         RECORDER.on = False
         # Tooltips show only on hover: check their table's every text too,
         # and the help table, at this scale's size.
-        extra = [*tooltips.TIPS.values(), tooltips.EQUATION,
+        extra = [*tooltips.TIPS.values(), *(d.tip for d in FIELDS.values()), tooltips.EQUATION,
                  *(s.keys + " " + s.does for s in shortcuts.TABLE)]
         missing_extra = in_frame(ctx, lab, lambda extra=extra: {
             t: fonts.missing(t) for t in extra if fonts.missing(t)})
