@@ -87,3 +87,21 @@ def test_a_lights_marker_never_covers_the_probes_angles(walk: dict[str, Any]) ->
 def test_specular_falloffs_spheres_are_labelled_in_the_view(walk: dict[str, Any]) -> None:
     data = step(walk, "falloff_labels")
     assert [t for t in data["labels"] if t.startswith("n = ")] == ["n = 5", "n = 50", "n = 500"]
+
+
+def test_a_path_typed_faster_than_the_frames_arrives_whole(
+        display: str, tmp_path: Path) -> None:
+    """Issue 28: 56 characters typed at 20 ms a key showed ".../presets/toru"
+    two seconds later: ImGui took about one key change a frame. Queued in one
+    burst, all of it is in the field a frame later; the control, ImGui's
+    trickling forced back on, is still short of it frames after."""
+    typing = Path(__file__).with_name("typing_driver.py")
+    runs = {}
+    for mode in ("fixed", "trickle"):
+        out = tmp_path / mode
+        out.mkdir()
+        runs[mode] = run_driver(display, typing, out, *(["trickle"] if mode == "trickle" else []),
+                                results=out / "typing.json", timeout_s=120)
+    fixed, control = runs["fixed"], runs["trickle"]
+    assert fixed["seen"][1] == fixed["typed"], fixed["seen"]
+    assert len(control["seen"][-1]) < len(control["typed"]) // 2, control["seen"]
