@@ -50,6 +50,7 @@ from app.gui import (
     shortcuts,
     titles,
     tooltips,
+    widgets,
 )
 from app.gui.camera_control import orbit_light
 from app.gui.dialogs import Dialogs
@@ -152,6 +153,7 @@ class Lab:
     # ------------------------------------------------------------ callbacks
 
     def post_init(self) -> None:
+        widgets.plot_style()
         ctx = attach_context()
         self.gl_renderer = f"{ctx.info['GL_RENDERER']}, GL {ctx.info['GL_VERSION']}"
         self.viewport = Viewport(ctx)

@@ -71,6 +71,21 @@ def projector_style() -> None:
         style.set_color_(col, imgui.ImVec4(c.x, c.y, c.z, GRAB_ALPHA))
 
 
+# A hovered or dragged plot axis gets ImPlot's band over the axis: by default
+# the button colour, a solid bar the tick labels read badly through. Faint,
+# it still shows which axis the wheel or a drag will move.
+AXIS_BAND = imgui.ImVec4(1.0, 1.0, 1.0, 0.06)
+
+
+def plot_style() -> None:
+    """ImPlot's side of the projector style (its context exists once the runner started)."""
+    from imgui_bundle import implot
+
+    style = implot.get_style()
+    for col in (implot.Col_.axis_bg_hovered, implot.Col_.axis_bg_active):
+        style.set_color_(col, AXIS_BAND)
+
+
 def drag3(label: str, value: Vec3, owner: str, name: str, speed: float = 0.01) -> tuple[bool, Vec3]:
     """Three drag fields named x, y, z under `label` (so tests and the ID
     stack tool can address one: "Position/##x"), then the label."""
