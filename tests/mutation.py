@@ -55,8 +55,11 @@ REFERENCE = ("app/reference/terms.py", "app/reference/light_geometry.py",
              "app/reference/shading.py")
 # Fastest and sharpest first: pytest stops at the first failure (-x).
 EDGES = "tests/test_properties.py::test_the_equations_edges_match_the_reference"
+# The all-features program drawing a scene that leaves a light group empty
+# after one that filled it (issue 27: kills the loops run one past the count).
+STALE = "tests/test_baseline.py::test_a_group_left_empty_by_the_scene_before_draws_nothing"
 TESTS = {
-    "glsl": [EDGES, "tests/test_gpu_vs_reference.py"],
+    "glsl": [EDGES, STALE, "tests/test_gpu_vs_reference.py"],
     "reference": [EDGES, "tests/test_terms.py", "tests/test_reference.py",
                   "tests/test_reference_images.py", "tests/test_gpu_vs_reference.py"],
 }
