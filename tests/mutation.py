@@ -58,8 +58,10 @@ EDGES = "tests/test_properties.py::test_the_equations_edges_match_the_reference"
 # The all-features program drawing a scene that leaves a light group empty
 # after one that filled it (issue 27: kills the loops run one past the count).
 STALE = "tests/test_baseline.py::test_a_group_left_empty_by_the_scene_before_draws_nothing"
+# pow_guarded on cosines 1 to 64 ulps above 1, evaluated on the GPU.
+CAP = "tests/test_stability.py::test_the_gpu_caps_a_cosine_rounded_above_one"
 TESTS = {
-    "glsl": [EDGES, STALE, "tests/test_gpu_vs_reference.py"],
+    "glsl": [EDGES, STALE, CAP, "tests/test_gpu_vs_reference.py"],
     "reference": [EDGES, "tests/test_terms.py", "tests/test_reference.py",
                   "tests/test_reference_images.py", "tests/test_gpu_vs_reference.py"],
 }
@@ -356,7 +358,8 @@ def main(argv: list[str] | None = None) -> int:
             with lock:
                 done[0] += 1
                 print(f"[{done[0]}/{len(mutants)}] #{ids[id(m)]:<4d} {status:9s} {m.target:9s} "
-                      f"{m.where:32s} {m.what}", flush=True)
+                      f"{m.where:32s} {m.what}" + (f"\n      by {failed}" if failed else ""),
+                      flush=True)
             return m, status, failed
 
         with ThreadPoolExecutor(len(trees)) as pool:

@@ -8,6 +8,7 @@ import io
 import itertools
 import math
 import re
+from pathlib import Path
 
 import moderngl
 import numpy as np
@@ -122,8 +123,134 @@ def test_sweep_expectations_reject_wrong_behaviour() -> None:
 
 def test_tolerance_grows_with_the_exponent() -> None:
     assert cat.pow_error(0.0) == 0.0
-    assert cat.pow_error(1e4) == pytest.approx(1e4 * 2.0**-20)
+    u = cat.U32
+    per_n = math.log(2.0) * 2.0**-21 + 8.0 * u  # log2's absolute error and x's, times n
+    rest = (7.0 + 4.0 / math.log(2.0)) * u / math.e + 10.0 * u
+    for n in (1.0, 128.0, 1e4, 1e5):
+        assert cat.pow_error(n) == pytest.approx(n * per_n + rest, rel=1e-12)
+    assert cat.pow_error(1e5) == pytest.approx(0.0807, abs=1e-4)  # was 0.095 (n·2^-20)
     assert cat.pow_error(1e7) == 1.0  # never more than the term itself
+
+
+def test_the_pow_bound_cannot_swallow_a_one_percent_change_of_n() -> None:
+    """A 1 % change of n moves ln y by 1 % of |ln y|. The bound's own growth
+    with |ln y| is at most 32 u per unit (2e-6, 5000 times less: 13 u from t
+    and exp2, the rest x's error over a smaller x), while its part that grows
+    with n is the same at every value; so from |ln y| = 10 on at n = 1e5 (y
+    below 5e-5 of the peak), and sooner at smaller n, the change is larger
+    than the whole bound: no tolerance of this form can hide it there."""
+    ln_y = -np.geomspace(1e-3, 80.0, 400)
+    for n in (128.0, 1e3, 1e4, 1e5):
+        rel = cat.pow_relative_error(n, ln_y)
+        growth = (rel - cat.pow_relative_error(n, 0.0)) / -ln_y
+        assert growth.max() < 32.0 * cat.U32
+        shows = 0.01 * -ln_y > rel
+        assert shows[-ln_y >= 10.0].all(), n
+    # Per pixel (vertex snapping counted too), at n = 1e5: at |ln y| = 20 the
+    # 1 % change is 20 % while the bound is about 15 %.
+    h = cat.Highlight(1e5, 2e-3)
+    y = math.exp(-20.0)
+    assert float(cat.highlight_bound(h, y)) < 0.2 * y * 0.8
+
+
+def test_pow_on_exact_float32_inputs_is_within_the_bound(renderer: Renderer) -> None:
+    """The bound's premise, on this GPU: GLSL's pow of a float32 x given
+    exactly (no error in x) against float64's x^n of the same x, for y from 1
+    down to e^-80; and log2's error near 1 is absolute (2^-21 at most), not
+    relative (issue 27 measured 3.1 u absolute, 73 % relative at 1 - 1 ulp)."""
+    from app.render.function_probe import evaluate
+    from app.render.source import assemble
+
+    vertex = assemble("composite.vert", {}).text
+    fragment = """#version 330 core
+uniform sampler2D u_inputs;
+out vec4 f_value;
+void main() {
+    vec4 a = texelFetch(u_inputs, ivec2(int(gl_FragCoord.x), 0), 0);
+    f_value = vec4(pow(a.x, a.y), log2(a.x), 0.0, 0.0);
+}
+"""
+    rng = np.random.default_rng(27)
+    for n in (1.0, 30.0, 1e3, 1e5):
+        ln_y = -np.concatenate([rng.uniform(0.0, 80.0, 3000), rng.uniform(0.0, 1e-3, 1000)])
+        x = np.exp(ln_y / n).astype(np.float32)
+        args = np.zeros((1, x.size, 4), np.float32)
+        args[0, :, 0], args[0, :, 1] = x, np.float32(n)
+        got = evaluate(renderer.ctx, vertex, fragment, args).astype(np.float64)
+        xd = x.astype(np.float64)
+        truth = xd ** float(np.float32(n))
+        rel = np.abs(got[:, 0] - truth) / truth
+        bound = cat.pow_relative_error(n, np.log(truth), x_error=0.0)
+        assert (rel <= bound).all(), (n, float((rel / bound).max()))
+        near = (xd >= 0.5) & (xd <= 2.0)
+        assert np.abs(got[near, 1] - np.log2(xd[near])).max() <= cat.LOG2_ABS_ERROR
+
+
+def test_one_percent_more_shininess_at_1e5_fails_the_highlight(renderer: Renderer) -> None:
+    """Negative control for the per-pixel bound: the n = 1e5 highlight drawn
+    with n = 1.01e5 against the reference at 1e5. Its largest error (5e-3) is
+    below the honest frame's own (6.6e-3 at the peak, where float32 leaves
+    x^n 8 % uncertain), so no scalar tolerance the honest frame passes can
+    see it; per pixel, the tail shows it."""
+    case = SWEEPS["highlight vs shininess"].cases[-1]
+    assert case.highlight is not None and case.highlight.exponent == 1e5
+    honest = check.draw(renderer, case)
+    assert check.measure(honest).passed
+    obj = case.scene.objects[0]
+    shinier = dataclasses.replace(case.scene, objects=(dataclasses.replace(
+        obj, material=dataclasses.replace(obj.material, shininess=1.01e5)),))
+    w, h = case.size
+    gpu = renderer.render_image(shinier, w, h, dtype="f32", clamp=case.clamp)
+    wrong = dataclasses.replace(honest, gpu=gpu,
+                                gpu_u8=renderer.render_image(shinier, w, h, dtype="u8"))
+    result = check.measure(wrong)
+    assert result.max_error < case.tolerance, "the scalar alone lets it pass"
+    beyond = [p for p in result.problems if "pow's float32 bound" in p]
+    assert beyond and int(beyond[0].split()[0]) > 1000, result.problems
+
+
+def _pow_guarded_on_gpu(renderer: Renderer, x: np.ndarray, n: float,
+                        tmp: Path) -> np.ndarray:
+    """shaders/lighting.glsl's pow_guarded(x, n), evaluated on the GPU."""
+    from app.model.scene import Scene
+    from app.model.variants import variant_for
+    from app.render.function_probe import evaluate
+    from app.render.source import assemble
+    from app.resources import shaders_path
+
+    (tmp / "lighting.glsl").write_text((shaders_path() / "lighting.glsl").read_text())
+    (tmp / "pow_probe.frag").write_text("""#version 330 core
+#include "lighting.glsl"
+uniform sampler2D u_inputs;
+out vec4 f_value;
+void main() {
+    vec4 a = texelFetch(u_inputs, ivec2(int(gl_FragCoord.x), 0), 0);
+    f_value = vec4(pow_guarded(a.x, a.y), 0.0, 0.0, 0.0);
+}
+""")
+    fragment = assemble("pow_probe.frag", variant_for(Scene(), clamp=False).defines(),
+                        root=tmp).text
+    args = np.zeros((1, x.size, 4), np.float32)
+    args[0, :, 0], args[0, :, 1] = x, np.float32(n)
+    vertex = assemble("composite.vert", {}).text
+    return evaluate(renderer.ctx, vertex, fragment, args)[:, 0].astype(np.float64)
+
+
+def test_the_gpu_caps_a_cosine_rounded_above_one(renderer: Renderer, tmp_path: Path) -> None:
+    """pow_guarded's min(x, 1): a cosine 1 to 64 ulps above 1 is raised as 1
+    is, bit for bit (min gives exactly 1.0), so x^n never exceeds 1^n. Without
+    the cap, 1 + 1 ulp at n = 1e5 gives 1.012 (mutants #11 and #12, issue 27)."""
+    one = np.float32(1.0)
+    above = [one]
+    for _ in range(64):
+        above.append(np.nextafter(above[-1], np.float32(2.0)))
+    x = np.array(above, np.float32)
+    for n in (1e3, 1e5):
+        got = _pow_guarded_on_gpu(renderer, x, n, tmp_path)
+        assert (got[1:] == got[0]).all(), (n, got[:4])
+        # GLSL allows log2(1) an error of 2^-21, so 1^n itself is within
+        # exp2(n·2^-21) of 1; llvmpipe's log2(1) is 0 exactly.
+        assert abs(got[0] - 1.0) <= math.expm1(n * cat.LOG2_ABS_ERROR * math.log(2.0))
 
 
 # ---------------------------------------------------------------- mesh input

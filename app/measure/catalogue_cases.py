@@ -219,10 +219,10 @@ def single_cases() -> tuple[Case, ...]:
               "float32 cos(0.01 deg) = 1: lights nothing in both codes; 2e-4", size=(95, 95)),
         case("spot cutoff 1 deg", _spot(1.0, 0.0),
               "a 3-pixel disc, edge off the pixel centres; 2e-4", size=(95, 95)),
-        case("spot cutoff 90", _spot(90.0, 2.0), "2e-4 + p·2^-20", pow_error(2.0)),
-        case("Warn exponent 1e3", _spot(90.0, warn), "2e-4 + p·2^-20 (pow)", pow_error(warn)),
+        case("spot cutoff 90", _spot(90.0, 2.0), "2e-4 + pow_error(p)", pow_error(2.0)),
+        case("Warn exponent 1e3", _spot(90.0, warn), "2e-4 + pow_error(p)", pow_error(warn)),
         case("viewer in the mirror direction", _mirror_viewer(),
-              "R·V = 1: x^n at x = 1 is exact once x <= 1; 2e-4 + n·2^-20 for the rest",
+              "R·V = 1: x^n at x = 1 is exact once x <= 1; 2e-4 + ks·pow_error(n) for the rest",
               0.5 * pow_error(1e5)),
         case("every light off",
               dataclasses.replace(_point_over_floor(), lights=(

@@ -23,6 +23,7 @@ from app.measure.catalogue_base import (
     U32,
     Case,
     FrameLike,
+    Highlight,
     Sweep,
     case,
     pow_error,
@@ -72,10 +73,17 @@ def shrinks(values: Sequence[float], areas: Sequence[float]) -> str | None:
     return None
 
 
+# The normal's turn per pixel in _specular_only: 2 degrees over 96 pixels
+# seen 2.5 from a unit sphere's front is 9e-4 rad; twice that.
+SPECULAR_ONLY_NORMAL_STEP = 2e-3
+
+
 def shininess_sweep() -> Sweep:
     cases = tuple(
         Case(f"shininess {n:g}", _specular_only(n), BASE_TOLERANCE + pow_error(n),
-             f"2e-4 + n·2^-20 (pow's error grows with n) = {BASE_TOLERANCE + pow_error(n):.2g}")
+             f"2e-4 + n·(ln2·2^-21 + 8u) + ~1e-6 = {BASE_TOLERANCE + pow_error(n):.2g}; "
+             "per pixel y·(n·(ln2·2^-21 + (8u + snap)/x) + 13u·|ln y|)",
+             highlight=Highlight(n, SPECULAR_ONLY_NORMAL_STEP))
         for n in SHININESS
     )
     return Sweep("highlight vs shininess", "n", SHININESS, cases, "highlight area (px)",

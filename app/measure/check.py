@@ -24,7 +24,14 @@ import numpy.typing as npt
 
 from app.arrays import BoolArray
 from app.geometry import meshes
-from app.measure.catalogue import SPECKLE_LEVEL, Case, Catalogue, Sweep, catalogue
+from app.measure.catalogue import (
+    SPECKLE_LEVEL,
+    Case,
+    Catalogue,
+    Sweep,
+    catalogue,
+    highlight_bound,
+)
 from app.model.scene import Frequency, SceneObject
 from app.reference import render as reference
 from app.render.renderer import Renderer
@@ -142,6 +149,13 @@ def measure(frame: Frame) -> CaseResult:
     max_error = float(err.max()) if err.size else 0.0
     if max_error > case.tolerance:
         problems.append(f"max error {max_error:.2e} > {case.tolerance:.2e}")
+    if case.highlight is not None:
+        # Per pixel, at each one's own value: a scalar set by the peak would
+        # let the tail (where a wrong n shows most) be off by the peak's error.
+        beyond = (np.abs(clean - truth) > highlight_bound(case.highlight, truth)).any(axis=-1)
+        beyond_pow = int((beyond & ~(bad_gpu | bad_ref))[mask].sum())
+        if beyond_pow:
+            problems.append(f"{beyond_pow} pixels beyond pow's float32 bound at their value")
 
     # Unclamped frames are compared relative to max(1, I), speckles too.
     scale = np.ones_like(truth) if case.clamp else np.maximum(1.0, np.abs(truth))
