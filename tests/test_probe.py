@@ -24,7 +24,7 @@ from app.model.scene import (
     Terms,
     Transform,
 )
-from app.model.transforms import view_direction
+from app.model.transforms import projection_matrix, view_direction, view_matrix
 from app.reference import render as reference
 from app.reference.light_geometry import light_geometry
 from app.reference.world_meshes import world_meshes
@@ -168,12 +168,50 @@ def test_probe_equals_reference_render_at_the_pixel(name: str, frequency: Freque
     assert covered > 30  # the scene is on screen: the comparison compared something
 
 
+def _rasteriser_barycentrics(scene: Scene, corners: np.ndarray, x: int, y: int) -> np.ndarray:
+    """Perspective-correct barycentrics of pixel (x, y)'s centre in triangle
+    `corners` (3, 3), as a rasteriser finds them: the corners projected to the
+    window, 2D edge functions at the pixel centre, then divided by each
+    corner's clip w. Shares nothing with the probe's ray cast (Moller-Trumbore
+    on the world-space ray)."""
+    clip = np.c_[corners, np.ones(3)] @ (projection_matrix(scene.camera, W / H)
+                                        @ view_matrix(scene.camera)).T
+    w = clip[:, 3]
+    # Window coordinates with row 0 at the top, as the probe counts pixels.
+    sx = (clip[:, 0] / w + 1.0) * 0.5 * W
+    sy = (1.0 - clip[:, 1] / w) * 0.5 * H
+    px, py = x + 0.5, y + 0.5
+
+    def edge(i: int, j: int) -> float:  # twice the signed area of (i, j, pixel)
+        return float((sx[j] - sx[i]) * (py - sy[i]) - (sy[j] - sy[i]) * (px - sx[i]))
+
+    screen = np.array([edge(1, 2), edge(2, 0), edge(0, 1)])
+    screen /= screen.sum()
+    assert (screen >= 0.0).all(), "the pixel centre is inside the triangle"
+    perspective = screen / w
+    out: np.ndarray = perspective / perspective.sum()
+    return out
+
+
 def test_gouraud_pixel_blends_the_vertex_colours_with_its_barycentrics() -> None:
     scene = scenes.with_shading(scenes.point_on_sphere_and_floor(), frequency=Frequency.GOURAUD)
     p = pr.probe(scene, W, H, 20, 14)
     assert p is not None and len(p.vertices) == 3
     assert sum(p.weights) == pytest.approx(1.0, abs=1e-12)
-    assert p.weights == pytest.approx(p.barycentric, abs=0)
+    # The weights against barycentrics found another way (not p.barycentric,
+    # which is the same value as the weights): the rasteriser's, from the
+    # triangle's corners and the pixel centre.
+    geometry = world_meshes(scene.objects)
+    triangle = np.flatnonzero((geometry.triangle_object == p.object_index)
+                              & (geometry.triangle_local == p.triangle))[0]
+    corners = geometry.positions[geometry.triangles[triangle]]
+    expected = _rasteriser_barycentrics(scene, corners, 20, 14)
+    np.testing.assert_allclose(p.weights, expected, atol=1e-9)
+    gaps = np.abs(expected[:, None] - expected[None, :])[np.triu_indices(3, 1)]
+    assert gaps.min() > 0.05, "three different weights: corners in a wrong order would show"
+    # The corners are the triangle's, in its order: each vertex is shaded at its corner.
+    for vertex, corner in zip(p.vertices, corners, strict=True):
+        np.testing.assert_allclose(vertex.point, corner, atol=0)
     blend = sum(w * np.asarray(v.clamped) for w, v in zip(p.weights, p.vertices, strict=True))
     np.testing.assert_allclose(p.reference, blend, atol=1e-12)
     # The per-pixel equation at P is a different number: what Gouraud misses.
