@@ -178,24 +178,55 @@ def _alone(scene: Scene, index: int, light: Light) -> Scene:
 
 
 PLACED = (LightType.DIRECTIONAL, LightType.POINT, LightType.SPOT)
+# Lights that light the *other* side of a sheet on purpose: sides-one's warm
+# light is on our side of a sheet seen from behind (one-sided lighting gives
+# it nothing) and sides-two's blue light is behind the sheet (two-sided
+# lighting turns the normal towards us). For these the case is the mirror
+# of the others: the light stays on its side through every change, so what
+# was dark stays dark (a placement that moved it through the sheet would
+# light it). They were skipped before, as "not lit to begin with".
+BEHIND_THE_SHEET = {("sides-one", 0), ("sides-two", 1)}
+
+
+def _lesson_scene(name: str) -> Scene:
+    """The preset, with its diffuse term on if it turns off every term a light
+    brings: ambient-only's light lifts no pixel whatever its type, so its case
+    measured nothing (it was skipped). Turned on, its light and objects are
+    the preset's, as the lesson's next step shows them."""
+    scene = _preset(name)
+    terms = scene.shading.terms
+    if not (terms.diffuse or terms.specular):
+        scene = replace(scene, shading=replace(scene.shading,
+                                               terms=replace(terms, diffuse=True)))
+    return scene
+
+
 CASES = [(name, i) for name in sorted(p.stem for p in presets.preset_dir().glob("*.toml"))
          for i, light in enumerate(_preset(name).lights) if light.type in PLACED]
+
+
+def test_every_preset_with_a_placed_light_has_an_object() -> None:
+    """The type-change cases light object 0: every preset they use has one."""
+    assert CASES
+    for name, _ in CASES:
+        assert _preset(name).objects, name
 
 
 @pytest.mark.parametrize(("name", "index"), CASES)
 def test_every_type_change_keeps_the_selected_object_lit(renderer: Renderer, name: str,
                                                          index: int) -> None:
-    scene = _preset(name)
-    if not scene.objects:
-        pytest.skip("no object to light")
+    scene = _lesson_scene(name)
     mask = renderer.render_image(_mask_scene(scene, 0), SIZE, SIZE).max(axis=-1) > 128
     assert mask.sum() > 20, "the selected object is hardly in view"
     ambient = renderer.render_image(replace(scene, lights=tuple(
         replace(light, enabled=False) for light in scene.lights)), SIZE, SIZE).astype(int)
     current = scene.lights[index]
     before = _lit_share(renderer, _alone(scene, index, current), mask, ambient)
-    if before < NOT_LIT:
-        pytest.skip(f"light {index} does not light the visible side of object 0 to begin with")
+    behind = (name, index) in BEHIND_THE_SHEET
+    if behind:
+        assert before < NOT_LIT, f"light {index} lights the side it is meant not to"
+    else:
+        assert before >= NOT_LIT, f"light {index} does not light object 0 to begin with"
     start = WALK.index(current.type)
     walk = WALK[start:-1] + WALK[:start + 1]
     seen = []
@@ -204,4 +235,7 @@ def test_every_type_change_keeps_the_selected_object_lit(renderer: Renderer, nam
         assert current.type is kind
         share = _lit_share(renderer, _alone(scene, index, current), mask, ambient)
         seen.append((kind.value, round(share, 3)))
-        assert share >= min(MIN_SHARE[kind], MIN_KEPT * before), (name, index, before, seen)
+        if behind:
+            assert share < NOT_LIT, (name, index, before, seen)
+        else:
+            assert share >= min(MIN_SHARE[kind], MIN_KEPT * before), (name, index, before, seen)
