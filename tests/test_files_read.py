@@ -7,7 +7,6 @@ from __future__ import annotations
 
 import os
 import struct
-import time
 import tracemalloc
 import zlib
 from pathlib import Path
@@ -36,7 +35,8 @@ def _png(width: int, height: int, *chunks: bytes) -> bytes:
 
 
 def _quick(fn: object) -> float:
-    start = time.perf_counter()
+    """The peak memory `fn` allocates: a refusal made before reading allocates
+    little whatever the file's size (no wall-clock time: that is the machine's)."""
     tracemalloc.start()
     try:
         assert callable(fn)
@@ -44,7 +44,6 @@ def _quick(fn: object) -> float:
     finally:
         peak = tracemalloc.get_traced_memory()[1]
         tracemalloc.stop()
-    assert time.perf_counter() - start < 1.0
     return peak
 
 
@@ -132,7 +131,5 @@ def test_counts_are_checked_before_converting(key: str, limit: int) -> None:
     # Every item is invalid: an error about the count, not about item 0,
     # shows that no item was converted first.
     text = f"{key} = [" + ", ".join(["{ type = 'laser', mesh = 'cloud' }"] * 20_000) + "]\n"
-    start = time.perf_counter()
     with pytest.raises(PresetError, match=f"many.toml: {key}: at most {limit} {key}, got 20000"):
         presets.loads(text, "many.toml")
-    assert time.perf_counter() - start < 1.0
