@@ -124,3 +124,14 @@ def test_motions_and_rates_that_would_mislead_are_refused() -> None:
     # --fps below 1 is what the message says it is (it blamed --seconds: "0 frames").
     with pytest.raises(presets.PresetError, match=r"--fps: 0\.001: expected 1 \.\.\. 240"):
         animate.frame_count(1.0, 0.001)
+
+
+def test_a_duration_of_no_whole_frame_and_a_light_past_the_last_are_refused() -> None:
+    with pytest.raises(presets.PresetError, match="0 frames"):
+        animate.frame_count(0.01, 24.0)  # 0.24 of a frame rounds to none
+    assert animate.frame_count(0.03, 24.0) == 1
+    scene = presets.load(presets.find("course-init"))
+    count = len(scene.lights)
+    animate.check_motions(scene, [animate.OrbitLight(count - 1)])
+    with pytest.raises(presets.PresetError, match=rf"the scene has lights 0 \.\.\. {count - 1}"):
+        animate.check_motions(scene, [animate.OrbitLight(count)])

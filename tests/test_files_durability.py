@@ -194,3 +194,15 @@ def test_a_render_into_an_unwritable_folder_is_one_line_and_writes_nothing(
     line = one_line_error(err)
     assert line.endswith(f"cannot write here ({out} is not writable)"), line
     assert digests(tmp_path) == before, "nothing written, nothing changed"
+
+
+def test_a_file_where_a_folder_should_be_is_named(tmp_path: Path) -> None:
+    notes = tmp_path / "notes"
+    notes.write_text("not a folder\n")
+    with pytest.raises(FileWriteError) as caught:
+        files.check_folder(notes / "x.png")
+    assert str(caught.value).endswith(f"cannot write here ({notes} is a file, not a folder)")
+    # Further down, the kernel says it first (stat: ENOTDIR).
+    with pytest.raises(FileWriteError, match=r"x\.png: cannot write here \(Not a directory\)$"):
+        files.check_folder(notes / "deeper" / "x.png")
+    assert notes.read_text() == "not a folder\n"

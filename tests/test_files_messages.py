@@ -22,6 +22,10 @@ def test_printable_escapes_every_control_character() -> None:
     out = printable(FORGED + "\udcff")
     assert not files.has_control(out) and "\\n" in out and "\\x1b" in out and "\\udcff" in out
     assert printable("plain é ✓ name.toml") == "plain é ✓ name.toml"
+    # Every bidirectional control, the right-to-left override U+202E first
+    # among them (it shows "gpj.exe" as "exe.jpg"), by its code.
+    for code in (0x200E, 0x200F, *range(0x202A, 0x202F), *range(0x2066, 0x206A)):
+        assert printable(chr(code)) == f"\\u{code:04x}", hex(code)
 
 
 def test_a_file_name_cannot_forge_a_line(tmp_path: Path) -> None:

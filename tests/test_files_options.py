@@ -62,6 +62,31 @@ def test_each_limit_is_named(size: tuple[int, int], samples: int, says: str | No
         check_render(_FakeContext(), *size, samples)
 
 
+def test_an_msaa_render_counts_its_resolve_buffer() -> None:
+    """With samples, one render holds the multisampled colour and depth for
+    each sample *and* the single-sample pair it resolves into, then the
+    read-back and the picture: (1 + samples) x 8 + 7 bytes a pixel."""
+    assert gl_limits.render_bytes(100, 10, 0) == 1000 * (8 + 7)
+    assert gl_limits.render_bytes(100, 10, 1) == 1000 * (8 + 7)
+    assert gl_limits.render_bytes(100, 10, 4) == 1000 * (5 * 8 + 7)
+    # 8 samples: 79 bytes a pixel. 4096 x 2900 is 895 MiB, within the 1 GiB;
+    # 4096 x 3400 is 1049 MiB, refused, where forgetting the resolve buffer
+    # (71 bytes a pixel) would make it 943 MiB and let it through.
+    check_render(_FakeContext(), 4096, 2900, 8)
+    with pytest.raises(OptionError, match="needs 1049 MiB"):
+        check_render(_FakeContext(), 4096, 3400, 8)
+
+
+def test_a_context_without_msaa_still_draws_one_sample() -> None:
+    """GL_MAX_SAMPLES 0 (no multisampling): --samples 0 and 1 both mean a
+    plain render, and only 2 and up are refused."""
+    ctx = _FakeContext(GL_MAX_SAMPLES=0)
+    check_render(ctx, 16, 16, 0)
+    check_render(ctx, 16, 16, 1)
+    with pytest.raises(OptionError, match=r"--samples 2: a small GPU supports 0 \.\.\. 0"):
+        check_render(ctx, 16, 16, 2)
+
+
 @pytest.mark.parametrize("command", [
     ["sweep", "--vary", "material.shininess=1:9:2"], ["animate", "--orbit-camera", "--seconds",
                                                       "0.1"]], ids=lambda c: c[0])

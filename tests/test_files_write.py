@@ -98,6 +98,17 @@ def test_the_labs_own_files_are_recognised(tmp_path: Path) -> None:
     assert presets.loads(toml.read_text()) == Scene()
 
 
+def test_the_labs_mark_counts_on_the_first_line_only(tmp_path: Path) -> None:
+    """A user's file that mentions the lab further down (notes quoting a
+    saved file, a copied header) is not the lab's: only the first line marks."""
+    notes = tmp_path / "notes.toml"
+    notes.write_text("# my notes\n" + files.lab_header("a scene") + "x = 1\n")
+    assert not files.written_by_lab(notes)
+    with pytest.raises(ForeignFileError):
+        files.write_file(notes, files.lab_header("a scene") + "x = 2\n")
+    assert notes.read_text().startswith("# my notes\n")
+
+
 def test_a_folder_or_a_fifo_in_the_way_is_refused(tmp_path: Path) -> None:
     (tmp_path / "dir.png").mkdir()
     with pytest.raises(FileWriteError, match="is a folder"):

@@ -436,3 +436,21 @@ def test_a_save_that_cannot_be_written_says_so(tmp_path: Path,
     assert lecture_player.save(player) == ("Lecture not saved: talk.toml: could not be "
                                            "written (No space left on device)")
     assert player.edited
+
+
+def test_a_rewritten_step_writes_what_the_view_shows_and_not_its_title() -> None:
+    """Update step from the view: the step's `set` holds the differences of
+    the picture (a background here); the scene's title and description are
+    the preset's words, not the step's, and are not written into it."""
+    from dataclasses import replace
+
+    from app.content import lecture_edits
+
+    lecture = lectures.load(ROOT / "lectures" / "lighting.toml")
+    shown = replace(lecture.steps[1].scene, title="renamed in the lab",
+                    description="words typed in the lab", background=(0.1, 0.2, 0.3))
+    edited = lecture_edits.with_step_scene(lecture, 1, shown)
+    written = edited.steps[1].written
+    assert written["set"] == {"background": [0.1, 0.2, 0.3]}
+    assert edited.steps[1].scene.background == (0.1, 0.2, 0.3)
+    assert edited.steps[1].scene.title == lecture.steps[1].scene.title

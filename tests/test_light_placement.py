@@ -15,17 +15,20 @@ import numpy as np
 import pytest
 
 from app.geometry.light_placement import (
+    IN_VIEW_NDC,
     SPOT_CONE_SHARE,
+    Bounds,
     change_type,
     duplicate,
     exit_distance,
     in_view,
     new_light,
     object_bounds,
+    place_along,
     target_of,
     towards_light,
 )
-from app.model.scene import Light, LightType, Material, Scene
+from app.model.scene import Camera, Light, LightType, Material, Scene
 from app.render.renderer import Renderer
 from app.scenefiles import presets
 from tests.helpers import lit_share
@@ -154,6 +157,61 @@ def test_a_duplicate_keeps_everything_but_where_it_is() -> None:
     target, _ = target_of(scene, 0)
     aim = target - np.asarray(copy.position)
     assert np.allclose(copy.direction, aim / np.linalg.norm(aim))
+
+
+def _looking_down_z(scene: Scene, edge: float, axis: int = 0) -> Scene:
+    """A perspective camera on +z (on +x for axis 1) 5 from the origin, its
+    field of view set so that the view's in-view edge (IN_VIEW_NDC) falls
+    `edge` from the origin (along x, or along y for axis 1), at aspect 1."""
+    eye = (0.0, 0.0, 5.0) if axis == 0 else (5.0, 0.0, 0.0)
+    fov = 2.0 * math.degrees(math.atan(edge / (IN_VIEW_NDC * 5.0)))
+    return replace(scene, camera=Camera(eye=eye, fov_y=fov, far=50.0))
+
+
+def _beyond_box(point: np.ndarray, bounds: list[Bounds]) -> float:
+    """How far `point` is outside the nearest box (Chebyshev: the margin is a
+    box grown by the same amount on every side)."""
+    return min(float(np.max(np.maximum(b.low - point, point - b.high))) for b in bounds)
+
+
+def test_a_light_never_lands_in_the_margin_where_the_view_ends_inside_it() -> None:
+    """The unit sphere's box is [-1, 1]^3 and the margin a quarter radius. With
+    the view's edge at x = 1.15, inside the margin, no point along +x both
+    clears the margin and is in view: the light goes to the preferred
+    distance (out of view, as where nothing is in view), not to the view's
+    edge within the margin."""
+    scene = _looking_down_z(_preset("course-init"), 1.15)
+    cam = scene.camera
+    assert in_view(cam, 1.0, np.array([1.1, 0.0, 0.0]))
+    assert not in_view(cam, 1.0, np.array([1.2, 0.0, 0.0]))
+    p = place_along(scene, np.array([1.0, 0.0, 0.0]), np.zeros(3), 1.0, 1.0)
+    assert np.allclose(p, (4.0, 0.0, 0.0)), p
+    # Where the view's edge is beyond the margin, the light stops at that edge.
+    scene = _looking_down_z(_preset("course-init"), 2.0)
+    p = place_along(scene, np.array([1.0, 0.0, 0.0]), np.zeros(3), 1.0, 1.0)
+    assert 1.25 < p[0] < 2.0 and in_view(scene.camera, 1.0, p)
+    assert _beyond_box(p, object_bounds(scene)) >= 0.25
+
+
+def test_a_light_above_a_flat_object_keeps_outside_its_bounding_sphere() -> None:
+    """A plane's box is flat, so along its normal the box ends at once: the
+    light still keeps (1 + margin) radii from the centre (the plane's radius
+    is its half diagonal), even where the view's edge comes sooner."""
+    floor = replace(_preset("course-init"), objects=(
+        replace(_preset("course-init").objects[0], mesh="plane", resolution=4),))
+    target, radius = target_of(floor, 0)
+    assert radius == pytest.approx(math.sqrt(2.0))  # the 2 x 2 plane's half diagonal
+    scene = _looking_down_z(floor, 1.0, axis=1)  # from +x: the view's edge 1.0 above
+    p = place_along(scene, np.array([0.0, 1.0, 0.0]), target, radius, 1.0)
+    assert float(np.linalg.norm(p - target)) >= 1.25 * radius - 1e-9, p
+
+
+def test_exit_distance_is_the_farthest_exit_whatever_the_order_of_the_boxes() -> None:
+    small = Bounds(np.full(3, -0.5), np.full(3, 0.5), 0.87)
+    long = Bounds(np.array([-0.5, -0.5, -0.5]), np.array([3.0, 0.5, 0.5]), 1.9)
+    d = np.array([1.0, 0.0, 0.0])
+    for order in ([small, long], [long, small]):
+        assert exit_distance(np.zeros(3), d, order, 0.0) == pytest.approx(3.0), order
 
 
 # ------------------------------------------------------------ rendered

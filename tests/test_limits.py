@@ -25,3 +25,12 @@ def test_the_smallest_scale_a_control_gives_loads() -> None:
     zero = dataclasses.replace(scene, objects=(SceneObject(transform=Transform(
         scale=(clamp("Transform", "scale", 0.0), 1.0, 1.0))),))
     assert presets.from_dict(presets.to_dict(zero)).objects[0].transform.scale[0] > 0
+
+
+def test_slices_without_stacks_says_they_go_together() -> None:
+    from app.model.limits import check_glu_counts
+
+    assert check_glu_counts(0, 0) is None
+    together = "expected slices and stacks together (gluSphere's two counts), or neither"
+    assert check_glu_counts(0, 8) == ("slices", together)
+    assert check_glu_counts(16, 0) == ("stacks", together)

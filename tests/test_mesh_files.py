@@ -127,6 +127,40 @@ def test_an_inside_out_file_is_turned_outward(tmp_path: Path) -> None:
     assert signed_volume(mesh) > 0.0
 
 
+def test_an_open_piece_keeps_the_files_winding() -> None:
+    """Only a closed piece has an inside to be turned out of: an open one (a
+    bowl, a sheet) is wound consistently and otherwise left as the file has
+    it, even where its "signed volume" about the origin comes out negative."""
+    sphere = trimesh.creation.icosphere(subdivisions=2)
+    v, f = np.asarray(sphere.vertices), np.asarray(sphere.faces)
+    # The upper half, as a bowl: open along its rim, wound outward (its
+    # volume term about the origin positive), and the same bowl inside out.
+    upper = f[(v[f][:, :, 1] > 0.0).all(axis=1)]
+    for faces, sign in ((upper, 1.0), (upper[:, ::-1], -1.0)):
+        a, b, c = (v[faces[:, k]] for k in range(3))
+        assert np.sign(np.einsum("ij,ij->i", a, np.cross(b, c)).sum()) == sign
+        fixed, flipped = mesh_normals.consistent_winding(v, faces)
+        assert flipped == 0 and np.array_equal(fixed, faces), sign
+
+
+def test_a_file_wound_against_its_own_normals_follows_the_normals(tmp_path: Path) -> None:
+    """An OBJ whose faces are wound clockwise seen from outside while its
+    vertex normals point out (a mirrored export): the normals say which side
+    is out, and every triangle is turned to agree with them."""
+    sphere = trimesh.creation.icosphere(subdivisions=2)
+    v = np.asarray(sphere.vertices)
+    lines = [f"v {x:.9f} {y:.9f} {z:.9f}" for x, y, z in v]
+    lines += [f"vn {x:.9f} {y:.9f} {z:.9f}" for x, y, z in v / np.linalg.norm(v, axis=1)[:, None]]
+    lines += [f"f {c + 1}//{c + 1} {b + 1}//{b + 1} {a + 1}//{a + 1}"
+              for a, b, c in np.asarray(sphere.faces)]
+    path = tmp_path / "mirrored.obj"
+    path.write_text("\n".join(lines) + "\n")
+    with pytest.warns(MeshInputWarning, match="mirrored.obj: reversed the winding of 320 of 320"):
+        loaded = _load(path)
+    assert loaded.own_normals
+    assert signed_volume(loaded.mesh) > 0.0, "outward, as the normals say"
+
+
 def _signed_volume_of(mesh: trimesh.Trimesh) -> float:
     scale = 1.0 / np.linalg.norm(mesh.vertices, axis=1).max()
     return float(mesh.volume * scale**3)

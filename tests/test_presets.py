@@ -70,3 +70,27 @@ def test_defaults_are_opengls() -> None:
     scene = presets.loads("")
     assert scene == Scene()
     assert scene.lights[0].direction == (0.0, 0.0, -1.0)  # GL_POSITION (0, 0, 1, 0)
+
+
+# ---------------------------------------------------------------- issue 27
+
+
+def test_far_equal_to_near_is_refused_as_far() -> None:
+    with pytest.raises(presets.PresetError, match=r"camera\.far: expected more than near"):
+        presets.loads("[camera]\nnear = 2.0\nfar = 2.0\n[[objects]]\nmesh = 'sphere'\n")
+
+
+def test_a_single_number_is_a_grey_for_a_colour_only() -> None:
+    scene = presets.loads("[[objects]]\nmesh = 'sphere'\nmaterial = { kd = 0.5 }\n")
+    assert scene.objects[0].material.kd == (0.5, 0.5, 0.5)
+    with pytest.raises(presets.PresetError, match=r"position: expected \[x, y, z\], got 2"):
+        presets.loads("[[lights]]\ntype = 'point'\nposition = 2.0\n"
+                      "[[objects]]\nmesh = 'sphere'\n")
+
+
+def test_an_index_one_past_the_list_is_one_line() -> None:
+    scene = presets.loads("[[objects]]\nmesh = 'sphere'\n")
+    with pytest.raises(presets.PresetError, match=r"scale\[3\]: list index out of range"):
+        presets.apply_override(scene, "objects[0].transform.scale[3]=2.0")
+    changed = presets.apply_override(scene, "objects[0].transform.scale[2]=2.0")
+    assert changed.objects[0].transform.scale == (1.0, 1.0, 2.0)
