@@ -1,9 +1,11 @@
-"""Mutation testing of the lighting equation (issue 18): does the suite notice
-when the maths is wrong?
+"""Mutation testing of the lighting equation (issue 18) and of the Python side
+(issue 27): does the suite notice when the maths, or the code around it, is
+wrong?
 
-    python -m tests.mutation                 # every mutant, both targets
+    python -m tests.mutation                 # every mutant, all three targets
     python -m tests.mutation --list          # the mutants only, nothing run
     python -m tests.mutation --target glsl --limit 10
+    python -m tests.mutation --target python --jobs 2
     python -m tests.mutation --markdown out.md
 
 Not part of the default suite (pytest collects test_*.py only). It copies the
@@ -17,14 +19,19 @@ should catch it there (PYTHONPATH pointing at the copy):
              app/reference/shading.py: every
              function named like a GLSL function (the same equation in
              float64), plus the functions that sum the terms (ambient,
-             shade_terms, names with light or term in them, and _finish).
+             shade_terms, names with light or term in them, and _finish);
+  python     tests/mutation_python.py's hand-written mutants, each a plausible
+             bug of app/files.py, app/disk, app/scenefiles, app/geometry,
+             app/grading, app/model, app/render/gl_limits.py, app/content
+             and the undo history, run against its own test files.
 
 The mutation operators: swapped arithmetic (+ -, * /), shifted comparisons
 (< <=, > >=, == !=), max(x, 0) -> abs(x) and back, dropped clamps (max, min,
 clamp, np.maximum, np.minimum -> their first argument), changed constants
 (c -> 1.1 c, 0 -> 0.1), dropped negations, and L and V swapped. A mutant is
 killed when a test fails (a GLSL mutant that does not compile is counted
-apart: the compiler, not a test, caught it).
+apart: the compiler, not a test, caught it; a mutant whose tests did not run,
+pytest's status 4 or 5, is an error, not a kill).
 """
 
 from __future__ import annotations
@@ -65,6 +72,7 @@ TESTS = {
     "reference": [EDGES, "tests/test_terms.py", "tests/test_reference.py",
                   "tests/test_reference_images.py", "tests/test_gpu_vs_reference.py"],
 }
+TARGETS = ("glsl", "reference", "python")
 TIMEOUT_S = 300
 IGNORE = shutil.ignore_patterns(".git", ".venv", "__pycache__", "*.pyc", ".pytest_cache",
                                 ".hypothesis", ".mypy_cache", ".ruff_cache", "build", "dist")
@@ -72,11 +80,15 @@ IGNORE = shutil.ignore_patterns(".git", ".venv", "__pycache__", "*.pyc", ".pytes
 
 @dataclass(frozen=True)
 class Mutant:
-    target: str  # "glsl" or "reference"
+    target: str  # "glsl", "reference" or "python"
     path: str  # relative to the tree
     where: str  # function and line
     what: str  # the change, one line
     text: str  # the whole mutated file
+    tests: tuple[str, ...] = ()  # its own tests (python); else TESTS[target]
+
+    def test_args(self) -> list[str]:
+        return list(self.tests) or TESTS[self.target]
 
 
 # ---------------------------------------------------------------- GLSL
@@ -269,6 +281,17 @@ def reference_mutants(text: str, glsl_text: str, path: str) -> Iterator[Mutant]:
 # ---------------------------------------------------------------- running
 
 
+def python_mutants(tree: Path) -> Iterator[Mutant]:
+    """tests/mutation_python.py's hand-written mutants of the Python side."""
+    from tests.mutation_python import MUTANTS, apply
+
+    for hand in MUTANTS:
+        text = (tree / hand.path).read_text()
+        line = text[:text.index(hand.old)].count("\n") + 1
+        yield Mutant("python", hand.path, f"{hand.path.removeprefix('app/')}:{line}", hand.what,
+                     apply(text, hand), hand.tests)
+
+
 def all_mutants(tree: Path, targets: list[str]) -> list[Mutant]:
     glsl = (tree / GLSL).read_text()
     out: list[Mutant] = []
@@ -277,6 +300,8 @@ def all_mutants(tree: Path, targets: list[str]) -> list[Mutant]:
     if "reference" in targets:
         for path in REFERENCE:
             out += reference_mutants((tree / path).read_text(), glsl, path)
+    if "python" in targets:
+        out += python_mutants(tree)
     return out
 
 
@@ -293,6 +318,8 @@ def run_tests(tree: Path, tests: list[str]) -> tuple[str, str]:
     if proc.returncode == 0:
         return "survived", ""
     out = proc.stdout + proc.stderr
+    if proc.returncode in (4, 5):  # a test named that does not exist, or nothing collected
+        return "error", (out.strip().splitlines() or [""])[-1]
     failed = next((ln for ln in out.splitlines() if ln.startswith(("FAILED", "ERROR"))), "")
     if "ShaderCompileError" in out:
         return "stillborn", failed
@@ -308,7 +335,7 @@ def write_text(path: Path, text: str) -> None:
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog="python -m tests.mutation", description=__doc__.split(
         "\n\n")[0])
-    ap.add_argument("--target", choices=("glsl", "reference", "all"), default="all")
+    ap.add_argument("--target", choices=("glsl", "reference", "python", "all"), default="all")
     ap.add_argument("--list", action="store_true", help="list the mutants, run nothing")
     ap.add_argument("--limit", type=int, default=0, help="run only the first N mutants")
     ap.add_argument("--only", default="", help="run only mutants whose 'where' contains this")
@@ -316,7 +343,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--jobs", type=int, default=1, help="mutants run at once (one tree each)")
     ap.add_argument("--markdown", type=Path, help="write the report as Markdown here")
     args = ap.parse_args(argv)
-    targets = ["glsl", "reference"] if args.target == "all" else [args.target]
+    targets = list(TARGETS) if args.target == "all" else [args.target]
     with tempfile.TemporaryDirectory(prefix="lightlab-mutants-") as tmp:
         trees = [Path(tmp) / f"tree{j}" for j in range(max(args.jobs, 1))]
         for tree in trees:
@@ -332,9 +359,14 @@ def main(argv: list[str] | None = None) -> int:
                 print(f"#{ids[id(m)]:<4d} {m.target:9s} {m.where:32s} {m.what}")
             print(f"{len(mutants)} mutants")
             return 0
-        originals = {p: (trees[0] / p).read_text() for p in (GLSL, *REFERENCE)}
+        originals = {p: (trees[0] / p).read_text()
+                     for p in {GLSL, *REFERENCE, *(m.path for m in mutants)}}
         for target in targets:  # the unmutated tree must pass, or nothing is measured
-            status, failed = run_tests(trees[0], TESTS[target])
+            chosen = [m for m in mutants if m.target == target]
+            if not chosen:
+                continue
+            tests = list(dict.fromkeys(t for m in chosen for t in m.test_args()))
+            status, failed = run_tests(trees[0], tests)
             if status != "survived":
                 print(f"the unmutated tree fails its {target} tests: {failed}", file=sys.stderr)
                 return 1
@@ -350,7 +382,7 @@ def main(argv: list[str] | None = None) -> int:
             try:
                 write_text(tree / m.path, m.text)
                 try:
-                    status, failed = run_tests(tree, TESTS[m.target])
+                    status, failed = run_tests(tree, m.test_args())
                 finally:
                     write_text(tree / m.path, originals[m.path])
             finally:
@@ -374,16 +406,20 @@ def main(argv: list[str] | None = None) -> int:
 def _report(results: list[tuple[Mutant, str, str]], seconds: float) -> str:
     lines = ["| target | mutants | did not compile | killed | survived | kill rate |",
              "|---|---|---|---|---|---|"]
-    for target in ("glsl", "reference"):
+    for target in TARGETS:
         rows = [r for r in results if r[0].target == target]
         if not rows:
             continue
         n = {s: sum(1 for r in rows if r[1] == s)
-             for s in ("stillborn", "killed", "survived", "timeout")}
-        live = len(rows) - n["stillborn"]
+             for s in ("stillborn", "killed", "survived", "timeout", "error")}
+        live = len(rows) - n["stillborn"] - n["error"]
         rate = (n["killed"] + n["timeout"]) / live if live else 1.0
         lines.append(f"| {target} | {len(rows)} | {n['stillborn']} | {n['killed']} | "
                      f"{n['survived']} | {rate:.1%} |")
+    errors = [r for r in results if r[1] == "error"]
+    if errors:
+        lines += ["", f"Not measured, their tests did not run ({len(errors)}):"]
+        lines += [f"- {m.target} `{m.where}`: {m.what} ({failed})" for m, _, failed in errors]
     survivors = [r for r in results if r[1] == "survived"]
     lines += ["", f"Survivors ({len(survivors)}):" if survivors else "No survivors."]
     lines += [f"- {m.target} `{m.where}`: {m.what}" for m, _, _ in survivors]
