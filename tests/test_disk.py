@@ -10,6 +10,7 @@ import signal
 import struct
 import zlib
 from pathlib import Path
+from typing import BinaryIO
 
 import pytest
 
@@ -63,21 +64,28 @@ def test_a_scene_chunk_over_the_limit_is_refused_by_its_stored_size(
     body = pngfile.SCENE_CHUNK.encode() + b"\0" + b"a" * (2 << 20)
     path.write_bytes(_png(_chunk(b"tEXt", body), _chunk(b"IEND", b"")))
     reads: list[int] = []
-    real_read = pngfile._read
+    real_open = pngfile.open_regular
 
-    def watched(f: object, *args: object) -> pngfile.PngInfo:
-        class Reader:
-            def __getattr__(self, name: str) -> object:
-                return getattr(f, name)
+    class Watched:
+        """The file pngfile reads, each read's size noted."""
 
-            def read(self, n: int = -1) -> bytes:
-                reads.append(n)
-                data: bytes = f.read(n)  # type: ignore[attr-defined]
-                return data
+        def __init__(self, f: BinaryIO) -> None:
+            self.f = f
 
-        return real_read(Reader(), *args)  # type: ignore[arg-type]
+        def __getattr__(self, name: str) -> object:
+            return getattr(self.f, name)
 
-    monkeypatch.setattr(pngfile, "_read", watched)
+        def __enter__(self) -> Watched:
+            return self
+
+        def __exit__(self, *exc: object) -> None:
+            self.f.close()
+
+        def read(self, n: int = -1) -> bytes:
+            reads.append(n)
+            return self.f.read(n)
+
+    monkeypatch.setattr(pngfile, "open_regular", lambda p: Watched(real_open(p)))
     with pytest.raises(pngfile.PngError, match=r"its scene text is \d+ bytes; at most 1 MiB"):
         pngfile.read(path)
     assert max(reads) < 1 << 20, "the text was not read to find out"
@@ -105,8 +113,8 @@ def test_a_nested_signal_guard_puts_the_original_handlers_back() -> None:
         with temporaries.guard_signals():
             pass
         assert {s: signal.getsignal(s) for s in temporaries.SIGNALS} == inside
+    assert inside != before, "the guard's own handlers were in place"
     assert {s: signal.getsignal(s) for s in temporaries.SIGNALS} == before
-    assert all(h is not temporaries._on_signal for h in before.values())
 
 
 def test_a_files_kind_comes_from_its_first_bytes_not_from_bytes_inside(tmp_path: Path) -> None:
