@@ -67,9 +67,11 @@ EDGES = "tests/test_properties.py::test_the_equations_edges_match_the_reference"
 STALE = "tests/test_baseline.py::test_a_group_left_empty_by_the_scene_before_draws_nothing"
 # pow_guarded on cosines 1 to 64 ulps above 1, evaluated on the GPU.
 CAP = "tests/test_stability.py::test_the_gpu_caps_a_cosine_rounded_above_one"
+# The reference's guards called directly (a cosine above 1, d = 0, a cone of no width).
+REFERENCE_GUARDS = "tests/test_stability.py::test_reference_guards"
 TESTS = {
     "glsl": [EDGES, STALE, CAP, "tests/test_gpu_vs_reference.py"],
-    "reference": [EDGES, "tests/test_terms.py", "tests/test_reference.py",
+    "reference": [REFERENCE_GUARDS, EDGES, "tests/test_terms.py", "tests/test_reference.py",
                   "tests/test_reference_images.py", "tests/test_gpu_vs_reference.py"],
 }
 TARGETS = ("glsl", "reference", "python")
