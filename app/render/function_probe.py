@@ -17,7 +17,8 @@ def evaluate(ctx: moderngl.Context, vertex: str, fragment: str, args: np.ndarray
     rows, cases, _ = args.shape
     # Bound again before ours is released: moderngl rebinds the framebuffer it
     # last used when it makes the next one, and a deleted one is GL_INVALID_OPERATION.
-    previous = ctx.fbo
+    bound: moderngl.Framebuffer | None = ctx.fbo  # None in a fresh context (stubs say never)
+    previous = bound if bound is not None else ctx.detect_framebuffer(0)
     program = ctx.program(vertex_shader=vertex, fragment_shader=fragment)
     inputs = ctx.texture((cases, rows), 4, data=np.ascontiguousarray(args, np.float32).tobytes(),
                          dtype="f4")
