@@ -15,17 +15,20 @@ import numpy as np
 import pytest
 
 from app.geometry.light_placement import (
+    IN_VIEW_NDC,
     SPOT_CONE_SHARE,
+    Bounds,
     change_type,
     duplicate,
     exit_distance,
     in_view,
     new_light,
     object_bounds,
+    place_along,
     target_of,
     towards_light,
 )
-from app.model.scene import Light, LightType, Material, Scene
+from app.model.scene import Camera, Light, LightType, Material, Scene
 from app.render.renderer import Renderer
 from app.scenefiles import presets
 from tests.helpers import lit_share
@@ -156,6 +159,61 @@ def test_a_duplicate_keeps_everything_but_where_it_is() -> None:
     assert np.allclose(copy.direction, aim / np.linalg.norm(aim))
 
 
+def _looking_down_z(scene: Scene, edge: float, axis: int = 0) -> Scene:
+    """A perspective camera on +z (on +x for axis 1) 5 from the origin, its
+    field of view set so that the view's in-view edge (IN_VIEW_NDC) falls
+    `edge` from the origin (along x, or along y for axis 1), at aspect 1."""
+    eye = (0.0, 0.0, 5.0) if axis == 0 else (5.0, 0.0, 0.0)
+    fov = 2.0 * math.degrees(math.atan(edge / (IN_VIEW_NDC * 5.0)))
+    return replace(scene, camera=Camera(eye=eye, fov_y=fov, far=50.0))
+
+
+def _beyond_box(point: np.ndarray, bounds: list[Bounds]) -> float:
+    """How far `point` is outside the nearest box (Chebyshev: the margin is a
+    box grown by the same amount on every side)."""
+    return min(float(np.max(np.maximum(b.low - point, point - b.high))) for b in bounds)
+
+
+def test_a_light_never_lands_in_the_margin_where_the_view_ends_inside_it() -> None:
+    """The unit sphere's box is [-1, 1]^3 and the margin a quarter radius. With
+    the view's edge at x = 1.15, inside the margin, no point along +x both
+    clears the margin and is in view: the light goes to the preferred
+    distance (out of view, as where nothing is in view), not to the view's
+    edge within the margin."""
+    scene = _looking_down_z(_preset("course-init"), 1.15)
+    cam = scene.camera
+    assert in_view(cam, 1.0, np.array([1.1, 0.0, 0.0]))
+    assert not in_view(cam, 1.0, np.array([1.2, 0.0, 0.0]))
+    p = place_along(scene, np.array([1.0, 0.0, 0.0]), np.zeros(3), 1.0, 1.0)
+    assert np.allclose(p, (4.0, 0.0, 0.0)), p
+    # Where the view's edge is beyond the margin, the light stops at that edge.
+    scene = _looking_down_z(_preset("course-init"), 2.0)
+    p = place_along(scene, np.array([1.0, 0.0, 0.0]), np.zeros(3), 1.0, 1.0)
+    assert 1.25 < p[0] < 2.0 and in_view(scene.camera, 1.0, p)
+    assert _beyond_box(p, object_bounds(scene)) >= 0.25
+
+
+def test_a_light_above_a_flat_object_keeps_outside_its_bounding_sphere() -> None:
+    """A plane's box is flat, so along its normal the box ends at once: the
+    light still keeps (1 + margin) radii from the centre (the plane's radius
+    is its half diagonal), even where the view's edge comes sooner."""
+    floor = replace(_preset("course-init"), objects=(
+        replace(_preset("course-init").objects[0], mesh="plane", resolution=4),))
+    target, radius = target_of(floor, 0)
+    assert radius == pytest.approx(math.sqrt(2.0))  # the 2 x 2 plane's half diagonal
+    scene = _looking_down_z(floor, 1.0, axis=1)  # from +x: the view's edge 1.0 above
+    p = place_along(scene, np.array([0.0, 1.0, 0.0]), target, radius, 1.0)
+    assert float(np.linalg.norm(p - target)) >= 1.25 * radius - 1e-9, p
+
+
+def test_exit_distance_is_the_farthest_exit_whatever_the_order_of_the_boxes() -> None:
+    small = Bounds(np.full(3, -0.5), np.full(3, 0.5), 0.87)
+    long = Bounds(np.array([-0.5, -0.5, -0.5]), np.array([3.0, 0.5, 0.5]), 1.9)
+    d = np.array([1.0, 0.0, 0.0])
+    for order in ([small, long], [long, small]):
+        assert exit_distance(np.zeros(3), d, order, 0.0) == pytest.approx(3.0), order
+
+
 # ------------------------------------------------------------ rendered
 
 
@@ -178,24 +236,55 @@ def _alone(scene: Scene, index: int, light: Light) -> Scene:
 
 
 PLACED = (LightType.DIRECTIONAL, LightType.POINT, LightType.SPOT)
+# Lights that light the *other* side of a sheet on purpose: sides-one's warm
+# light is on our side of a sheet seen from behind (one-sided lighting gives
+# it nothing) and sides-two's blue light is behind the sheet (two-sided
+# lighting turns the normal towards us). For these the case is the mirror
+# of the others: the light stays on its side through every change, so what
+# was dark stays dark (a placement that moved it through the sheet would
+# light it). They were skipped before, as "not lit to begin with".
+BEHIND_THE_SHEET = {("sides-one", 0), ("sides-two", 1)}
+
+
+def _lesson_scene(name: str) -> Scene:
+    """The preset, with its diffuse term on if it turns off every term a light
+    brings: ambient-only's light lifts no pixel whatever its type, so its case
+    measured nothing (it was skipped). Turned on, its light and objects are
+    the preset's, as the lesson's next step shows them."""
+    scene = _preset(name)
+    terms = scene.shading.terms
+    if not (terms.diffuse or terms.specular):
+        scene = replace(scene, shading=replace(scene.shading,
+                                               terms=replace(terms, diffuse=True)))
+    return scene
+
+
 CASES = [(name, i) for name in sorted(p.stem for p in presets.preset_dir().glob("*.toml"))
          for i, light in enumerate(_preset(name).lights) if light.type in PLACED]
+
+
+def test_every_preset_with_a_placed_light_has_an_object() -> None:
+    """The type-change cases light object 0: every preset they use has one."""
+    assert CASES
+    for name, _ in CASES:
+        assert _preset(name).objects, name
 
 
 @pytest.mark.parametrize(("name", "index"), CASES)
 def test_every_type_change_keeps_the_selected_object_lit(renderer: Renderer, name: str,
                                                          index: int) -> None:
-    scene = _preset(name)
-    if not scene.objects:
-        pytest.skip("no object to light")
+    scene = _lesson_scene(name)
     mask = renderer.render_image(_mask_scene(scene, 0), SIZE, SIZE).max(axis=-1) > 128
     assert mask.sum() > 20, "the selected object is hardly in view"
     ambient = renderer.render_image(replace(scene, lights=tuple(
         replace(light, enabled=False) for light in scene.lights)), SIZE, SIZE).astype(int)
     current = scene.lights[index]
     before = _lit_share(renderer, _alone(scene, index, current), mask, ambient)
-    if before < NOT_LIT:
-        pytest.skip(f"light {index} does not light the visible side of object 0 to begin with")
+    behind = (name, index) in BEHIND_THE_SHEET
+    if behind:
+        assert before < NOT_LIT, f"light {index} lights the side it is meant not to"
+    else:
+        assert before >= NOT_LIT, f"light {index} does not light object 0 to begin with"
     start = WALK.index(current.type)
     walk = WALK[start:-1] + WALK[:start + 1]
     seen = []
@@ -204,4 +293,7 @@ def test_every_type_change_keeps_the_selected_object_lit(renderer: Renderer, nam
         assert current.type is kind
         share = _lit_share(renderer, _alone(scene, index, current), mask, ambient)
         seen.append((kind.value, round(share, 3)))
-        assert share >= min(MIN_SHARE[kind], MIN_KEPT * before), (name, index, before, seen)
+        if behind:
+            assert share < NOT_LIT, (name, index, before, seen)
+        else:
+            assert share >= min(MIN_SHARE[kind], MIN_KEPT * before), (name, index, before, seen)
