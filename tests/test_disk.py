@@ -104,17 +104,24 @@ def test_the_labs_mark_holds_whatever_text_chunk_follows_it(tmp_path: Path) -> N
     assert not pngfile.read(path).marked  # control: no lab chunk, no mark
 
 
-def test_a_nested_signal_guard_puts_the_original_handlers_back() -> None:
-    """A write inside a batch guards twice; when both end, the handlers are
-    the ones from before the first, not the guard's own."""
+def test_nested_temporaries_put_the_original_handlers_back(tmp_path: Path) -> None:
+    """A write inside a batch has two temporaries live at once; when both are
+    done, the handlers are the ones from before the first, not the write
+    path's own."""
+    import os
+
     before = {s: signal.getsignal(s) for s in temporaries.SIGNALS}
-    with temporaries.guard_signals():
-        inside = {s: signal.getsignal(s) for s in temporaries.SIGNALS}
-        with temporaries.guard_signals():
-            pass
-        assert {s: signal.getsignal(s) for s in temporaries.SIGNALS} == inside
-    assert inside != before, "the guard's own handlers were in place"
+    fd_a, a = temporaries.new(tmp_path, ".ll-", ".png")
+    inside = {s: signal.getsignal(s) for s in temporaries.SIGNALS}
+    fd_b, b = temporaries.new(tmp_path, ".ll-", ".png")
+    os.close(fd_a)
+    os.close(fd_b)
+    temporaries.drop(b)
+    assert {s: signal.getsignal(s) for s in temporaries.SIGNALS} == inside
+    assert inside != before, "the write path's own handlers were in place"
+    temporaries.drop(a)
     assert {s: signal.getsignal(s) for s in temporaries.SIGNALS} == before
+    assert not list(tmp_path.iterdir()), "both temporaries removed"
 
 
 def test_a_files_kind_comes_from_its_first_bytes_not_from_bytes_inside(tmp_path: Path) -> None:

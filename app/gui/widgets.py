@@ -81,6 +81,8 @@ def plot_style() -> None:
     """ImPlot's side of the projector style (its context exists once the runner started)."""
     from imgui_bundle import implot
 
+    if implot.get_current_context() is None:  # a window without the plots add-on
+        return
     style = implot.get_style()
     for col in (implot.Col_.axis_bg_hovered, implot.Col_.axis_bg_active):
         style.set_color_(col, AXIS_BAND)

@@ -396,6 +396,43 @@ def step_plot_legend(ctx: Ctx, lab: Lab, out: Path) -> dict[str, Any]:
             "plots": len(state.plot_marks)}
 
 
+def step_plot_axis_hover(ctx: Ctx, lab: Lab, out: Path) -> dict[str, Any]:
+    """The mouse over a plot's x axis (its tick labels): the screen there
+    against the same with the mouse away. ImPlot's default band was a solid
+    bar over the labels; the lab's is faint."""
+    from imgui_bundle import implot
+
+    ctx.set_ref(f"//{PANEL_WINDOW}")
+    for header in HEADERS:
+        ctx.item_close(header)
+    ctx.item_open("Plots")
+    settle(ctx, 4)
+    rects: list[tuple[float, float, float, float]] = []
+    real_end = implot.end_plot
+
+    def end_plot() -> None:  # where the first plot's plotting area is, this frame
+        pos, size = implot.get_plot_pos(), implot.get_plot_size()
+        rects.append((pos.x, pos.y, size.x, size.y))
+        real_end()
+
+    implot.end_plot = end_plot  # type: ignore[assignment]
+    settle(ctx, 2)
+    implot.end_plot = real_end  # type: ignore[assignment]
+    if not rects:
+        return {"plots": 0}
+    x, y, w, h = rects[0]
+    axis_y = y + h + imgui.get_font_size() * 0.6  # the tick labels, just below the area
+    ctx.mouse_move_to_pos(imgui.ImVec2(x - 40, y - 40))
+    away = capture(ctx, out, "axis-away").astype(int)
+    ctx.mouse_move_to_pos(imgui.ImVec2(x + w * 0.3, axis_y))
+    hovered = capture(ctx, out, "axis-hovered").astype(int)
+    band = (slice(int(y + h + 2), int(axis_y + imgui.get_font_size())),
+            slice(int(x + 4), int(x + w - 4)))
+    diff = np.abs(hovered[band] - away[band]).max(axis=-1)
+    return {"plots": len(rects), "band_changed": float((diff > 40).mean()),
+            "band_mean_diff": float(diff.mean())}
+
+
 def _squares(mask: np.ndarray, side: int = 6) -> int:
     """Filled squares in `mask`: the same run of pixels, at least `side` wide,
     on at least `side` rows in a row (a round mark's runs change row to row)."""
@@ -444,6 +481,7 @@ STEPS: tuple[tuple[str, Callable[[Ctx, Lab, Path], dict[str, Any]]], ...] = (
     ("popup_opaque", step_popup_opaque),
     ("picker_inside", step_picker_inside),
     ("plot_legend", step_plot_legend),
+    ("plot_axis_hover", step_plot_axis_hover),
     ("off_view_marker", step_off_view_marker),
     ("recent_files", step_recent_files),
     ("glu_sphere_counts", step_glu_sphere_counts),

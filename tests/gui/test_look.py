@@ -125,3 +125,12 @@ def test_a_glu_sphere_shows_slices_and_stacks_not_resolution(look: dict[str, Any
     assert data["counts"] == [5, 16], "the slider set gluSphere's slices"
     assert data["changed_pixels"] > 200, "five slices look faceted in the view"
     assert "Resolution" in data["plain"] and "Slices" not in data["plain"]
+
+
+def test_a_hovered_plot_axis_does_not_cover_its_labels(look: dict[str, Any]) -> None:
+    """Issue 28: a hovered plot axis covered its own tick labels with a solid
+    band. Hovered, the labels' strip changes by a faint tint only."""
+    data = step(look, "plot_axis_hover")
+    assert data["plots"] >= 1
+    # ImPlot's default band: 94 % of the strip changed, by 70 levels on average.
+    assert data["band_changed"] < 0.1 and data["band_mean_diff"] < 30, data
