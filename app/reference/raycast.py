@@ -236,10 +236,11 @@ class PixelHit:
 
 
 def pixel_ray(
-    camera: Camera, width: int, height: int, x: int, y: int
+    camera: Camera, width: int, height: int, x: float, y: float
 ) -> tuple[FloatArray, FloatArray]:
     """World origin (on the near plane) and unit direction of the ray through
-    pixel (x, y)'s centre: app.model.transforms.pixel_rays' arithmetic for one pixel."""
+    pixel (x, y)'s centre: app.model.transforms.pixel_rays' arithmetic for one
+    pixel (a fractional (x, y) is the point half a pixel right and down of it)."""
     inv = np.linalg.inv(projection_matrix(camera, width / height) @ view_matrix(camera))
     nx = (x + 0.5) / width * 2.0 - 1.0
     ny = 1.0 - (y + 0.5) / height * 2.0
@@ -259,10 +260,14 @@ def cast_pixel(
     """The nearest of triangles `corners` (T, 3, 3) under pixel (x, y)'s centre:
     cast_triangles' pair test (Moller-Trumbore, [near, far], ties to the lower
     index) for one ray against every triangle, without the pixel boxes."""
+    return cast_ray(corners, camera, *pixel_ray(camera, width, height, x, y))
+
+
+def cast_ray(corners: FloatArray, camera: Camera, o: FloatArray, d: FloatArray) -> PixelHit | None:
+    """cast_pixel for the ray from o (1, 3), on the near plane, along unit d (1, 3)."""
     corners = np.asarray(corners, dtype=np.float64).reshape(-1, 3, 3)
     if len(corners) == 0:
         return None
-    o, d = pixel_ray(camera, width, height, x, y)
     a = corners[:, 0]
     # The one ray broadcast against every triangle: cast_triangles' pair test
     # without gathering a copy of the ray per pair.

@@ -28,6 +28,12 @@ is the pixel's value at the scene's actual frequency, equal to
 `reference.render(scene, width, height).color[y, x]`. `Probe.gpu` is for the
 caller to fill from the frame it read back (`Probe.read_gpu`).
 
+`probe_surface` takes the same record at a given point of a triangle rather
+than where a pixel's centre sees: the lab's probe holds a surface point
+(app.teaching.surface_point) and follows it through the camera's moves, so
+its P, N and terms are that point's, and `reference` is the value there (the
+pixel's own centre lies within half a pixel of it).
+
 Pure numpy: no GL, no GUI.
 """
 
@@ -164,7 +170,7 @@ class Probe:
     at_pixel: ShadedPoint  # the equation at P (interpolated N; the face normal for flat)
     vertices: tuple[ShadedPoint, ...]  # gouraud: the 3 corners; flat: the provoking one
     weights: tuple[float, ...]  # how `vertices` blend into the pixel (barycentrics; 1)
-    reference: RGB  # reference.render(scene, width, height).color[y, x]
+    reference: RGB  # at P: reference.render(scene, width, height).color[y, x] for `probe`
     reference_unclamped: RGB  # the same with clamp=False
     gpu: RGB | None = None  # the GPU's value, read back by the caller (read_gpu)
 
@@ -222,12 +228,21 @@ def probe(scene: Scene, width: int, height: int, x: float, y: float) -> Probe | 
     hit = cast_pixel(geometry.corners, scene.camera, width, height, px, py)
     if hit is None:
         return None
-    tri = hit.triangle
+    return probe_surface(scene, width, height, (px, py), hit.triangle, hit.bary,
+                         hit.front_facing)
+
+
+def probe_surface(scene: Scene, width: int, height: int, pixel: tuple[int, int], tri: int,
+                  bary: FloatArray, front: bool) -> Probe:
+    """The probe at a point of a surface: world_meshes' triangle `tri` at
+    barycentrics `bary`, seen from its front or its back, shown in `pixel` of a
+    width x height view (app.teaching.surface_point's held point; `probe` for
+    the point a pixel's centre sees)."""
+    geometry = world_meshes(scene.objects)
+    px, py = pixel
     obj_index = int(geometry.triangle_object[tri])
     material = scene.objects[obj_index].material
     corners = geometry.triangles[tri]
-    bary = hit.bary
-    front = hit.front_facing
     # The reference's hit -> surface step, for this one hit.
     here = surface_at(scene, geometry, np.array([tri]), bary[None])
     point, normal = here.point[0], here.normal[0]
