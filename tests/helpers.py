@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 import subprocess
 import sys
 from pathlib import Path
@@ -13,6 +14,7 @@ from tests.conftest import ROOT
 
 if TYPE_CHECKING:
     from app.geometry.meshes import MeshData
+    from app.model.scene import Camera
     from app.reference.render import ReferenceImage
 
 # The pixels that must show a pixel's object for it to be interior: itself and
@@ -107,3 +109,21 @@ def lightlab(*args: str, cwd: Path | None = None,
     (or `cwd`), its output as text. (In this process: tests/files_support.run_cli.)"""
     return subprocess.run([sys.executable, "-m", "app", *args], capture_output=True, text=True,
                           cwd=cwd or ROOT, timeout=timeout)
+
+
+def camera_pixel(camera: Camera, width: int, height: int,
+                 point: np.ndarray) -> tuple[float, float]:
+    """Where a perspective camera pictures world `point`, in pixels from the
+    view's top left (a pixel's centre at +0.5): from the camera's own basis
+    and field of view, not app.model.transforms' matrices."""
+    eye, target = np.asarray(camera.eye, float), np.asarray(camera.target, float)
+    forward = (target - eye) / np.linalg.norm(target - eye)
+    right = np.cross(forward, camera.up)
+    right /= np.linalg.norm(right)
+    up = np.cross(right, forward)
+    q = np.asarray(point, float) - eye
+    depth = q @ forward
+    half = math.tan(math.radians(camera.fov_y) / 2.0)
+    ndc_x = (q @ right) / (depth * half * width / height)
+    ndc_y = (q @ up) / (depth * half)
+    return (float((ndc_x + 1.0) / 2.0 * width), float((1.0 - ndc_y) / 2.0 * height))

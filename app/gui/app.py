@@ -239,7 +239,10 @@ class Lab:
                         display.y * 0.4)
         view_w, view_h = display.x - panel_w, display.y - status_h - caption_h
         # Panels first, then the view: a slider moved in this frame is drawn
-        # in this frame's picture, not the next one.
+        # in this frame's picture, not the next one. The probe follows its
+        # point first, so that its panel shows it where the view draws it.
+        if self.viewport is not None:
+            state.follow_probe(*self.viewport.size)
         if not state.presentation or presented:
             self._panel_window(view_w, panel_w, view_h + caption_h, presented)
         self.desk.probe(state, self.viewport.size if self.viewport is not None else (0, 0))

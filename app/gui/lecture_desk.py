@@ -27,7 +27,7 @@ CAPTION_BACKGROUND = imgui.ImVec4(0.05, 0.05, 0.06, 1.0)
 class LectureDesk:
     def __init__(self) -> None:
         self.player: LecturePlayer | None = None
-        self._probed_for: tuple[int, tuple[int, int]] | None = None  # (step, view size)
+        self._probed_for: int | None = None  # the step whose probe point was probed
         self._news = ""  # a save's news, for the status line
 
     def open(self, state: AppState, path: Path, step: int = 1,
@@ -101,16 +101,20 @@ class LectureDesk:
         self._probed_for = None
 
     def probe(self, state: AppState, view_size: tuple[int, int]) -> None:
-        """A step's probe point, on a surface in world coordinates, becomes the
-        probed pixel once per step and view size (the teacher may probe elsewhere)."""
+        """A step's probe point, on a surface in world coordinates, is probed
+        at the pixel it shows in, once per step (the teacher may probe
+        elsewhere): the probe takes the surface point there and holds it
+        through a zoom, an orbit or a resized view. Tried again each frame
+        while the point is not in the view."""
         player = self.player
         if player is None or player.step.show.probe is None or view_size[0] <= 0:
             return
-        key = (player.index, view_size)
-        if self._probed_for == key:
+        if self._probed_for == player.index:
             return
-        self._probed_for = key
-        state.probe_pixel = player.probe_pixel(state, *view_size)
+        pixel = player.probe_pixel(state, *view_size)
+        if pixel is not None:
+            self._probed_for = player.index
+            state.probe_pixel = pixel
 
     def caption_window(self, y: float, w: float, h: float) -> None:
         if self.player is None or h <= 0:

@@ -117,8 +117,7 @@ class LecturePlayer:
         state.show_normals = show.normals
         state.labels = step.labels
         state.code_tab, state.code_lines = show.code, show.lines
-        state.probe_pixel = None
-        state.probe = None
+        state.clear_probe()
         self.open_sections = set()
         if show.plots:
             self.open_sections.add(PLOTS_SECTION)

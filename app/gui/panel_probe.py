@@ -1,7 +1,10 @@
 """Pixel probe panel: why the probed pixel has its colour (docs/instruments.md).
 
 Ctrl+click a pixel of the 3D view (or Ctrl+drag across it); a plain click
-still selects objects. The numbers are app.teaching.probe's (the float64 reference's
+still selects objects. The probe holds the surface point under that pixel
+(app.teaching.surface_point) and follows it through the camera's moves; when
+the point is hidden, out of view or not on the scene any more, the panel says
+so in one line. The numbers are app.teaching.probe's (the float64 reference's
 terms), beside the GPU's value read back at that pixel by the viewport.
 """
 
@@ -16,21 +19,23 @@ from app.gui.state import AppState
 from app.model.scene import SpecularModel
 from app.teaching import equation
 from app.teaching.probe import LightProbe, Probe
+from app.teaching.surface_point import SurfacePoint, Where
 
 WARNING_COLOUR = imgui.ImVec4(1.0, 0.75, 0.2, 1.0)
 
 
-_selected_for: list[tuple[int, int] | None] = [None]  # the pixel that last chose the object
+_selected_for: list[SurfacePoint | None] = [None]  # the point that last chose the object
 
 
 def follow_probe(state: AppState) -> None:
-    """Probing a pixel selects the object under it, once per new pixel, so the
+    """Probing a pixel selects the object under it, once per new point, so the
     Material, Energy and Plots panels all show that object; a later click on
-    another object still selects that one."""
+    another object still selects that one (the probe following its point
+    through a zoom selects nothing again)."""
     result = state.current_probe()
-    if result is None or state.probe_pixel == _selected_for[0]:
+    if result is None or state.probe_point == _selected_for[0]:
         return
-    _selected_for[0] = state.probe_pixel
+    _selected_for[0] = state.probe_point
     if 0 <= result.object_index < len(state.scene.objects):
         state.selected_object = result.object_index
 
@@ -49,21 +54,27 @@ def draw(state: AppState) -> None:
 
 def _draw(state: AppState) -> None:
     result = state.current_probe()
-    if state.probe_pixel is None:
+    if state.probe_pixel is None and state.probe_point is None:
         imgui.text_wrapped("Ctrl+click a pixel of the 3D view (Ctrl+drag to sweep): the "
                            "equation there, term by term, with the reference's and the "
-                           "GPU's value.")
+                           "GPU's value. The probe holds that point of the surface "
+                           "through a zoom or an orbit.")
         return
-    x, y = state.probe_pixel
-    imgui.text(f"Pixel ({x}, {y})")
+    if state.probe_pixel is not None:
+        x, y = state.probe_pixel
+        imgui.text(f"Pixel ({x}, {y})")
+    else:
+        imgui.text("Probe")
     imgui.same_line()
     if imgui.small_button("Clear probe"):
-        state.probe_pixel = None
-        state.probe = None
+        state.clear_probe()
         return
     _, state.show_vectors = imgui.checkbox("Vectors in the view", state.show_vectors)
     if result is None:
-        imgui.text_disabled("background: no surface at this pixel")
+        place = state.probe_place
+        # Where the point has gone, in one line; never the numbers of another point.
+        imgui.text_disabled(place.where.value if place is not None
+                            and place.where is not Where.SHOWN else "probing...")
         return
     _light_choice(state)
     point = result.at_pixel

@@ -17,7 +17,10 @@ from app.gui.instruments import SplitMode, TermMode
 from app.memo import last_result
 from app.model.scene import Scene
 from app.scenefiles import presets
+from app.teaching import probe as probing
+from app.teaching import surface_point
 from app.teaching.probe import Probe
+from app.teaching.surface_point import Placement, SurfacePoint, Where
 
 # How long a status message stays before the line says what is on show again.
 STATUS_SECONDS = 8.0
@@ -69,9 +72,18 @@ class AppState:
     ui_scale: float = 1.0
     shot_size: ShotSize = ShotSize.VIEW
     # The teaching instruments (docs/instruments.md): view options too.
-    probe_pixel: tuple[int, int] | None = None  # (x, y) in the view, top left origin
-    probe: Probe | None = None  # filled by the viewport for probe_pixel, GPU value included
+    # The pixel probe holds a point on a surface (app.teaching.surface_point):
+    # `probe_pixel` is the pixel (x, y) of the view, top left origin, that point
+    # lies in now (None while it is out of view or gone). Setting it probes that
+    # pixel: its surface point is taken the next time the probe follows the view
+    # (`follow_probe`, each frame), and from then on it moves with the point.
+    probe_pixel: tuple[int, int] | None = None
+    probe_point: SurfacePoint | None = None  # the point held
+    probe_place: Placement | None = None  # where it is in the view (None: not yet taken)
+    probe: Probe | None = None  # the probe at that point, GPU value filled by the viewport
     probe_scene: Scene | None = None  # the scene `probe` was taken of
+    probe_key: tuple[object, ...] | None = None  # what `probe` was followed for
+    document_number: int = 0  # documents opened so far: another one is another scene
     show_vectors: bool = True
     show_normals: bool = False
     normal_length: float = 0.1
@@ -109,6 +121,9 @@ class AppState:
     def __setattr__(self, name: str, value: Any) -> None:
         if name == "status":
             object.__setattr__(self, "status_at", time.monotonic())
+        elif name == "probe_pixel":  # a pixel probed: the point there replaces the one held
+            object.__setattr__(self, "probe_point", None)
+            object.__setattr__(self, "probe_place", None)
         object.__setattr__(self, name, value)
 
     @classmethod
@@ -119,13 +134,53 @@ class AppState:
                    preset_name=preset_name, path=path, status=status)
 
     def current_probe(self) -> Probe | None:
-        """The probe, if it is of this scene and pixel: the panels draw before
-        the view in a frame, so for one frame after an edit it is stale."""
+        """The probe, if it is of this scene and its point is seen where it is:
+        an edit made by a panel drawn before the Pixel probe panel is followed
+        in the next frame, so for that frame the probe is stale."""
         if self.probe is None or self.probe_pixel is None or self.probe_scene != self.scene:
             return None
         if (self.probe.x, self.probe.y) != self.probe_pixel:
             return None
         return self.probe
+
+    def follow_probe(self, width: int, height: int) -> None:
+        """The probe in a width x height view: a pixel just probed becomes the
+        surface point there (or the background); a point held is placed in
+        this view of the scene, and probed at itself where it is seen. Once
+        per scene, view size and point: every other call is a comparison."""
+        if width <= 0 or height <= 0:
+            return
+        key = (self.scene, width, height, self.probe_pixel, self.probe_point,
+               self.document_number)
+        if key == self.probe_key:
+            return
+        scene = self.scene
+        if self.probe_point is None and self.probe_place is None and self.probe_pixel is not None:
+            x, y = self.probe_pixel
+            self.probe = probing.probe(scene, width, height, x, y)
+            if self.probe is None:
+                self.probe_place = Placement(Where.BACKGROUND, pixel=(x, y))
+            else:
+                self.probe_point = surface_point.take(scene, self.probe, self.document_number)
+                self.probe_place = Placement(Where.SHOWN, screen=(x + 0.5, y + 0.5),
+                                             pixel=(x, y))
+        elif self.probe_point is not None:
+            point = self.probe_point
+            place = (Placement(Where.GONE) if point.document != self.document_number
+                     else surface_point.place(scene, point, width, height))
+            self.probe_place = place
+            self.probe = surface_point.probe_at(scene, point, width, height, place)
+            # Where the point lies now: not a new pixel to probe (no __setattr__ hook).
+            object.__setattr__(self, "probe_pixel", place.pixel)
+        else:
+            self.probe = None  # nothing probed, or the background
+        self.probe_scene = scene
+        self.probe_key = (scene, width, height, self.probe_pixel, self.probe_point,
+                          self.document_number)
+
+    def clear_probe(self) -> None:
+        self.probe_pixel = None
+        self.probe = None
 
     # ------------------------------------------------------------ editing
 
@@ -211,6 +266,7 @@ class AppState:
         self.history.record(self.scene, None)
         self.history.close()
         self.scene = self.saved_scene = self.origin_scene = scene
+        self.document_number += 1  # a probe held on the last document is not on this one
         self.preset_name, self.path = preset_name, path
         self.restored_from = self.lecture_label = None  # a lecture's step sets its own again
         self.selected_object = self.selected_light = 0

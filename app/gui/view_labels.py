@@ -114,10 +114,13 @@ def _probe(state: AppState, draw_list: imgui.ImDrawList, ox: float, oy: float, w
     result = state.current_probe()
     if result is None or state.probe_pixel is None:
         return
-    px, py = state.probe_pixel
+    # On the point itself, where it projects in this view (within its pixel).
+    place = state.probe_place
+    px, py = (place.screen if place is not None and place.screen is not None
+              else (state.probe_pixel[0] + 0.5, state.probe_pixel[1] + 0.5))
     cross = imgui.get_color_u32(PROBE_COLOUR)
     thick = widgets.ui_thickness()
-    c = imgui.ImVec2(ox + px + 0.5, oy + py + 0.5)
+    c = imgui.ImVec2(ox + px, oy + py)
     arm = 7.0 * scale
     dark = imgui.get_color_u32(BACKING)
     for colour, w in ((dark, thick + 2.0), (cross, thick)):
@@ -330,14 +333,3 @@ def _clear_spot(x: float, y: float, dx: float, dy: float, size: float, away: flo
             return cx, cy
     return x, y  # a view too crowded: where it points, as before
 
-
-def keep_probe(state: AppState, before: tuple[int, int], after: tuple[int, int]) -> None:
-    """When the view changes size (presentation mode, a resized window), move
-    the probed pixel to where its surface point now is, so the probe and its
-    vectors stay on the same point instead of landing on the background."""
-    result = state.probe
-    if before == after or 0 in before or state.probe_pixel is None or result is None:
-        return
-    at = picking.screen_position(state.scene, after[0], after[1], result.at_pixel.point)
-    if at is not None and 0 <= at[0] < after[0] and 0 <= at[1] < after[1]:
-        state.probe_pixel = (int(at[0]), int(at[1]))

@@ -56,7 +56,6 @@ class Viewport:
         self._view = ViewTarget(ctx)
         # The split view's two halves, each a whole view drawn by Renderer.draw.
         self._halves = (ViewTarget(ctx), ViewTarget(ctx))
-        self._probe_key: tuple[object, ...] | None = None
         self._split_drag = False
         self.sources: tuple[str, str, str] | None = None  # (variant, vertex, fragment)
         # The timer query is read one frame late, after the swap: reading it
@@ -129,9 +128,7 @@ class Viewport:
         width, height = max(width, 1), max(height, 1)
         if self._timer.pending:
             self.stats = replace(self.stats, gpu_ms=self._timer.elapsed_ms)
-        before = self.size
         self._resize(width, height)
-        view_labels.keep_probe(state, before, self.size)
         key = (state.scene, width, height, state.show_glyphs, state.selected_light,
                state.ui_scale, _instrument_key(state))
         changed = key != self._drawn_key
@@ -210,25 +207,19 @@ class Viewport:
 
     def _update_probe(self, state: AppState, target: moderngl.Framebuffer,
                       plain: bool) -> None:
-        """Re-probe when the scene, the view or the pixel changed, and read the
-        GPU's value at the pixel: from the frame just drawn when it is the
-        plain scene at full resolution (before any overlay), else from an
-        offscreen render of the scene through the same Renderer.draw. Not
-        during a reduced-resolution motion frame: the still frame after it
-        reads it."""
-        if state.probe_pixel is None:
-            state.probe, self._probe_key = None, None
-            return
+        """Follow the probe's surface point into this view (AppState.follow_probe:
+        a pixel just probed, or a scene or view size changed), and read the
+        GPU's value at the pixel the point lies in: from the frame just drawn
+        when it is the plain scene at full resolution (before any overlay),
+        else from an offscreen render of the scene through the same
+        Renderer.draw. Not during a reduced-resolution motion frame: the still
+        frame after it reads it."""
         w, h = self.size
-        x, y = state.probe_pixel
-        key = (state.scene, w, h, x, y)
-        if key != self._probe_key:
-            state.probe = probing.probe(state.scene, w, h, x, y)
-            state.probe_scene = state.scene
-            self._probe_key = key
-        result = state.probe
+        state.follow_probe(w, h)
+        result = state.current_probe()
         if result is None or target is not self.framebuffer:
             return
+        x, y = result.x, result.y
         if plain:
             raw = target.read(viewport=(x, h - 1 - y, 1, 1), components=3)
             pixel = np.frombuffer(raw, np.uint8).astype(np.float64) / 255.0
@@ -244,7 +235,7 @@ class Viewport:
             segments = probing.normal_segments(scene, state.normal_length)
             self.lines.draw(scene, target, [(segments, instruments.NORMALS_COLOUR)],
                             depth_test=True, line_px=0.5 * self._line_px(state, target))
-        result = state.probe
+        result = state.current_probe()
         if state.show_vectors and result is not None:
             origin = np.asarray(result.at_pixel.point)
             view = np.asarray(result.at_pixel.view)
@@ -387,7 +378,10 @@ class Viewport:
             # The pixel the mouse is over, row 0 at the top like the renderer's images.
             w, h = self.size
             x, y = int(mx), int(my)
-            if 0 <= x < w and 0 <= y < h:
+            # The click takes the point there, even on the probe's own pixel
+            # (its point may be hidden); a drag each new pixel it crosses.
+            if 0 <= x < w and 0 <= y < h and (imgui.is_mouse_clicked(left)
+                                              or (x, y) != state.probe_pixel):
                 state.probe_pixel = (x, y)
             return True
         return False
@@ -466,5 +460,6 @@ def _instrument_key(state: AppState) -> tuple[object, ...]:
     """The instruments' options the frame depends on (a change redraws it)."""
     split = (state.split_mode, state.split_preset, state.split_x, state.split_difference,
              state.difference_gain) if state.split_mode is not SplitMode.OFF else None
-    return (state.probe_pixel, state.selected_light, state.show_vectors, state.show_normals,
-            state.normal_length, split, state.term_mode, state.term_light, state.marker_colour)
+    return (state.probe_pixel, state.probe_point, state.selected_light, state.show_vectors,
+            state.show_normals, state.normal_length, split, state.term_mode, state.term_light,
+            state.marker_colour)
