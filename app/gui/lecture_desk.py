@@ -115,6 +115,7 @@ class LectureDesk:
         if pixel is not None:
             self._probed_for = player.index
             state.probe_pixel = pixel
+            state.follow_probe(*view_size)  # the point at that pixel of a view this size
 
     def caption_window(self, y: float, w: float, h: float) -> None:
         if self.player is None or h <= 0:

@@ -383,6 +383,7 @@ class Viewport:
             if 0 <= x < w and 0 <= y < h and (imgui.is_mouse_clicked(left)
                                               or (x, y) != state.probe_pixel):
                 state.probe_pixel = (x, y)
+                state.follow_probe(w, h)  # the point at that pixel of this view
             return True
         return False
 
