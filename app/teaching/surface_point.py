@@ -71,7 +71,7 @@ class Placement:
     where: Where
     screen: tuple[float, float] | None = None  # where it projects, pixels from the top left
     pixel: tuple[int, int] | None = None  # the pixel it lies in (SHOWN and HIDDEN)
-    triangle: int = -1  # into world_meshes(scene.objects).triangles
+    triangle: int = -1  # into world_meshes(scene.objects).triangles (-1: not placed yet)
     front_facing: bool = True  # its triangle is seen from the front
 
 

@@ -2,8 +2,8 @@
 display, its results read back from the JSON file it writes.
 
 Each driver (driver.py, journeys_driver.py, look_driver.py, window_driver.py,
-content_driver.py, recovery_driver.py, test_exercise_panel.py) is one long
-ImGui Test Engine run; its module's fixture runs it once with `run_driver` and
+content_driver.py, recovery_driver.py, probe_driver.py, test_exercise_panel.py) is
+one long ImGui Test Engine run; its module's fixture runs it once with `run_driver` and
 the tests read each step's record with `step`.
 """
 
