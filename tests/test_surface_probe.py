@@ -13,7 +13,7 @@ import numpy as np
 
 from app.gui import camera_control, documents
 from app.gui.state import AppState, load_preset
-from app.model.scene import Camera, Scene
+from app.model.scene import Camera, Scene, SceneObject
 from app.teaching import probe as probing
 from app.teaching import surface_point
 from app.teaching.surface_point import Where
@@ -118,6 +118,19 @@ def test_removing_the_object_or_changing_its_mesh_is_not_on_this_scene() -> None
         state.follow_probe(W, H)
         assert state.probe_place is not None and state.probe_place.where is Where.GONE
         assert state.probe is None
+
+
+def test_an_object_added_keeps_the_point() -> None:
+    """A mesh opened beside the scene (issue 28) is added at the end: the
+    probe's object and its point are still there."""
+    state = _probed()
+    assert state.probe_point is not None
+    before = surface_point.world_point(state.scene, state.probe_point)
+    state.edit(replace(state.scene, objects=(*state.scene.objects, SceneObject(mesh="cube"))))
+    state.follow_probe(W, H)
+    assert state.probe_place is not None and state.probe_place.where is not Where.GONE
+    after = surface_point.world_point(state.scene, state.probe_point)
+    assert before is not None and after is not None and np.allclose(before, after)
 
 
 def test_editing_the_material_keeps_the_point_and_updates_its_numbers() -> None:

@@ -220,13 +220,7 @@ class Lab:
         self._frame_started = now
         state = self.state
         self._apply_ui_scale()
-        # ImGui trickles queued input, a key change or a character a frame,
-        # so that a click shorter than a frame is not lost. Typing into a text
-        # field under load (a path at 20 ms a key, frames at 60 ms) then fell
-        # seconds behind the keys; while a field takes text, the whole queue
-        # is taken each frame (the characters keep their order in it).
-        io = imgui.get_io()
-        io.config_input_trickle_event_queue = not io.want_text_input
+        widgets.typing_takes_the_queue()
         self.desk.requests(state, self.exercise, self.recent)
         self._shortcuts()
         self._animate(dt)

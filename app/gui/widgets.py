@@ -77,6 +77,17 @@ def projector_style() -> None:
 AXIS_BAND = imgui.ImVec4(1.0, 1.0, 1.0, 0.06)
 
 
+def typing_takes_the_queue() -> None:
+    """Each frame, before ImGui reads the next frame's input. ImGui trickles
+    queued input, a key change or a character a frame, so that a click
+    shorter than a frame is not lost; typing into a text field under load (a
+    path at 20 ms a key, frames at 60 ms) then fell seconds behind the keys.
+    While a field takes text, the whole queue is taken each frame (the
+    characters keep their order in it)."""
+    io = imgui.get_io()
+    io.config_input_trickle_event_queue = not io.want_text_input
+
+
 def plot_style() -> None:
     """ImPlot's side of the projector style (its context exists once the runner started)."""
     from imgui_bundle import implot

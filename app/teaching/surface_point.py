@@ -85,9 +85,10 @@ def take(scene: Scene, probe: Probe, document: int = 0) -> SurfacePoint:
 
 
 def on_scene(scene: Scene, point: SurfacePoint) -> bool:
-    """The scene still has the point: the same number of objects, and the
-    point's object the same mesh with the same number of triangles."""
-    if len(scene.objects) != point.objects or not 0 <= point.object_index < point.objects:
+    """The scene still has the point: no object removed (an object added
+    after it, a mesh opened beside, keeps it), and the point's object the
+    same mesh with the same number of triangles."""
+    if len(scene.objects) < point.objects or not 0 <= point.object_index < point.objects:
         return False
     obj = scene.objects[point.object_index]
     return (mesh_key(obj) == point.mesh and len(object_mesh(obj).triangles) == point.triangles
