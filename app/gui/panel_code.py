@@ -109,5 +109,5 @@ def _fitting(line: str, room: float) -> int:
             low = mid
         else:
             high = mid - 1
-    breaks = [i + 1 for i, ch in enumerate(line[:low]) if ch in " ,(" and i + 1 > low // 2]
+    breaks = [i + 1 for i, ch in enumerate(line[:low]) if ch in " ," and i + 1 > low // 2]
     return breaks[-1] if breaks else low
