@@ -50,15 +50,21 @@ TIP_EM = 24.0  # a tooltip's widest line, in font heights: a little narrower tha
 
 
 def tip(key: str) -> None:
-    """The tooltip of the control just drawn (on hover, also when disabled)."""
-    show(text(key))
+    """The tooltip of the control just drawn (on hover, also when disabled);
+    its text is looked up only then (forty controls ask every frame)."""
+    if imgui.begin_item_tooltip():
+        _wrapped(text(key))
 
 
 def show(text: str) -> None:
-    """`text` as the hovered item's tooltip, wrapped: on one line, the longer
-    tips ran past the window's right edge at 2x and were cut off mid-word."""
-    if not imgui.begin_item_tooltip():
-        return
+    """`text` as the hovered item's tooltip."""
+    if imgui.begin_item_tooltip():
+        _wrapped(text)
+
+
+def _wrapped(text: str) -> None:
+    """The open tooltip's text, wrapped: on one line, the longer tips ran past
+    the window's right edge at 2x and were cut off mid-word."""
     margin = 4 * imgui.get_style().window_padding.x
     width = min(hello_imgui.em_size(TIP_EM), imgui.get_io().display_size.x - margin)
     imgui.push_text_wrap_pos(max(width, hello_imgui.em_size(4.0)))

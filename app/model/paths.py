@@ -72,6 +72,7 @@ def text(parts: tuple[Part, ...]) -> str:
     return out
 
 
+@functools.lru_cache(maxsize=512)
 def field_of(path: str, source: str = "--set") -> tuple[str, str]:
     """(dataclass name, field name) of the field at `path`, from the scene's
     types alone: no scene is needed, so a tooltip or a limit can be found for
