@@ -145,7 +145,10 @@ def draw(state: AppState, dialogs: Dialogs, recent: RecentFiles | None = None) -
         imgui.end_combo()
     _description(state)
 
-    width = hello_imgui.em_size(5.2)
+    # Three buttons a row, as wide as the panel allows (at 2x in a small
+    # window "Save As..." ran past the panel's edge).
+    spacing = imgui.get_style().item_spacing.x
+    width = min(hello_imgui.em_size(5.2), (imgui.get_content_region_avail().x - 2 * spacing) / 3)
     if imgui.button("Open...", imgui.ImVec2(width, 0)):
         dialogs.ask_open(state)
     imgui.same_line()
@@ -159,8 +162,10 @@ def draw(state: AppState, dialogs: Dialogs, recent: RecentFiles | None = None) -
     _lectures(state)
     # A file is not a preset: the reset goes back to the scene as opened.
     reset = "Reset to preset" if state.preset_name else "Reset to opened"
-    if imgui.button(f"{reset}###reset", imgui.ImVec2(
-            width * 2 + imgui.get_style().item_spacing.x, 0)):
+    pad = 2 * imgui.get_style().frame_padding.x
+    room = imgui.get_content_region_avail().x - 2 * spacing - pad * 2 \
+        - imgui.calc_text_size("Undo").x - imgui.calc_text_size("Redo").x
+    if imgui.button(f"{reset}###reset", imgui.ImVec2(min(width * 2 + spacing, room), 0)):
         state.reset_to_origin()
     imgui.set_item_tooltip("Back to the scene as it was opened (Undo brings the edits back)")
     imgui.same_line()

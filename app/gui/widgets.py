@@ -31,6 +31,13 @@ def colour(label: str, value: Vec3, owner: str, name: str, *,
     flags = imgui.ColorEditFlags_.float
     if hdr:
         flags |= imgui.ColorEditFlags_.hdr
+    # Three number fields in a narrow row cut "0.000" to "0.0" (2x in a 960 x
+    # 540 window): there, the swatch alone, whose picker shows the numbers.
+    style = imgui.get_style()
+    swatch = imgui.get_frame_height() + 3 * style.item_inner_spacing.x
+    field = (imgui.calc_item_width() - swatch) / 3
+    if field < imgui.calc_text_size("0.000").x + 2 * style.frame_padding.x:
+        flags |= imgui.ColorEditFlags_.no_inputs
     # ImGui sizes the picker by the font (12 frame heights wide, with a side
     # preview): at 2.5x and 3x it is taller than a 720 px window. Capped at
     # the window's height it scrolls instead of running off the bottom.
