@@ -259,15 +259,15 @@ def _cmd_bench(args: argparse.Namespace) -> int:
         pass
     else:
         gui = GuiBench(gui_bench.measure, gui_bench.format_clicks)
-    from app.gui.soak_driver import ScriptedSession
+    from app.state.soak_driver import ScriptedSession
 
     return run_bench(rounds=args.rounds, as_json=args.json, quick=args.quick, gui=gui,
                      soak_session=ScriptedSession)
 
 
 def _cmd_soak(args: argparse.Namespace) -> int:
-    from app.gui.soak_driver import ScriptedSession
     from app.measure.soak import run_command
+    from app.state.soak_driver import ScriptedSession
 
     return run_command(ScriptedSession(), frames=max(args.frames, 1), seed=args.seed,
                        as_json=args.json)

@@ -47,11 +47,11 @@ def first_context_use() -> Iterator[None]:
 @pytest.fixture(autouse=True, scope="session")
 def _no_user_settings(tmp_path_factory: pytest.TempPathFactory) -> Iterator[None]:
     """No test reads, sets aside or writes the user's own GUI settings
-    (app/gui/settings.py): they all get one file of their own (subprocesses
+    (app/state/settings.py): they all get one file of their own (subprocesses
     inherit it)."""
     import os
 
-    from app.gui.settings import ENV_FILE
+    from app.state.settings import ENV_FILE
 
     before = os.environ.get(ENV_FILE)
     os.environ[ENV_FILE] = str(tmp_path_factory.mktemp("settings") / "settings.toml")

@@ -216,19 +216,19 @@ MUTANTS: tuple[Hand, ...] = (
          "--orbit-light N with N the number of lights: an IndexError traceback"),
     Hand("app/content/lecture_edits.py", '    diff.pop("title", None)\n', "",
          ("tests/test_lectures.py",), "a rewritten step sets the scene's title too"),
-    # ------------------------------------------------------------ app/gui/history.py
-    Hand("app/gui/history.py", "        self.redo_stack.clear()\n", "", HISTORY,
+    # ------------------------------------------------------------ app/state/history.py
+    Hand("app/state/history.py", "        self.redo_stack.clear()\n", "", HISTORY,
          "redo kept after a new edit"),
-    Hand("app/gui/history.py", "        del self.undo_stack[:-MAX_STEPS]\n", "", HISTORY,
+    Hand("app/state/history.py", "        del self.undo_stack[:-MAX_STEPS]\n", "", HISTORY,
          "the undo history grows without bound"),
-    Hand("app/gui/history.py", "            self.burst_at = now\n            return\n",
+    Hand("app/state/history.py", "            self.burst_at = now\n            return\n",
          "            return\n", HISTORY,
          "a burst timed from its first notch: a long burst splits in two"),
-    Hand("app/gui/history.py", "    def undo(self, current: Scene) -> Scene | None:\n"
+    Hand("app/state/history.py", "    def undo(self, current: Scene) -> Scene | None:\n"
                                "        self.open_key = self.burst_key = None\n",
          "    def undo(self, current: Scene) -> Scene | None:\n", HISTORY,
          "after an undo, the same widget's next edit joins the undone step"),
-    Hand("app/gui/history.py", "        self.undo_stack.append(current)\n        return "
+    Hand("app/state/history.py", "        self.undo_stack.append(current)\n        return "
                                "self.redo_stack.pop()\n",
          "        return self.redo_stack.pop()\n", HISTORY,
          "a redo cannot be undone again"),

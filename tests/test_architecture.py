@@ -21,6 +21,7 @@ APP = Path(__file__).resolve().parent.parent / "app"
 LAYERS: list[tuple[str, ...]] = [
     ("entry",),        # __main__, cli, api, content_cli: the command line and the script API
     ("gui",),          # the window: imgui, glfw, panels, viewport, the GUI bench
+    ("state",),        # the lab's state without ImGui: AppState, undo, documents, recovery...
     ("measure",),      # bench, soak, check, report
     ("grading",),      # exercises, submissions, grades
     ("content",),      # sweeps and animations
@@ -209,11 +210,46 @@ def test_imgui_is_imported_only_under_gui() -> None:
     assert offenders == []
 
 
+IMGUI_ROOTS = ("imgui_bundle", "glfw")
+
+
+def gui_imports(tree: ast.AST) -> list[tuple[int, str]]:
+    """(line, name) for each import of app.gui or of ImGui (imgui_bundle,
+    glfw) in tree, at module level or inside a function."""
+    found = []
+    for node in ast.walk(tree):
+        names = ([a.name for a in node.names] if isinstance(node, ast.Import)
+                 else [node.module or ""] if isinstance(node, ast.ImportFrom)
+                 and node.level == 0 else [])
+        found += [(node.lineno, n) for n in names
+                  if n == "app.gui" or n.startswith("app.gui.") or n.split(".")[0] in IMGUI_ROOTS]
+    return sorted(found)
+
+
+def test_state_never_imports_the_gui() -> None:
+    """app/state is the lab without its window: a test, the soak or a lecture
+    runner drives it headless, so nothing there reaches app.gui or ImGui,
+    not even lazily inside a function (issue 24)."""
+    offenders = [f"{module}:{line} imports {name}" for module, tree in TREES.items()
+                 if unit_of(module) == "state" for line, name in gui_imports(tree)]
+    assert any(unit_of(m) == "state" for m in MODULES), "app/state is where the state lives"
+    assert offenders == [], "\n".join(offenders)
+
+
+def test_the_state_rule_sees_a_gui_import() -> None:
+    code = ("from app.model import paths\nimport app.gui.widgets\n"
+            "def draw():\n    from imgui_bundle import imgui\n    from app.gui import tooltips\n"
+            "from app.state import history\nimport glfw\n")
+    assert gui_imports(ast.parse(code)) == [
+        (2, "app.gui.widgets"), (4, "imgui_bundle"), (5, "app.gui"), (7, "glfw")]
+
+
 def test_the_layer_test_sees_a_violation() -> None:
     """The graph is not empty and knows real edges, so the tests above can fail."""
     graph = unit_graph()
     assert "render" in graph.get("gui", {}) and "model" in graph.get("render", {})
     assert "reference" in graph.get("teaching", {})
+    assert "state" in graph.get("gui", {}) and "model" in graph.get("state", {})
 
 
 def test_no_module_is_over_500_lines() -> None:

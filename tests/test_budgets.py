@@ -13,10 +13,10 @@ import pytest
 
 from app import api, files
 from app.content import animate, sweep
-from app.gui import settings
 from app.model import budgets
 from app.scenefiles import presets
 from app.scenefiles.presets import PresetError
+from app.state import settings
 
 
 def _one_line(e: pytest.ExceptionInfo[BaseException]) -> str:
@@ -211,7 +211,7 @@ def _preset(folder: Path) -> str:
 
 
 def _recovery(folder: Path) -> str:
-    from app.gui import recovery
+    from app.state import recovery
 
     (folder / f"{recovery.PREFIX}999999999.toml").write_text(_DEEP)  # no such process
     (left,) = recovery.leftovers(folder)

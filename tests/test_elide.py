@@ -1,9 +1,9 @@
-"""app.gui.elide: a status line too long for its window keeps its start and
+"""app.state.elide: a status line too long for its window keeps its start and
 its end (the file name), and says it left something out."""
 
 from __future__ import annotations
 
-from app.gui.elide import MARK, middle
+from app.state.elide import MARK, middle
 
 
 def test_a_line_that_fits_is_left_alone() -> None:

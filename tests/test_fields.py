@@ -17,12 +17,12 @@ import pytest
 import lightlab
 from app.content import sweep
 from app.gui import tooltips
-from app.gui.state import AppState
 from app.model import limits, paths
 from app.model.errors import PresetError
 from app.model.fields import FIELDS
 from app.model.scene import Light, LightType, Scene, SceneObject
 from app.scenefiles import presets
+from app.state.state import AppState
 
 # Where each dataclass sits in a scene, as a path.
 OWNER_PATH = {"Material": "objects[0].material.", "Transform": "objects[0].transform.",

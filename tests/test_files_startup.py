@@ -10,10 +10,10 @@ import pytest
 
 from app import files
 from app.files import FileReadError
-from app.gui import recovery
-from app.gui.state import AppState, load_preset
 from app.model.scene import Scene
 from app.scenefiles import presets
+from app.state import recovery
+from app.state.state import AppState, load_preset
 
 DEAD_PID = 4_000_000  # above pid_max: never a live process
 
@@ -49,13 +49,13 @@ def test_a_bad_autosave_is_set_aside_and_the_lab_opens(tmp_path: Path, content: 
     good = tmp_path / f"session-{DEAD_PID + 1}.toml"
     good.write_text(presets.dumps(Scene(title="kept work")))
     found = recovery.leftovers(tmp_path, own_pid=1)
-    prompt = recovery.RecoveryPrompt(recovery.Recovery(tmp_path, pid=2), found)
+    prompt = recovery.RecoveryOffer(recovery.Recovery(tmp_path, pid=2), found)
     state = AppState.from_scene(load_preset("phong-full"), preset_name="phong-full")
     assert [item.path for item in prompt.queue] == [good], "only the good one is offered"
     aside = sorted(tmp_path.glob(f"session-{DEAD_PID}.toml.bad-*"))
     assert len(aside) == 1 and aside[0].read_bytes() == content and not bad.exists()
     # The status line says so on the first frame (the modal itself needs a window).
     prompt.queue.clear()
-    prompt.draw(state)
+    prompt.take_notice(state)
     assert state.status.startswith(f"Recovery file set aside as {aside[0].name} ")
     assert "could not be read" in state.status and not files.has_control(state.status)

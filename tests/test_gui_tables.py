@@ -9,8 +9,8 @@ import numpy as np
 
 from app.gui import shortcuts, tooltips
 from app.gui.panel_stats import describe
-from app.gui.state import load_preset
 from app.render.wide_lines import quads
+from app.state.state import load_preset
 
 GUI = Path(__file__).resolve().parents[1] / "app" / "gui"
 

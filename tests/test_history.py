@@ -1,12 +1,12 @@
-"""The undo history (app/gui/history.py) on its own: whole scenes on two stacks,
+"""The undo history (app/state/history.py) on its own: whole scenes on two stacks,
 a drag or a burst of notches one step. No window: History needs none."""
 
 from __future__ import annotations
 
 from dataclasses import replace
 
-from app.gui.history import MAX_STEPS, History
 from app.model.scene import Scene
+from app.state.history import MAX_STEPS, History
 
 
 def _scenes(n: int) -> list[Scene]:

@@ -12,13 +12,13 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from app.gui import instruments
-from app.gui.instruments import SplitMode, TermMode
-from app.gui.state import load_preset
 from app.model.scene import Frequency, LightType, Sides, SpecularModel
 from app.model.variants import Output, variant_for
 from app.reference import render as reference
 from app.render.renderer import Renderer, TermView
+from app.state import instruments
+from app.state.instruments import SplitMode, TermMode
+from app.state.state import load_preset
 from app.teaching import curves as teaching
 from app.teaching import probe as probing
 from app.teaching import termviews

@@ -18,13 +18,13 @@ from app.content import lectures, slides
 from app.disk import pngfile
 from app.files import FileWriteError
 from app.geometry.light_placement import in_view, object_bounds
-from app.gui import documents, lecture_player
-from app.gui.lecture_player import LecturePlayer
-from app.gui.state import AppState
 from app.model.scene import LightType
 from app.render.renderer import Renderer
 from app.scenefiles import presets
 from app.scenefiles.presets import PresetError
+from app.state import documents, lecture_player
+from app.state.lecture_player import LecturePlayer
+from app.state.state import AppState
 from tests.conftest import ROOT
 
 SMALL = (320, 180)

@@ -244,8 +244,8 @@ def test_coordinates_that_cannot_be_drawn_are_one_line(
 
 
 def test_dropping_a_symbolic_link_loop_on_the_lab_keeps_the_scene(tmp_path: Path) -> None:
-    from app.gui.mesh_open import add_mesh_file
-    from app.gui.state import AppState
+    from app.state.mesh_open import add_mesh_file
+    from app.state.state import AppState
 
     loop = tmp_path / "loop.obj"
     loop.symlink_to(tmp_path / "back.obj")
@@ -461,9 +461,9 @@ def test_the_probe_explains_a_pixel_of_a_file_mesh(bunny: dict[str, Path]) -> No
 def test_the_lab_adds_an_opened_mesh_and_says_when_a_pictures_mesh_changed(
     tmp_path: Path, renderer: Renderer
 ) -> None:
-    from app.gui import documents
-    from app.gui.state import AppState
     from app.scenefiles.images import save_png
+    from app.state import documents
+    from app.state.state import AppState
 
     state = AppState.from_scene(presets.load(presets.find("course-init")))
     mesh = tmp_path / "part.stl"

@@ -1,12 +1,12 @@
-"""The Scene panel's recent files (app/gui/recent.py): newest first, no
+"""The Scene panel's recent files (app/state/recent.py): newest first, no
 repeats, ten at most, and what was dropped stays dropped."""
 
 from __future__ import annotations
 
 from pathlib import Path
 
-from app.gui.recent import RecentFiles
-from app.gui.settings import MAX_RECENT
+from app.state.recent import RecentFiles
+from app.state.settings import MAX_RECENT
 
 
 def test_the_document_on_show_goes_first_once(tmp_path: Path) -> None:

@@ -1,4 +1,4 @@
-"""The GUI's per-user settings (app/gui/settings.py): round trip, where the
+"""The GUI's per-user settings (app/state/settings.py): round trip, where the
 file lives, and a bad file set aside instead of stopping the lab."""
 
 from __future__ import annotations
@@ -8,8 +8,8 @@ from pathlib import Path
 
 import pytest
 
-from app.gui import settings
-from app.gui.settings import Settings
+from app.state import settings
+from app.state.settings import Settings
 
 
 def test_settings_round_trip(tmp_path: Path) -> None:
@@ -66,7 +66,7 @@ def test_an_oversized_file_is_set_aside(tmp_path: Path) -> None:
 def test_the_lab_saves_its_scale_window_and_file_at_exit(
         tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     from app.gui.app import Lab
-    from app.gui.state import AppState, load_preset
+    from app.state.state import AppState, load_preset
 
     where = tmp_path / "settings.toml"
     monkeypatch.setenv(settings.ENV_FILE, str(where))

@@ -1,5 +1,5 @@
 """A shorter soak than `lightlab soak` (10,000 frames): the same script, the
-same checks (app/measure/soak.py, the script in app/gui/soak_driver.py).
+same checks (app/measure/soak.py, the script in app/state/soak_driver.py).
 (Bad input, one file or value at a time, is tests/test_robustness.py's.)"""
 
 from __future__ import annotations
@@ -9,9 +9,9 @@ import random
 import moderngl
 import pytest
 
-from app.gui import soak_driver
-from app.gui.state import AppState, load_preset, preset_names
 from app.measure import soak
+from app.state import soak_driver
+from app.state.state import AppState, load_preset, preset_names
 
 FRAMES = 500
 

@@ -11,9 +11,9 @@ from dataclasses import replace
 
 import numpy as np
 
-from app.gui import camera_control, documents
-from app.gui.state import AppState, load_preset
 from app.model.scene import Camera, Scene, SceneObject
+from app.state import camera_control, documents
+from app.state.state import AppState, load_preset
 from app.teaching import probe as probing
 from app.teaching import surface_point
 from app.teaching.surface_point import Where

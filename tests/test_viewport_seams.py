@@ -9,8 +9,8 @@ from dataclasses import replace
 import moderngl
 import numpy as np
 
-from app.gui.state import AppState, load_preset, preset_names
 from app.gui.viewport import Viewport
+from app.state.state import AppState, load_preset, preset_names
 
 
 def test_invalidate_redraws_and_drawn_scene_follows(gl_context: moderngl.Context) -> None:

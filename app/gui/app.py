@@ -23,8 +23,6 @@ import moderngl
 from imgui_bundle import hello_imgui, imgui
 
 from app.gui import (
-    documents,
-    elide,
     news,
     panel_camera,
     panel_code,
@@ -45,25 +43,25 @@ from app.gui import (
     panel_stats,
     panel_sweep,
     panel_view,
-    screenshots,
-    settings,
     shortcuts,
     titles,
     tooltips,
     widgets,
 )
-from app.gui.camera_control import orbit_light
 from app.gui.dialogs import Dialogs
 from app.gui.lecture_desk import LectureDesk
-from app.gui.measure import Measurement, Measurer
-from app.gui.recent import RecentFiles
-from app.gui.recorder import Recorder
-from app.gui.recovery import Recovery, RecoveryPrompt, leftovers
+from app.gui.recovery_prompt import RecoveryPrompt
 from app.gui.section_scroll import SectionScroll
-from app.gui.state import AppState
 from app.gui.viewport import Viewport
 from app.model import paths
 from app.render.context import GL_REQUIRED, NoOpenGLError, window_context
+from app.state import documents, elide, screenshots, settings
+from app.state.camera_control import orbit_light
+from app.state.measure import Measurement, Measurer
+from app.state.recent import RecentFiles
+from app.state.recorder import Recorder
+from app.state.recovery import Recovery, leftovers
+from app.state.state import AppState
 
 TITLE = "Lighting Lab"
 PANEL_EM = 27.0  # the side panel's width in font heights
@@ -87,7 +85,7 @@ class Lab:
     def __init__(self, state: AppState, screenshot_dir: Path = screenshots.FOLDER, *,
                  recovery: Recovery | None = None) -> None:
         self.state = state
-        # Autosave and crash recovery (app/gui/recovery.py): `run` gives the
+        # Autosave and crash recovery (app/state/recovery.py): `run` gives the
         # user's; tests give their own folder, or none.
         self.recovery = recovery
         self.recovery_prompt = (RecoveryPrompt(recovery, leftovers(recovery.folder, recovery.pid))
@@ -101,7 +99,7 @@ class Lab:
         self.viewport: Viewport | None = None
         self.gl_renderer = ""
         self.idling_allowed = True  # the bench turns idling off for good
-        self.warm_up = True  # precompile the variants one click away (app.gui.warmup)
+        self.warm_up = True  # precompile the variants one click away (app.state.warmup)
         self.strict = False  # tests: a panel's exception fails the run instead of a status
         self.window: object | None = None
         self.frames = 0
@@ -119,10 +117,10 @@ class Lab:
         self._in_frame: list[Callable[[], None]] = []
         self.measurer = Measurer()
         self._heatmap_of: Measurement | None = None
-        # The user's remembered settings (app/gui/settings.py): `run` loads
+        # The user's remembered settings (app/state/settings.py): `run` loads
         # them and they are saved at exit; tests leave them None.
         self.settings: settings.Settings | None = None
-        self.recorder = Recorder()  # Record (app/gui/recorder.py)
+        self.recorder = Recorder()  # Record (app/state/recorder.py)
         self.recent = RecentFiles()  # the Scene panel's list, seeded from the settings
         self.desk = LectureDesk()  # a lecture being given (docs/lectures.md)
 
@@ -389,7 +387,7 @@ class Lab:
     # ------------------------------------------------------------ actions
 
     def take_screenshot(self) -> Path | None:
-        """The 3D view without glyphs into a new file (app.gui.screenshots.take)."""
+        """The 3D view without glyphs into a new file (app.state.screenshots.take)."""
         if self.viewport is None:
             return None
         path = screenshots.take(self.state, self.viewport, self.screenshot_dir)

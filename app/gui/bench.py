@@ -13,7 +13,7 @@ lab reuses the 3D view's texture and only the GUI is redrawn ("fps_cached_scene"
 `measure_clicks()` times each structural click (light type, frequency,
 specular model, adding a light) from the frame that handles it to that
 frame's buffer swap, after the idle pause in which the lab precompiles what
-is one click away (app.gui.warmup).
+is one click away (app.state.warmup).
 """
 
 from __future__ import annotations
@@ -162,9 +162,9 @@ def _clicks_child(args: dict[str, Any]) -> None:
     from app.gui import panel_lights
     from app.gui.app import Lab
     from app.gui.runner import runner_params
-    from app.gui.state import AppState, load_preset
     from app.model.scene import Frequency, SpecularModel
     from app.model.variants import variant_for
+    from app.state.state import AppState, load_preset
 
     scene = with_lights(load_preset(args["preset"]), int(args["lights"]))
     state = AppState.from_scene(scene, preset_name=args["preset"])
@@ -249,7 +249,7 @@ def _child(args: dict[str, Any]) -> None:
 
     from app.gui.app import Lab
     from app.gui.runner import runner_params
-    from app.gui.state import AppState, load_preset
+    from app.state.state import AppState, load_preset
 
     scene = with_lights(load_preset(args["preset"]), int(args["lights"]))
     state = AppState.from_scene(scene, preset_name=args["preset"])

@@ -17,9 +17,9 @@ from imgui_bundle import hello_imgui, imgui
 from imgui_bundle import portable_file_dialogs as pfd
 
 from app import files
-from app.gui import documents
-from app.gui.state import AppState
 from app.scenefiles import user_presets
+from app.state import documents
+from app.state.state import AppState
 
 _BACKENDS = ("zenity", "kdialog", "qarma", "matedialog")
 SCENE_FILTERS = ["Lab scenes (.toml .png)", "*.toml *.png",

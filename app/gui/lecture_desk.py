@@ -1,6 +1,6 @@
 """The window's side of giving a lecture: opening and closing one, the keys,
 the caption band under the view, the black screen, the step's probe point and
-the exercise a step opens. The stepping itself is app.gui.lecture_player's."""
+the exercise a step opens. The stepping itself is app.state.lecture_player's."""
 
 from __future__ import annotations
 
@@ -9,11 +9,12 @@ from pathlib import Path
 
 from imgui_bundle import imgui
 
-from app.gui import lecture_player, panel_lecture
-from app.gui.lecture_player import LecturePlayer
+from app.gui import panel_lecture
 from app.gui.panel_exercise import ExercisePanel
-from app.gui.recent import RecentFiles
-from app.gui.state import AppState
+from app.state import lecture_player
+from app.state.lecture_player import LecturePlayer
+from app.state.recent import RecentFiles
+from app.state.state import AppState
 
 CAPTION_WINDOW = "Caption"
 NO_DECORATION = (imgui.WindowFlags_.no_move | imgui.WindowFlags_.no_resize

@@ -15,7 +15,7 @@ import time
 
 from imgui_bundle import hello_imgui, imgui
 
-from app.gui.state import AppState
+from app.state.state import AppState
 
 WINDOW = "##news"
 SECONDS = 4.0  # long enough to read a path aloud, short of the status line's 8 s

@@ -8,8 +8,8 @@ from dataclasses import replace
 from imgui_bundle import imgui
 
 from app.gui import widgets
-from app.gui.state import AppState
 from app.model.scene import Projection
+from app.state.state import AppState
 
 
 def draw(state: AppState) -> None:

@@ -10,8 +10,8 @@ import functools
 from imgui_bundle import hello_imgui, imgui
 
 from app.gui import fonts
-from app.gui.state import AppState
 from app.model.scene import Scene
+from app.state.state import AppState
 from app.teaching.codegen import fixed_function_c
 
 

@@ -8,8 +8,8 @@ from __future__ import annotations
 from imgui_bundle import imgui
 
 from app.gui import widgets
-from app.gui.instruments import SplitMode, TermMode, lit_lights
-from app.gui.state import AppState, preset_names
+from app.state.instruments import SplitMode, TermMode, lit_lights
+from app.state.state import AppState, preset_names
 from app.teaching.termviews import COOLWARM
 
 

@@ -6,7 +6,7 @@ from __future__ import annotations
 
 from imgui_bundle import hello_imgui, imgui
 
-from app.gui.state import AppState
+from app.state.state import AppState
 
 PANEL_EDGE_WINDOW = "##panel edge"
 MIN_PANEL_EM = 18.0  # a narrower panel cuts its sliders' labels

@@ -8,7 +8,7 @@ from __future__ import annotations
 from imgui_bundle import imgui
 
 from app.gui import widgets
-from app.gui.state import AppState
+from app.state.state import AppState
 from app.teaching import curves as teaching
 
 PART_COLOURS = {

@@ -34,7 +34,7 @@ from app.grading.grading import Grade
 from app.gui import exercise_window, fonts
 from app.gui.exercise_pictures import reflow
 from app.gui.exercise_window import PixelReport
-from app.gui.state import AppState
+from app.state.state import AppState
 from app.teaching.probe import probe
 
 WINDOW = "Exercise"

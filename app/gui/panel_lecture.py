@@ -13,8 +13,8 @@ from collections.abc import Callable
 from imgui_bundle import hello_imgui, imgui
 
 from app.gui import tooltips
-from app.gui.lecture_player import LecturePlayer
-from app.gui.state import AppState
+from app.state.lecture_player import LecturePlayer
+from app.state.state import AppState
 
 TITLE = "Lecture"
 CAPTION_SCALE = 1.7  # the caption's type, in UI font heights: read from the back of the room

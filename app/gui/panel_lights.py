@@ -9,8 +9,8 @@ from imgui_bundle import imgui
 
 from app.geometry import light_placement
 from app.gui import tooltips, widgets
-from app.gui.state import AppState
 from app.model.scene import MAX_LIGHTS, Light, LightType
+from app.state.state import AppState
 from app.teaching.curves import ATTENUATION_RANGES
 
 # The range presets, (range in world units, kc, kl, kq) as the combo lists

@@ -9,11 +9,11 @@ from typing import Any
 from imgui_bundle import hello_imgui, imgui
 
 from app.gui import tooltips, widgets
-from app.gui.state import AppState
 from app.memo import last_result
 from app.model.limits import clamp
 from app.model.materials import LIBRARY, energy_excess
 from app.model.scene import Material
+from app.state.state import AppState
 
 # The slider spans the exponents a lecture uses, three decades over its width
 # (about 10% more n per 2 px at 1x); the box beside it takes any value the

@@ -9,11 +9,11 @@ from imgui_bundle import imgui
 
 from app.geometry import meshes
 from app.gui import widgets
-from app.gui.state import AppState
 from app.model import limits
 from app.model.limits import control_range
 from app.model.scene import SceneObject, Transform
 from app.scenefiles.presets import MAX_OBJECTS
+from app.state.state import AppState
 
 # Past a few hundred the software rasteriser slows to a crawl; Ctrl+click the
 # slider to type a larger value, up to the mesh's own limit.
@@ -89,7 +89,7 @@ def draw(state: AppState) -> None:
         imgui.end_combo()
     obj = state.scene.objects[index]
     if obj.mesh == "file":
-        from app.gui.mesh_open import draw_file_controls
+        from app.gui.mesh_controls import draw_file_controls
 
         draw_file_controls(state, index, obj)
     elif meshes.is_glu_sphere(obj):

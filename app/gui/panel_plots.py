@@ -1,7 +1,7 @@
 """Plots panel (implot): the specular lobe with the matching exponent of the
 other model and a button converting between them, Lambert's cosine, the
 selected light's attenuation and Warn's spot falloff, each marked at the
-probed pixel's value. The curves come from app.gui.instruments.plots."""
+probed pixel's value. The curves come from app.state.instruments.plots."""
 
 from __future__ import annotations
 
@@ -10,9 +10,10 @@ from dataclasses import replace
 import numpy as np
 from imgui_bundle import hello_imgui, imgui, implot
 
-from app.gui import instruments, widgets
-from app.gui.state import AppState
+from app.gui import widgets
 from app.model.scene import Shading, SpecularModel
+from app.state import instruments
+from app.state.state import AppState
 from app.teaching import curves as teaching
 
 MARK_COLOUR = imgui.ImVec4(1.0, 0.9, 0.1, 1.0)

@@ -14,9 +14,9 @@ import math
 
 from imgui_bundle import imgui
 
-from app.gui.instruments import VECTOR_COLOURS, lit_lights
-from app.gui.state import AppState
 from app.model.scene import SpecularModel
+from app.state.instruments import VECTOR_COLOURS, lit_lights
+from app.state.state import AppState
 from app.teaching import equation
 from app.teaching.probe import LightProbe, Probe
 from app.teaching.surface_point import SurfacePoint, Where

@@ -8,12 +8,12 @@ import sys
 from imgui_bundle import hello_imgui, imgui
 
 from app.files import printable
-from app.gui import documents
 from app.gui.dialogs import Dialogs
-from app.gui.recent import RecentFiles
-from app.gui.state import AppState, preset_names
 from app.scenefiles import presets, user_presets
 from app.scenefiles.presets import PresetError
+from app.state import documents
+from app.state.recent import RecentFiles
+from app.state.state import AppState, preset_names
 
 
 @functools.cache

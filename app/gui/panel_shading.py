@@ -7,8 +7,8 @@ from dataclasses import replace
 from imgui_bundle import imgui
 
 from app.gui import tooltips, widgets
-from app.gui.state import AppState
 from app.model.scene import FlatNormal, Frequency, Shading, Sides, SpecularModel, Terms
+from app.state.state import AppState
 
 # The course notes' form: per-pixel, (R.V)^n, a local viewer, abs(N.L) (each
 # light sees the side turned to it, as in the notes' equation).

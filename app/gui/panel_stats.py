@@ -4,10 +4,10 @@ from __future__ import annotations
 
 from imgui_bundle import imgui
 
-from app.gui.measure import Measurer
-from app.gui.state import AppState
 from app.gui.viewport import FrameStats
 from app.model.scene import Frequency, LightType, Scene, Sides, SpecularModel
+from app.state.measure import Measurer
+from app.state.state import AppState
 
 FREQUENCY_WORDS = {Frequency.FLAT: "flat (per face)", Frequency.GOURAUD: "per-vertex Gouraud",
                    Frequency.PHONG: "per-pixel Phong"}

@@ -12,10 +12,10 @@ from typing import Protocol
 from imgui_bundle import hello_imgui, imgui
 
 from app.files import FileWriteError
-from app.gui.recorder import Recorder
-from app.gui.state import AppState
 from app.gui.viewport import Viewport
 from app.scenefiles.presets import PresetError
+from app.state.recorder import Recorder
+from app.state.state import AppState
 
 
 class Lab(Protocol):
@@ -143,7 +143,7 @@ def _dialog(lab: Lab) -> None:
 def make_sheet(lab: Lab, form: SweepForm = FORM) -> str:
     """Render the sheet of the current scene into the screenshots folder; the status line."""
     from app.content import sweep
-    from app.gui import screenshots
+    from app.state import screenshots
 
     viewport = lab.viewport
     if viewport is None:

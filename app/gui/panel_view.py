@@ -4,8 +4,9 @@ from __future__ import annotations
 
 from imgui_bundle import imgui
 
-from app.gui import settings, widgets
-from app.gui.state import SHOT_SIZES, AppState, ShotSize
+from app.gui import widgets
+from app.state import settings
+from app.state.state import SHOT_SIZES, AppState, ShotSize
 
 UI_SCALES = settings.SCALES
 

@@ -12,13 +12,14 @@ from pathlib import Path
 from imgui_bundle import hello_imgui, imgui, immapp
 
 from app.content.lectures import Lecture
-from app.gui import fonts, settings, widgets
+from app.gui import fonts, widgets
 from app.gui.app import IDLE_FPS, TITLE, Lab
-from app.gui.recent import RecentFiles
-from app.gui.recovery import Recovery
-from app.gui.state import AppState
 from app.model.scene import Scene
 from app.render.context import NoOpenGLError
+from app.state import settings
+from app.state.recent import RecentFiles
+from app.state.recovery import Recovery
+from app.state.state import AppState
 
 
 def runner_params(lab: Lab, size: tuple[int, int] = (1400, 860), *,

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from app.gui.state import AppState
+from app.state.state import AppState
 
 APP_NAME = "Lighting Lab"
 _shown: dict[int, str] = {}  # window id -> title last set (set it only when it changes)

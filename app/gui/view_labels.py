@@ -13,13 +13,14 @@ import numpy as np
 from imgui_bundle import imgui
 
 from app.content.slides import label_anchors, shown_labels
-from app.gui import instruments, picking, widgets
-from app.gui.instruments import SplitMode, TermMode
-from app.gui.state import AppState
+from app.gui import widgets
 from app.memo import last_result
 from app.model.scene import LightType, Scene
 from app.model.transforms import projection_matrix, view_matrix
 from app.render.glyphs import ARROW_DISTANCE, ARROW_LENGTH, display_colour
+from app.state import instruments, picking
+from app.state.instruments import SplitMode, TermMode
+from app.state.state import AppState
 from app.teaching.termviews import COOLWARM
 
 BACKING = imgui.ImVec4(0.0, 0.0, 0.0, 0.72)

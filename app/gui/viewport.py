@@ -14,9 +14,7 @@ import moderngl
 import numpy as np
 from imgui_bundle import imgui
 
-from app.gui import camera_control, instruments, picking, view_labels, warmup
-from app.gui.instruments import SplitMode
-from app.gui.state import AppState
+from app.gui import view_labels
 from app.model import paths
 from app.model.scene import Scene
 from app.model.variants import variant_for
@@ -26,6 +24,9 @@ from app.render.programs import ShaderCompileError
 from app.render.renderer import DrawStats, Renderer
 from app.render.targets import FrameTimer, ViewTarget, image_texture, keep_binding
 from app.render.vectors import OverlayLines
+from app.state import camera_control, instruments, picking, warmup
+from app.state.instruments import SplitMode
+from app.state.state import AppState
 from app.teaching import probe as probing
 
 

@@ -10,10 +10,10 @@ from typing import Any, TypeVar
 from imgui_bundle import imgui
 
 from app.gui import tooltips
-from app.gui.state import AppState
 from app.model import paths
 from app.model.limits import clamp, control_range
 from app.model.scene import Light, Material, Vec3
+from app.state.state import AppState
 
 E = TypeVar("E", bound=Enum)
 

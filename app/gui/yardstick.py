@@ -28,10 +28,10 @@ def run(args: dict[str, Any]) -> dict[str, float]:
 
     from app.gui.app import PANEL_EM, VIEW_WINDOW
     from app.gui.runner import window_params
-    from app.gui.state import load_preset
     from app.render.context import window_context
     from app.render.renderer import Renderer
     from app.render.targets import image_texture
+    from app.state.state import load_preset
 
     width, height = (int(v) for v in args["size"])
     params = window_params((width, height))

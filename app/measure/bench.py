@@ -294,7 +294,7 @@ def run_bench(rounds: int = 15, as_json: bool = False, quick: bool = False,
               soak_session: Callable[[], Session] | None = None) -> int:
     """All figures; `quick` takes fewer rounds and frames (noisier, ~4x faster);
     the GUI's with `gui` (and a display, or Xvfb), the soak's with
-    `soak_session` (app.gui.soak_driver.ScriptedSession)."""
+    `soak_session` (app.state.soak_driver.ScriptedSession)."""
     user_env = dict(os.environ)
     # A first compile must compile: Mesa's on-disk shader cache would hand
     # back a program compiled by an earlier run. Read when the context is made.

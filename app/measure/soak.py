@@ -1,6 +1,6 @@
 """The soak: a long scripted session through the GUI's own state machinery.
 
-A seeded script (a Session: app.gui.soak_driver.ScriptedSession, handed in by
+A seeded script (a Session: app.state.soak_driver.ScriptedSession, handed in by
 the CLI) plays a classroom session against `AppState` (the object the GUI's
 panels edit) without a window: slider drags (one undo step per drag, as in the
 GUI), lights added, removed and switched off, shading frequency changes, preset
@@ -64,7 +64,7 @@ Op = tuple[Any, ...]
 
 
 class Session(Protocol):
-    """The scripted session the soak draws (app.gui.soak_driver.ScriptedSession,
+    """The scripted session the soak draws (app.state.soak_driver.ScriptedSession,
     handed in by the CLI: measure sits below the GUI)."""
 
     @property

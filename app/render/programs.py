@@ -80,7 +80,7 @@ class ProgramCache:
         return len(self._programs)
 
     def __contains__(self, variant: object) -> bool:
-        """Compiled and still cached (the GUI's warm-up asks, app.gui.warmup)."""
+        """Compiled and still cached (the GUI's warm-up asks, app.state.warmup)."""
         return variant in self._programs
 
     def programs(self) -> list[CompiledProgram]:

@@ -1,6 +1,6 @@
 """The names of the teaching instruments' modes: what the Split and term views
 panel offers, and what a lecture's step may ask for (app/content/lectures.py).
-The GUI draws them (app/gui/instruments.py); here they are only words."""
+The GUI draws them (app/state/instruments.py); here they are only words."""
 
 from __future__ import annotations
 

@@ -19,7 +19,7 @@ from app.gui.xvfb import private_display
 from tests.gui.runner import run_driver
 
 if TYPE_CHECKING:
-    from app.gui.state import AppState
+    from app.state.state import AppState
 
 
 @pytest.fixture(scope="session")
@@ -68,7 +68,7 @@ StateFactory = Callable[..., "AppState"]
 def new_state() -> StateFactory:
     """A fresh AppState on a shipped preset (phong-full unless named), as the
     lab starts on it: `new_state()`, `new_state("course-init")`."""
-    from app.gui.state import AppState, load_preset
+    from app.state.state import AppState, load_preset
 
     def make(name: str = "phong-full") -> AppState:
         return AppState.from_scene(load_preset(name), preset_name=name)

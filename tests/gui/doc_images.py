@@ -21,8 +21,8 @@ from imgui_bundle import imgui  # noqa: E402
 from imgui_bundle.immapp import testing  # noqa: E402
 
 from app.gui.runner import run_with_test  # noqa: E402
-from app.gui.state import load_preset  # noqa: E402
 from app.gui.xvfb import some_display  # noqa: E402
+from app.state.state import load_preset  # noqa: E402
 from tests.gui.steps_loop import start_lab  # noqa: E402
 
 WINDOW = (1400, 860)
@@ -67,7 +67,7 @@ def instruments(out: Path) -> None:
     """The teaching instruments' pictures for docs/instruments.md."""
     from dataclasses import replace
 
-    from app.gui.instruments import SplitMode, TermMode
+    from app.state.instruments import SplitMode, TermMode
     from tests.gui.instrument_steps import ctrl_click, highlight_pixel
 
     out = out.resolve()

@@ -24,9 +24,9 @@ import numpy as np  # noqa: E402
 from imgui_bundle import imgui  # noqa: E402
 
 from app.gui.app import Lab  # noqa: E402
-from app.gui.state import load_preset  # noqa: E402
 from app.scenefiles import presets  # noqa: E402
 from app.scenefiles.images import load_scene_from_png  # noqa: E402
+from app.state.state import load_preset  # noqa: E402
 from tests.gui.frames import view_pixels  # noqa: E402
 from tests.gui.instrument_steps import STEPS as INSTRUMENT_STEPS  # noqa: E402
 from tests.gui.steps_loop import Ctx, Step, drop_files, run_steps, settle, start_lab  # noqa: E402
@@ -137,7 +137,7 @@ def step_screenshot(ctx: Ctx, lab: Lab, out: Path) -> dict[str, Any]:
     result["unwritable_kept_scene"] = state.scene == before
     lab.screenshot_dir = good_dir
     # The button, at a slide size.
-    from app.gui.state import ShotSize
+    from app.state.state import ShotSize
 
     state.shot_size = ShotSize.FULL_HD
     ctx.item_open("//Controls/View and classroom")
@@ -259,7 +259,7 @@ def step_mouse_in_view(ctx: Ctx, lab: Lab, out: Path) -> dict[str, Any]:
     ctx.key_press(imgui.Key.mod_ctrl | imgui.Key.z)
     settle(ctx)
     # Drag the light's sphere: the light moves, the camera does not.
-    from app.gui import picking
+    from app.state import picking
 
     w, h = lab.viewport.size if lab.viewport else (1, 1)
     positions = [hd for hd in picking.handles(state.scene) if hd.kind == "position"]

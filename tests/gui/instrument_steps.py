@@ -14,9 +14,9 @@ import numpy as np
 from imgui_bundle import imgui
 
 from app.gui.app import Lab
-from app.gui.instruments import SplitMode, TermMode
-from app.gui.state import load_preset
 from app.scenefiles import presets
+from app.state.instruments import SplitMode, TermMode
+from app.state.state import load_preset
 from app.teaching import probe as probing
 from app.teaching.equation import equation_text
 from tests.gui.frames import Ctx, view_pixels

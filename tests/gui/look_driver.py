@@ -33,9 +33,9 @@ from PIL import Image  # noqa: E402
 
 from app.gui import fonts, shortcuts, tooltips  # noqa: E402
 from app.gui.app import PANEL_WINDOW, Lab  # noqa: E402
-from app.gui.state import AppState, load_preset  # noqa: E402
 from app.model.fields import FIELDS  # noqa: E402
 from app.model.scene import Camera, Light, LightType, Material, SceneObject  # noqa: E402
+from app.state.state import AppState, load_preset  # noqa: E402
 from tests.gui.frames import Ctx, view_pixels  # noqa: E402
 from tests.gui.steps_loop import run_steps, settle, start_lab  # noqa: E402
 
@@ -299,7 +299,7 @@ def _drawn(ctx: Ctx, frames: int = 3) -> list[str]:
 def step_recent_files(ctx: Ctx, lab: Lab, out: Path) -> dict[str, Any]:
     """The Scene panel's recent files: one gone from the disk is said so and
     dropped; the other opens."""
-    from app.gui.recent import RecentFiles
+    from app.state.recent import RecentFiles
 
     kept, gone = out / "lecture.toml", out / "gone.toml"
     shutil.copyfile(ROOT / "presets" / "course-init.toml", kept)

@@ -24,7 +24,7 @@ import numpy as np  # noqa: E402
 from imgui_bundle import immapp  # noqa: E402
 
 from app.gui.runner import runner_params  # noqa: E402
-from app.gui.state import load_preset  # noqa: E402
+from app.state.state import load_preset  # noqa: E402
 from tests.gui.steps_loop import start_lab  # noqa: E402
 
 WINDOW = (1280, 720)

@@ -29,11 +29,12 @@ from imgui_bundle import imgui  # noqa: E402
 
 from app.gui.app import Lab  # noqa: E402
 from app.gui.panel_shader_log import WINDOW as LOG_WINDOW  # noqa: E402
-from app.gui.recovery import POPUP, Recovery  # noqa: E402
+from app.gui.recovery_prompt import POPUP  # noqa: E402
 from app.gui.runner import run_with_test  # noqa: E402
-from app.gui.state import load_preset  # noqa: E402
 from app.resources import shaders_path  # noqa: E402
 from app.scenefiles import presets  # noqa: E402
+from app.state.recovery import Recovery  # noqa: E402
+from app.state.state import load_preset  # noqa: E402
 from tests.gui.frames import Ctx, view_pixels  # noqa: E402
 from tests.gui.steps_loop import settle, start_lab  # noqa: E402
 

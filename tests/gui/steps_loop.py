@@ -15,9 +15,9 @@ from pathlib import Path
 from typing import Any
 
 from app.gui.app import Lab
-from app.gui.recovery import Recovery
 from app.gui.runner import run_with_test
-from app.gui.state import AppState, load_preset
+from app.state.recovery import Recovery
+from app.state.state import AppState, load_preset
 from tests.gui.frames import Ctx
 
 Step = Callable[[Ctx, Lab, Path], dict[str, Any]]

@@ -12,13 +12,13 @@ from typing import Any
 
 import numpy as np
 
-from app.gui.instruments import SplitMode, split_scenes
 from app.model.scene import SpecularModel
 from app.model.variants import variant_for
 from app.reference import render as reference
 from app.render.renderer import Renderer
 from app.render.source import assemble
 from app.scenefiles import presets
+from app.state.instruments import SplitMode, split_scenes
 from app.teaching import curves as teaching
 from app.teaching import probe as probing
 from app.teaching import termviews

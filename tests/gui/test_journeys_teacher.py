@@ -20,10 +20,10 @@ from typing import Any
 import numpy as np
 import pytest
 
-from app.gui import picking
 from app.model.scene import LightType, Material, Scene
 from app.render.renderer import Renderer
 from app.scenefiles import presets
+from app.state import picking
 from tests.gui.runner import engine_run
 from tests.helpers import lit_share
 

@@ -11,13 +11,13 @@ import pytest
 
 from app.disk.file_kinds import not_a_scene
 from app.geometry import light_placement
-from app.gui import camera_control, warmup
-from app.gui.documents import open_path, save_to
-from app.gui.history import History
-from app.gui.state import STATUS_SECONDS, load_preset
 from app.model.scene import Frequency, LightType, Projection
 from app.model.variants import variant_for
 from app.scenefiles.user_presets import ENV, folder, listing
+from app.state import camera_control, warmup
+from app.state.documents import open_path, save_to
+from app.state.history import History
+from app.state.state import STATUS_SECONDS, load_preset
 from tests.gui.conftest import StateFactory
 
 

@@ -15,9 +15,9 @@ import numpy as np
 import pytest
 
 from app.content import lectures
-from app.gui.instruments import SplitMode, TermMode, split_scenes, term_view
 from app.render.renderer import Renderer
 from app.scenefiles import presets
+from app.state.instruments import SplitMode, TermMode, split_scenes, term_view
 from tests.gui.runner import engine_run, step
 
 DRIVER = Path(__file__).with_name("lecture_driver.py")

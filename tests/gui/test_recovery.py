@@ -17,9 +17,9 @@ from typing import Any
 
 import pytest
 
-from app.gui import recovery
 from app.model.scene import Scene
 from app.scenefiles import presets
+from app.state import recovery
 from tests.gui.conftest import StateFactory
 from tests.gui.runner import run_driver
 

@@ -17,10 +17,10 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from app import files
-from app.gui import documents
 from app.gui.dialogs import Dialogs
-from app.gui.state import AppState, load_preset
 from app.scenefiles import images, presets
+from app.state import documents
+from app.state.state import AppState, load_preset
 
 
 def _edited_state(saved_to: Path) -> AppState:

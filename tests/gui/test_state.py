@@ -10,14 +10,14 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from app.gui import camera_control, documents, picking, screenshots
 from app.gui.bench import with_lights
 from app.gui.panel_lights import ATTENUATION_TABLE
-from app.gui.state import load_preset, preset_names
 from app.model.limits import range_of
 from app.model.materials import BY_NAME, LIBRARY, energy_excess
 from app.model.scene import Camera, Light, LightType, Material
 from app.scenefiles import presets
+from app.state import camera_control, documents, picking, screenshots
+from app.state.state import load_preset, preset_names
 from tests.gui.conftest import StateFactory
 from tests.scenes import with_material
 

@@ -29,8 +29,8 @@ from imgui_bundle import imgui  # noqa: E402
 
 from app.gui import view_labels  # noqa: E402
 from app.gui.app import PANEL_WINDOW, VIEW_WINDOW, Lab  # noqa: E402
-from app.gui.state import load_preset  # noqa: E402
 from app.model.scene import Light, LightType  # noqa: E402
+from app.state.state import load_preset  # noqa: E402
 from tests.gui.frames import Ctx  # noqa: E402
 from tests.gui.screen import shown_text, view_on_screen, window_pixels  # noqa: E402
 from tests.gui.steps_loop import run_steps, settle, start_lab  # noqa: E402

@@ -12,10 +12,10 @@ from typing import Protocol
 
 import numpy as np
 
-from app.gui import documents
-from app.gui.state import SHOT_SIZES, AppState
 from app.model.scene import Scene
 from app.scenefiles.images import ImageWriteError, save_png
+from app.state import documents
+from app.state.state import SHOT_SIZES, AppState
 
 FOLDER = Path("screenshots")
 MAX_PER_SECOND = 1000

@@ -6,7 +6,7 @@ from __future__ import annotations
 from collections.abc import Iterable
 from pathlib import Path
 
-from app.gui.settings import MAX_RECENT
+from app.state.settings import MAX_RECENT
 
 
 class RecentFiles:

@@ -12,11 +12,11 @@ from pathlib import Path
 
 from app.disk.file_kinds import not_a_scene
 from app.files import lab_header, printable, write_file
-from app.gui.state import AppState
 from app.model.scene import Scene
 from app.scenefiles import presets
 from app.scenefiles.images import ImageWriteError, load_scene_from_png
 from app.scenefiles.presets import PresetError
+from app.state.state import AppState
 
 
 def read_scene(path: Path) -> Scene:
@@ -38,7 +38,7 @@ def open_path(state: AppState, path: Path) -> bool:
     from app.geometry.mesh_files import is_mesh_file
 
     if is_mesh_file(path):  # a mesh joins the scene rather than replacing it
-        from app.gui.mesh_open import add_mesh_file
+        from app.state.mesh_open import add_mesh_file
 
         return add_mesh_file(state, path)
     lecture = lecture_at(path)

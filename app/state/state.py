@@ -12,12 +12,12 @@ from enum import StrEnum
 from pathlib import Path
 from typing import Any
 
-from app.gui.history import History
-from app.gui.instruments import SplitMode, TermMode
 from app.memo import last_result
 from app.model import fields, paths
 from app.model.scene import Scene
 from app.scenefiles import presets
+from app.state.history import History
+from app.state.instruments import SplitMode, TermMode
 from app.teaching import probe as probing
 from app.teaching import surface_point
 from app.teaching.probe import Probe
@@ -115,7 +115,7 @@ class AppState:
     want_lecture_closed: bool = False
     # While a lecture's step is on show: "Lighting, step 3 of 24" (the picker and title say it).
     lecture_label: str | None = None
-    # A lecture's labels for the objects on show (app.gui.lecture_player): view options too.
+    # A lecture's labels for the objects on show (app.state.lecture_player): view options too.
     labels: tuple[str, ...] = ()
     want_fullscreen_toggle: bool = False
 

@@ -1,46 +1,17 @@
-"""Open or drop a mesh file in the lab: it joins the scene as a new object."""
+"""The Objects panel's rows for an object read from a mesh file: which file,
+its normals, its crease angle, its size. Adding one is app.state.mesh_open's."""
 
 from __future__ import annotations
 
-from dataclasses import replace
 from pathlib import Path
 
+from imgui_bundle import imgui
+
 from app.geometry import mesh_files
-from app.geometry.object_placement import place_new
-from app.gui.state import AppState
+from app.gui import widgets
 from app.model.scene import SceneObject
-from app.scenefiles.presets import MAX_OBJECTS, PresetError
-
-DEFAULT_ASPECT = 16 / 9  # before the view has been drawn once
-
-
-def add_mesh_file(state: AppState, path: Path) -> bool:
-    """Add the mesh at `path` as an object with the default material, selected;
-    a file that cannot be used leaves the scene as it was and says why."""
-    scene = state.scene
-    if len(scene.objects) >= MAX_OBJECTS:
-        state.status = f"Not added: a scene has at most {MAX_OBJECTS} objects"
-        return False
-    try:  # file_object too: a symbolic-link loop is refused while resolving the path
-        obj = mesh_files.file_object(path)
-        loaded = mesh_files.load(obj)
-    except PresetError as e:
-        state.status = f"Not added: {e}"
-        return False
-    # Beside the scene's objects and in view, not inside the sphere at the
-    # origin where every mesh is fitted (app.geometry.object_placement).
-    obj, camera = place_new(scene, obj, state.view_aspect or DEFAULT_ASPECT)
-    state.edit(replace(scene, objects=(*scene.objects, obj), camera=camera))
-    state.selected_object = len(state.scene.objects) - 1
-    state.opened_files.append(path)
-    normals = ("its own normals" if loaded.own_normals
-               else f"smooth normals split at {obj.crease_angle:g} degrees")
-    notes = f" ({'; '.join(loaded.notes)})" if loaded.notes else ""
-    framed = "; the camera framed to show it" if camera != scene.camera else ""
-    state.status = (f"Added {path.name}: {len(loaded.mesh.triangles):,} triangles, "
-                    f"{normals}{notes}{framed}")
-    return True
-
+from app.scenefiles.presets import PresetError
+from app.state.state import AppState
 
 # The crease angle being dragged, per object: recomputing a big mesh's normals
 # takes a moment, so the scene changes when the slider is let go.
@@ -49,10 +20,6 @@ _dragging: dict[int, float] = {}
 
 def draw_file_controls(state: AppState, index: int, obj: SceneObject) -> None:
     """The Objects panel's rows for a mesh file: which file, its normals, its size."""
-    from imgui_bundle import imgui
-
-    from app.gui import widgets
-
     imgui.text(f"File: {Path(obj.path).name}")
     imgui.set_item_tooltip(obj.path)
     try:

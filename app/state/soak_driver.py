@@ -15,9 +15,9 @@ import random
 from dataclasses import replace
 from typing import Any
 
-from app.gui import camera_control, documents
-from app.gui.state import AppState, load_preset, preset_names
 from app.model.scene import Frequency, Light, LightType, Scene
+from app.state import camera_control, documents
+from app.state.state import AppState, load_preset, preset_names
 
 SHOT_SIZES = ((256, 192), (256, 192), (256, 192), (1920, 1080), (3840, 2160))
 START_PRESET = "phong-full"

@@ -17,10 +17,10 @@ from dataclasses import dataclass, field
 
 from app.content import lecture_edits, lectures
 from app.content.lectures import Lecture, Step
-from app.gui.instruments import SplitMode, TermMode
-from app.gui.state import AppState
 from app.model.scene import Scene
 from app.model.transforms import screen_position
+from app.state.instruments import SplitMode, TermMode
+from app.state.state import AppState
 
 # Sections the panel opens for a step's instruments (their headers' text).
 PLOTS_SECTION, CODE_SECTION, COMPARE_SECTION = "Plots", "Code view", "Split and term views"

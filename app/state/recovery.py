@@ -10,9 +10,10 @@ work is then in the user's own file).
 
 Each running lab has its own file, session-PID.toml, so two labs on one
 account (two windows in a lesson) never overwrite each other. At start, a
-session file whose process is gone is a crash's leftover: a modal offers
-Restore or Discard. Discard never deletes a user's work: the file is renamed
-aside (discarded-YYYYMMDD-HHMMSS-PID.toml) in the same folder.
+session file whose process is gone is a crash's leftover: a modal
+(app/gui/recovery_prompt.py) offers Restore or Discard. Discard never deletes
+a user's work: the file is renamed aside (discarded-YYYYMMDD-HHMMSS-PID.toml)
+in the same folder.
 
 The file is an ordinary preset (TOML, a few comment lines on top), so it can
 also be opened by hand, or with `lightlab render`.
@@ -28,20 +29,17 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from imgui_bundle import imgui
-
 from app import files
 from app.files import write_file
-from app.gui.state import AppState
 from app.model.scene import Scene
 from app.scenefiles import presets
 from app.scenefiles.images import ImageWriteError
 from app.scenefiles.presets import PresetError
+from app.state.state import AppState
 
 ENV_DIR = "LIGHTLAB_STATE_DIR"
 AUTOSAVE_S = 5.0
 PREFIX = "session-"
-POPUP = "Restore unsaved work?"
 
 
 def state_dir() -> Path:
@@ -181,11 +179,12 @@ class Recovery:
         self.remove()
 
 
-class RecoveryPrompt:
-    """The modal offered at start, once per crashed session found. A file that
-    cannot be restored is not offered: it is set aside at once
-    (files.set_aside: NAME.bad-STAMP, never deleted) and the status line
-    says so, so a bad file never stands between the user and the lab."""
+class RecoveryOffer:
+    """What the modal offers at start (app.gui.recovery_prompt draws it), once
+    per crashed session found. A file that cannot be restored is not offered:
+    it is set aside at once (files.set_aside: NAME.bad-STAMP, never deleted)
+    and the status line says so, so a bad file never stands between the user
+    and the lab."""
 
     def __init__(self, recovery: Recovery, found: list[Leftover]) -> None:
         self.recovery = recovery
@@ -229,32 +228,10 @@ class RecoveryPrompt:
             state.status = f"Not restored; the autosave is kept as {files.printable(kept)}"
         self.answers.append(("discarded", item.path))
 
-    def draw(self, state: AppState) -> None:
+    def take_notice(self, state: AppState) -> None:
+        """The status line's word about a set-aside file, on the first frame."""
         if self.notice:
             state.status, self.notice = self.notice, ""
-        if not self.queue:
-            return
-        item = self.queue[0]
-        if not imgui.is_popup_open(POPUP):
-            imgui.open_popup(POPUP)
-        opened, _ = imgui.begin_popup_modal(POPUP, None, imgui.WindowFlags_.always_auto_resize)
-        if not opened:
-            return
-        imgui.text("The lab did not close normally last time.")
-        imgui.text(f"Unsaved work was autosaved on {item.saved_at:%Y-%m-%d at %H:%M:%S}.")
-        if item.scene is not None:
-            imgui.text(f"Scene: {files.printable(item.scene.title) or '(untitled)'}")
-            if imgui.button("Restore"):
-                self.queue.pop(0)
-                imgui.close_current_popup()
-                self.restore(state, item)
-            imgui.same_line()
-        if imgui.button("Discard"):
-            self.queue.pop(0)
-            imgui.close_current_popup()
-            self.discard(state, item)
-        imgui.text_disabled(f"{files.printable(item.path)} (Discard keeps it there, renamed)")
-        imgui.end_popup()
 
 
 def _set_aside_unreadable(item: Leftover) -> str:
