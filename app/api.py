@@ -111,9 +111,14 @@ def build(*objects: SceneObject, lights: Sequence[Light] | None = None,
 
 
 def mesh_object(path: str | Path, **fields: Any) -> SceneObject:
-    """An object drawing a mesh file (OBJ, PLY, STL, OFF, glTF/GLB)."""
+    """An object drawing a mesh file (OBJ, PLY, STL, OFF, glTF/GLB); anything
+    else is a PresetError (app.scenefiles.opening says what it is)."""
     from app.geometry.mesh_files import file_object
+    from app.scenefiles.opening import MeshFile, open_path
 
+    if not isinstance(open_path(Path(path)), MeshFile):
+        raise PresetError(str(path), "", "is not a mesh file (OBJ, PLY, STL, OFF, glTF/GLB); "
+                          "lightlab.load() opens a scene")
     return file_object(path, **fields)
 
 

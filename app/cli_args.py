@@ -32,11 +32,12 @@ def parse_size(text: str) -> tuple[int, int]:
 
 
 def load_scene(name: str | Path, overrides: Sequence[str] = ()) -> Scene:
-    """A scene from a preset name, a .toml file or a lab PNG, with overrides."""
-    from app.scenefiles.images import load_scene_from_png
+    """A scene from a preset name, a .toml file or a lab PNG (a lecture step's
+    too), with overrides; what a path is, app.scenefiles.opening says."""
+    from app.scenefiles.opening import open_path, scene_of
 
     path = presets.find(str(name))
-    scene = load_scene_from_png(path) if path.suffix.lower() == ".png" else presets.load(path)
+    scene = scene_of(open_path(path, check_meshes=False), check_meshes=False)
     for assignment in overrides:
         scene = presets.apply_override(scene, assignment)
     from app.geometry.mesh_files import check_files

@@ -20,7 +20,7 @@ from app.files import FileWriteError
 from app.geometry.light_placement import in_view, object_bounds
 from app.model.scene import LightType
 from app.render.renderer import Renderer
-from app.scenefiles import presets
+from app.scenefiles import opening, presets
 from app.scenefiles.presets import PresetError
 from app.state import documents, lecture_player
 from app.state.lecture_player import LecturePlayer
@@ -300,8 +300,8 @@ def test_update_insert_undo_and_save_the_lecture(tmp_path: Path,
 
 def test_a_lecture_file_and_a_steps_png_open_as_a_lecture(tmp_path: Path) -> None:
     path = _write(tmp_path, TWO_STEPS)
-    assert documents.lecture_at(path) == (path, 1)
-    assert documents.lecture_at(presets.find("course-init")) is None
+    assert opening.open_path(path) == opening.LectureFile(path, 1)
+    assert isinstance(opening.open_path(presets.find("course-init")), opening.SceneFile)
     state = AppState.from_scene(presets.load(presets.find("course-init")))
     assert documents.open_path(state, path) and state.want_lecture == (path, 1)
 
@@ -331,9 +331,11 @@ def test_lecture_render_writes_each_step_as_a_lab_png_that_reopens_at_its_step(
                                        range(1, len(lighting.steps) + 1)]
     for path, step in zip(files, lighting.steps, strict=True):
         assert presets.loads(pngfile.read(path).text or "", str(path)) == step.scene
-        where, number = documents.lecture_at(path) or (None, 0)
-        assert number == step.number and where is not None
-        assert where.resolve() == lighting.path.resolve() if lighting.path else True
+        opened = opening.open_path(path)
+        assert isinstance(opened, opening.LectureFile) and opened.picture == path
+        assert opened.step == step.number
+        assert opened.path.resolve() == lighting.path.resolve() if lighting.path else True
+        assert opening.scene_of(opened) == step.scene, "the CLI renders the step's scene"
         pixels = np.asarray(Image.open(path).convert("RGB"))
         plain = renderer.render_image(step.scene, *SMALL)
         if not any(step.labels):  # the picture is the render, exactly

@@ -29,9 +29,13 @@ from app.files import FileReadError, read_limited
 from app.model.errors import PresetError
 from app.model.scene import Scene
 from app.scenefiles import presets, user_presets
+from app.scenefiles.lecture_files import MAX_LECTURE_BYTES as MAX_LECTURE_BYTES
+from app.scenefiles.lecture_files import STEP_CHUNK as STEP_CHUNK
+from app.scenefiles.lecture_files import find as find
+from app.scenefiles.lecture_files import lectures_dir as lectures_dir
+from app.scenefiles.lecture_files import user_folder as user_folder
 from app.teaching.instrument_modes import SplitMode, TermMode
 
-MAX_LECTURE_BYTES = 1 << 20
 MAX_STEPS = 200
 MAX_CAPTION_LINES = 3
 MAX_CAPTION_CHARS = 300  # three lines the class can read from the back of the room
@@ -49,8 +53,6 @@ STEP_KEYS = ("heading", "caption", "notes", "scene", "set", "camera", "terms", "
 SHOW_KEYS = ("probe", "plots", "normals", "split", "split_at", "false_colour", "code", "lines")
 MOTION_KEYS = ("orbit_light", "vary", "seconds")
 Mode = TypeVar("Mode", SplitMode, TermMode)
-# The PNG chunk a step's picture carries beside its scene: "LECTURE-FILE#STEP".
-STEP_CHUNK = "lightlab-lecture-step"
 
 
 @dataclass(frozen=True)
@@ -110,25 +112,8 @@ class Lecture:
 # ---------------------------------------------------------------- finding
 
 
-def lectures_dir() -> Path:
-    from app.resources import lectures_path
-
-    return lectures_path()
-
-
-def user_folder() -> Path:
-    """The user's own lectures: beside their presets in the user's data folder."""
-    return user_presets.folder().parent / "lectures"
-
-
-def find(name: str) -> Path:
-    """A lecture by path, or by name: the lab's own, then the user's."""
-    p = Path(name)
-    if p.exists() or p.suffix or "/" in name:
-        return p
-    shipped = lectures_dir() / f"{name}.toml"
-    own = user_folder() / f"{name}.toml"
-    return own if own.is_file() and not shipped.is_file() else shipped
+# lectures_dir, user_folder and find: app.scenefiles.lecture_files, beside the
+# test that tells a lecture from a scene when a path is opened.
 
 
 def listing() -> list[Path]:
@@ -447,10 +432,3 @@ def step_marker(lecture: Lecture, step: Step) -> str:
     """What a step's PNG carries so that opening it opens the lecture there."""
     where = str(lecture.path.resolve()) if lecture.path is not None else lecture.name
     return f"{where}#{step.number}"
-
-
-def parse_marker(text: str) -> tuple[Path, int] | None:
-    where, _, number = text.rpartition("#")
-    if not where or not (number.isascii() and number.isdigit()) or len(number) > 4:
-        return None
-    return Path(where), int(number)

@@ -10,41 +10,18 @@ from __future__ import annotations
 import dataclasses
 from pathlib import Path
 
-from app.disk.file_kinds import not_a_scene
 from app.files import lab_header, printable, write_file
 from app.model.scene import Scene
-from app.scenefiles import presets
-from app.scenefiles.images import ImageWriteError, load_scene_from_png
+from app.scenefiles import opening, presets
+from app.scenefiles.images import ImageWriteError
 from app.scenefiles.presets import PresetError
 from app.state.state import AppState
 
 
-def read_scene(path: Path) -> Scene:
-    """A scene from a .toml preset or a PNG the lab wrote; PresetError otherwise."""
-    from app.geometry.mesh_files import check_files
-
-    if path.suffix.lower() == ".png":
-        scene = load_scene_from_png(path)
-    else:
-        why = not_a_scene(path)  # an OBJ, a photo...: say what it is, not "invalid TOML"
-        if why is not None:
-            raise PresetError(str(path), "", why)
-        scene = presets.load(path)
-    check_files(scene)  # a mesh file that cannot be read: not opened, said why
-    return scene
-
-
 def open_path(state: AppState, path: Path) -> bool:
-    from app.geometry.mesh_files import is_mesh_file
-
-    if is_mesh_file(path):  # a mesh joins the scene rather than replacing it
-        from app.state.mesh_open import add_mesh_file
-
-        return add_mesh_file(state, path)
-    lecture = lecture_at(path)
-    if lecture is not None:  # the window opens it (app.gui.lecture_desk.LectureDesk.requests)
-        state.want_lecture = lecture
-        return True
+    """Open whatever `path` is (app.scenefiles.opening.open_path says): a scene
+    replaces the document, a mesh joins the scene, a lecture is handed to the
+    window. A failure leaves the scene as it was and says why."""
     import warnings
 
     from app.geometry.meshes import MeshInputWarning
@@ -53,49 +30,23 @@ def open_path(state: AppState, path: Path) -> bool:
         # A mesh file changed since the picture, or repaired: said in the status line.
         with warnings.catch_warnings(record=True) as notes:
             warnings.simplefilter("always", MeshInputWarning)
-            scene = read_scene(path)
+            opened = opening.open_path(path)
     except PresetError as e:
         state.status = f"Not opened: {e}"
         return False
-    # A PNG is a picture of a scene, not a document to save back into.
-    document = None if path.suffix.lower() == ".png" else path
+    if isinstance(opened, opening.MeshFile):  # a mesh joins the scene rather than replacing it
+        from app.state.mesh_open import add_mesh_file
+
+        return add_mesh_file(state, opened.path)
+    if isinstance(opened, opening.LectureFile):
+        # The window opens it (app.gui.lecture_desk.LectureDesk.requests).
+        state.want_lecture = (opened.path, opened.step)
+        return True
+    document = None if opened.picture else path
     said = "".join(f"; {n.message}" for n in notes if issubclass(n.category, MeshInputWarning))
-    state.replace_document(scene, preset_name=None, path=document,
+    state.replace_document(opened.scene, preset_name=None, path=document,
                            status=f"Opened {printable(path)}{said}")
     return True
-
-
-def lecture_at(path: Path) -> tuple[Path, int] | None:
-    """(lecture file, step from 1) if `path` is a lecture (a .toml with steps)
-    or the PNG of a lecture's step, which reopens at its step."""
-    from app.content import lectures
-    from app.disk import pngfile
-
-    if path.suffix.lower() == ".png":
-        try:
-            marker = pngfile.read(path, lectures.STEP_CHUNK).text
-        except pngfile.PngError:
-            return None
-        found = lectures.parse_marker(marker) if marker else None
-        if found is None:
-            return None
-        where, number = found
-        return (where if where.is_file() else lectures.find(where.name), number)
-    if path.suffix.lower() == ".toml" and path.is_file():
-        from app.disk import toml_text
-        from app.files import FileReadError, read_limited
-
-        try:  # FIFOs and devices refused, the size checked before reading
-            raw = read_limited(path, lectures.MAX_LECTURE_BYTES)
-        except FileReadError:
-            return None
-        try:
-            data = toml_text.parse(raw.decode("utf-8", "replace"))
-        except toml_text.TomlError:
-            return None
-        if isinstance(data.get("steps"), list):
-            return (path, 1)
-    return None
 
 
 def open_preset(state: AppState, name: str) -> bool:
