@@ -12,6 +12,7 @@ sections, with a status line along the bottom; Tab hides both.
 
 from __future__ import annotations
 
+import functools
 import sys
 import time
 import traceback
@@ -24,25 +25,11 @@ from imgui_bundle import hello_imgui, imgui
 
 from app.gui import (
     news,
-    panel_camera,
-    panel_code,
-    panel_compare,
     panel_edge,
-    panel_energy,
     panel_exercise,
-    panel_help,
     panel_lecture,
-    panel_lights,
-    panel_material,
-    panel_objects,
-    panel_plots,
-    panel_probe,
-    panel_scene,
     panel_shader_log,
-    panel_shading,
-    panel_stats,
     panel_sweep,
-    panel_view,
     shortcuts,
     titles,
     tooltips,
@@ -50,6 +37,7 @@ from app.gui import (
 )
 from app.gui.dialogs import Dialogs
 from app.gui.lecture_desk import LectureDesk
+from app.gui.panels import PANELS, PanelContext
 from app.gui.recovery_prompt import RecoveryPrompt
 from app.gui.section_scroll import SectionScroll
 from app.gui.viewport import Viewport
@@ -306,40 +294,18 @@ class Lab:
         imgui.set_next_window_size(imgui.ImVec2(w, h))
         imgui.begin(PANEL_WINDOW, None, FIXED | imgui.WindowFlags_.no_title_bar)
         imgui.push_item_width(-hello_imgui.em_size(8.5))
-        state = self.state
-        panels: tuple[tuple[str, Callable[[], None]], ...] = (
-            (panel_lecture.TITLE, lambda: panel_lecture.draw(state, self.desk.player,
-                                                             self.desk.save)),
-            ("Scene", lambda: panel_scene.draw(state, self.dialogs, self.recent)),
-            ("Lights", lambda: panel_lights.draw(state)),
-            ("Objects", lambda: panel_objects.draw(state)),
-            ("Material", lambda: panel_material.draw(state)),
-            ("Shading", lambda: panel_shading.draw(state)),
-            ("Camera", lambda: panel_camera.draw(state)),
-            ("View", lambda: panel_view.draw(state)),
-            ("Pixel probe", lambda: panel_probe.draw(state)),
-            ("Plots", lambda: panel_plots.draw(state)),
-            ("Split and term views", lambda: panel_compare.draw(state)),
-            ("Energy budget", lambda: panel_energy.draw(state)),
-            ("Sweep and record", lambda: panel_sweep.draw(self)),
-            ("Code view", lambda: panel_code.draw(
-                state, self.viewport.sources if self.viewport is not None else None)),
-            ("Stats", lambda: panel_stats.draw(self.viewport.stats, self.frame_ms, state,
-                                               self.measurer, self.viewport.size,
-                                               self.work_ms)
-             if self.viewport is not None else None),
-            ("Exercise", lambda: self.exercise.draw_section(state)),
-            ("Help", panel_help.draw),
-        )
+        ctx = PanelContext(self.state, self.dialogs, self.recent, self.desk, self.exercise,
+                           self.viewport, self.measurer, self.frame_ms, self.work_ms, self)
         opening = self.desk.player.open_sections if self.desk.player is not None else set()
-        for name, draw in panels:
+        for panel in PANELS:  # app/gui/panels.py: one record each, in order
+            name = panel.title
             if only and name not in only:
                 continue
             if name in opening or only:  # a lecture step's instrument: its section opens
                 imgui.set_next_item_open(True)
                 opening.discard(name)
             top = self.sections.before()
-            self._guarded(name, draw)
+            self._guarded(name, functools.partial(panel.show, ctx))
             self.sections.after(name, top)
         self.sections.end_frame()
         imgui.pop_item_width()

@@ -13,8 +13,6 @@ from app.state.state import AppState
 
 
 def draw(state: AppState) -> None:
-    if not imgui.collapsing_header("Camera"):
-        return
     cam = state.scene.camera
 
     def set_cam(key: str, **changes: object) -> None:

@@ -31,8 +31,6 @@ def _lines(text: str, lines: tuple[int, int] | None) -> str:
 
 def draw(state: AppState, sources: tuple[str, str, str] | None) -> None:
     """`sources`: (variant label, vertex text, fragment text) of the last draw."""
-    if not imgui.collapsing_header("Code view"):
-        return
     if not imgui.begin_tab_bar("code"):
         return
     texts: list[tuple[str, str]] = [("Fixed-function C", c_code(state.scene))]

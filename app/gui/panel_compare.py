@@ -14,8 +14,6 @@ from app.teaching.termviews import COOLWARM
 
 
 def draw(state: AppState) -> None:
-    if not imgui.collapsing_header("Split and term views"):
-        return
     imgui.set_next_item_width(imgui.get_content_region_avail().x * 0.6)
     state.split_mode = widgets.enum_combo("Split view", state.split_mode, SplitMode)
     widgets.help_marker("Left of the line the first setting, right of it the second; "

@@ -25,8 +25,6 @@ WHOLE_SHARE = 0.8
 
 
 def draw(state: AppState) -> None:
-    if not imgui.collapsing_header("Energy budget"):
-        return
     if not state.scene.objects:
         imgui.text_disabled("No object")
         return

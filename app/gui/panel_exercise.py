@@ -293,8 +293,6 @@ class ExercisePanel:
 
     def draw_section(self, state: AppState) -> None:
         """The side panel's section: which exercise, which file."""
-        if not imgui.collapsing_header("Exercise"):
-            return
         current = self.exercise.name if self.exercise else "(choose)"
         if imgui.begin_combo("Exercise##pick", current):
             for name in self.names:

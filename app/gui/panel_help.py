@@ -9,8 +9,6 @@ from app.gui.shortcuts import TABLE
 
 
 def draw() -> None:
-    if not imgui.collapsing_header("Help"):
-        return
     flags = imgui.TableFlags_.row_bg | imgui.TableFlags_.borders_inner_h
     if imgui.begin_table("shortcuts", 2, flags):
         for s in TABLE:

@@ -16,7 +16,6 @@ from app.gui import tooltips
 from app.state.lecture_player import LecturePlayer
 from app.state.state import AppState
 
-TITLE = "Lecture"
 CAPTION_SCALE = 1.7  # the caption's type, in UI font heights: read from the back of the room
 HEADING_SCALE = 2.1
 CURRENT = imgui.ImVec4(0.95, 0.75, 0.2, 1.0)
@@ -24,9 +23,6 @@ CURRENT = imgui.ImVec4(0.95, 0.75, 0.2, 1.0)
 
 def draw(state: AppState, player: LecturePlayer | None, save: Callable[[], None]) -> None:
     if player is None:
-        return
-    if not imgui.collapsing_header(f"{TITLE}: {player.lecture.title}###{TITLE}",
-                                   imgui.TreeNodeFlags_.default_open):
         return
     step = player.step
     _strip(state, player)

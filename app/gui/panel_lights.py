@@ -22,8 +22,6 @@ TYPES = (LightType.AMBIENT, LightType.DIRECTIONAL, LightType.POINT, LightType.SP
 
 
 def draw(state: AppState) -> None:
-    if not imgui.collapsing_header("Lights", imgui.TreeNodeFlags_.default_open):
-        return
     scene = state.scene
     _list(state)
     full = len(scene.lights) >= MAX_LIGHTS

@@ -31,8 +31,6 @@ def library_name(m: Material) -> str | None:
 
 
 def draw(state: AppState) -> None:
-    if not imgui.collapsing_header("Material", imgui.TreeNodeFlags_.default_open):
-        return
     if not state.scene.objects:
         imgui.text_disabled("No object to edit")
         return

@@ -51,8 +51,6 @@ def _glu_counts(state: AppState, index: int, obj: SceneObject) -> None:
 
 
 def draw(state: AppState) -> None:
-    if not imgui.collapsing_header("Objects", imgui.TreeNodeFlags_.default_open):
-        return
     scene = state.scene
     for index, obj in enumerate(scene.objects):
         shown = Path(obj.path).name if obj.mesh == "file" else obj.mesh

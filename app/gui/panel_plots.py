@@ -20,8 +20,6 @@ MARK_COLOUR = imgui.ImVec4(1.0, 0.9, 0.1, 1.0)
 
 
 def draw(state: AppState) -> None:
-    if not imgui.collapsing_header("Plots"):
-        return
     scene = state.scene
     if not scene.objects:
         imgui.text_disabled("No object")

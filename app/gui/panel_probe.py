@@ -41,9 +41,6 @@ def follow_probe(state: AppState) -> None:
 
 
 def draw(state: AppState) -> None:
-    follow_probe(state)
-    if not imgui.collapsing_header("Pixel probe", imgui.TreeNodeFlags_.default_open):
-        return
     # Every line wraps at the panel's edge (at 2x UI scale the sums do not fit).
     imgui.push_text_wrap_pos(0.0)
     try:

@@ -124,8 +124,6 @@ def _lectures(state: AppState) -> None:
 
 
 def draw(state: AppState, dialogs: Dialogs, recent: RecentFiles | None = None) -> None:
-    if not imgui.collapsing_header("Scene", imgui.TreeNodeFlags_.default_open):
-        return
     catalogue = preset_catalogue()
     # The picker names what is on show: a preset only while it is that preset.
     room = imgui.get_content_region_avail().x - imgui.get_frame_height() \

@@ -49,8 +49,6 @@ def _radio_row(state: AppState, field: str, options: tuple[tuple[str, object], .
 
 
 def draw(state: AppState) -> None:
-    if not imgui.collapsing_header("Shading", imgui.TreeNodeFlags_.default_open):
-        return
     s = state.scene.shading
     # One convention a line: side by side they do not fit the panel at 1x.
     imgui.text("Convention")

@@ -33,8 +33,6 @@ def describe(scene: Scene) -> str:
 def draw(stats: FrameStats, frame_ms: float, state: AppState | None = None,
          measurer: Measurer | None = None, view_size: tuple[int, int] = (0, 0),
          work_ms: float | None = None) -> None:
-    if not imgui.collapsing_header("Stats"):
-        return
     io = imgui.get_io()
     imgui.text(f"FPS (ImGui average): {io.framerate:.1f}")
     if work_ms is not None:

@@ -59,8 +59,6 @@ FORM = SweepForm(Range("material.shininess", 1.0, 1000.0, 7, True),
 
 
 def draw(lab: Lab) -> None:
-    if not imgui.collapsing_header("Sweep and record"):
-        return
     if imgui.button("Sweep...", imgui.ImVec2(hello_imgui.em_size(6), 0)):
         FORM.want_open = True
     imgui.set_item_tooltip("A labelled contact sheet of this scene across a range of values")

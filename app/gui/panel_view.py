@@ -12,8 +12,6 @@ UI_SCALES = settings.SCALES
 
 
 def draw(state: AppState) -> None:
-    if not imgui.collapsing_header("View and classroom", imgui.TreeNodeFlags_.default_open):
-        return
     _, state.show_glyphs = imgui.checkbox("Show light glyphs", state.show_glyphs)
     imgui.set_item_tooltip("Point: sphere, directional: arrow, spot: cone at its cutoff. "
                            "Never in screenshots.")
