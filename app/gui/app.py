@@ -12,6 +12,7 @@ sections, with a status line along the bottom; Tab hides both.
 
 from __future__ import annotations
 
+import functools
 import sys
 import time
 import traceback
@@ -23,47 +24,32 @@ import moderngl
 from imgui_bundle import hello_imgui, imgui
 
 from app.gui import (
-    documents,
-    elide,
     news,
-    panel_camera,
-    panel_code,
-    panel_compare,
     panel_edge,
-    panel_energy,
     panel_exercise,
-    panel_help,
     panel_lecture,
-    panel_lights,
-    panel_material,
-    panel_objects,
-    panel_plots,
-    panel_probe,
-    panel_scene,
     panel_shader_log,
-    panel_shading,
-    panel_stats,
     panel_sweep,
-    panel_view,
-    screenshots,
-    settings,
     shortcuts,
     titles,
     tooltips,
     widgets,
 )
-from app.gui.camera_control import orbit_light
 from app.gui.dialogs import Dialogs
 from app.gui.lecture_desk import LectureDesk
-from app.gui.measure import Measurement, Measurer
-from app.gui.recent import RecentFiles
-from app.gui.recorder import Recorder
-from app.gui.recovery import Recovery, RecoveryPrompt, leftovers
+from app.gui.panels import PANELS, PanelContext
+from app.gui.recovery_prompt import RecoveryPrompt
 from app.gui.section_scroll import SectionScroll
-from app.gui.state import AppState
 from app.gui.viewport import Viewport
 from app.model import paths
 from app.render.context import GL_REQUIRED, NoOpenGLError, window_context
+from app.state import documents, elide, screenshots, settings
+from app.state.camera_control import orbit_light
+from app.state.measure import Measurement, Measurer
+from app.state.recent import RecentFiles
+from app.state.recorder import Recorder
+from app.state.recovery import Recovery, leftovers
+from app.state.state import AppState
 
 TITLE = "Lighting Lab"
 PANEL_EM = 27.0  # the side panel's width in font heights
@@ -87,7 +73,7 @@ class Lab:
     def __init__(self, state: AppState, screenshot_dir: Path = screenshots.FOLDER, *,
                  recovery: Recovery | None = None) -> None:
         self.state = state
-        # Autosave and crash recovery (app/gui/recovery.py): `run` gives the
+        # Autosave and crash recovery (app/state/recovery.py): `run` gives the
         # user's; tests give their own folder, or none.
         self.recovery = recovery
         self.recovery_prompt = (RecoveryPrompt(recovery, leftovers(recovery.folder, recovery.pid))
@@ -101,7 +87,7 @@ class Lab:
         self.viewport: Viewport | None = None
         self.gl_renderer = ""
         self.idling_allowed = True  # the bench turns idling off for good
-        self.warm_up = True  # precompile the variants one click away (app.gui.warmup)
+        self.warm_up = True  # precompile the variants one click away (app.state.warmup)
         self.strict = False  # tests: a panel's exception fails the run instead of a status
         self.window: object | None = None
         self.frames = 0
@@ -119,10 +105,10 @@ class Lab:
         self._in_frame: list[Callable[[], None]] = []
         self.measurer = Measurer()
         self._heatmap_of: Measurement | None = None
-        # The user's remembered settings (app/gui/settings.py): `run` loads
+        # The user's remembered settings (app/state/settings.py): `run` loads
         # them and they are saved at exit; tests leave them None.
         self.settings: settings.Settings | None = None
-        self.recorder = Recorder()  # Record (app/gui/recorder.py)
+        self.recorder = Recorder()  # Record (app/state/recorder.py)
         self.recent = RecentFiles()  # the Scene panel's list, seeded from the settings
         self.desk = LectureDesk()  # a lecture being given (docs/lectures.md)
 
@@ -308,40 +294,18 @@ class Lab:
         imgui.set_next_window_size(imgui.ImVec2(w, h))
         imgui.begin(PANEL_WINDOW, None, FIXED | imgui.WindowFlags_.no_title_bar)
         imgui.push_item_width(-hello_imgui.em_size(8.5))
-        state = self.state
-        panels: tuple[tuple[str, Callable[[], None]], ...] = (
-            (panel_lecture.TITLE, lambda: panel_lecture.draw(state, self.desk.player,
-                                                             self.desk.save)),
-            ("Scene", lambda: panel_scene.draw(state, self.dialogs, self.recent)),
-            ("Lights", lambda: panel_lights.draw(state)),
-            ("Objects", lambda: panel_objects.draw(state)),
-            ("Material", lambda: panel_material.draw(state)),
-            ("Shading", lambda: panel_shading.draw(state)),
-            ("Camera", lambda: panel_camera.draw(state)),
-            ("View", lambda: panel_view.draw(state)),
-            ("Pixel probe", lambda: panel_probe.draw(state)),
-            ("Plots", lambda: panel_plots.draw(state)),
-            ("Split and term views", lambda: panel_compare.draw(state)),
-            ("Energy budget", lambda: panel_energy.draw(state)),
-            ("Sweep and record", lambda: panel_sweep.draw(self)),
-            ("Code view", lambda: panel_code.draw(
-                state, self.viewport.sources if self.viewport is not None else None)),
-            ("Stats", lambda: panel_stats.draw(self.viewport.stats, self.frame_ms, state,
-                                               self.measurer, self.viewport.size,
-                                               self.work_ms)
-             if self.viewport is not None else None),
-            ("Exercise", lambda: self.exercise.draw_section(state)),
-            ("Help", panel_help.draw),
-        )
+        ctx = PanelContext(self.state, self.dialogs, self.recent, self.desk, self.exercise,
+                           self.viewport, self.measurer, self.frame_ms, self.work_ms, self)
         opening = self.desk.player.open_sections if self.desk.player is not None else set()
-        for name, draw in panels:
+        for panel in PANELS:  # app/gui/panels.py: one record each, in order
+            name = panel.title
             if only and name not in only:
                 continue
             if name in opening or only:  # a lecture step's instrument: its section opens
                 imgui.set_next_item_open(True)
                 opening.discard(name)
             top = self.sections.before()
-            self._guarded(name, draw)
+            self._guarded(name, functools.partial(panel.show, ctx))
             self.sections.after(name, top)
         self.sections.end_frame()
         imgui.pop_item_width()
@@ -389,7 +353,7 @@ class Lab:
     # ------------------------------------------------------------ actions
 
     def take_screenshot(self) -> Path | None:
-        """The 3D view without glyphs into a new file (app.gui.screenshots.take)."""
+        """The 3D view without glyphs into a new file (app.state.screenshots.take)."""
         if self.viewport is None:
             return None
         path = screenshots.take(self.state, self.viewport, self.screenshot_dir)

@@ -8,13 +8,11 @@ from dataclasses import replace
 from imgui_bundle import imgui
 
 from app.gui import widgets
-from app.gui.state import AppState
 from app.model.scene import Projection
+from app.state.state import AppState
 
 
 def draw(state: AppState) -> None:
-    if not imgui.collapsing_header("Camera"):
-        return
     cam = state.scene.camera
 
     def set_cam(key: str, **changes: object) -> None:

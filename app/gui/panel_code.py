@@ -10,8 +10,8 @@ import functools
 from imgui_bundle import hello_imgui, imgui
 
 from app.gui import fonts
-from app.gui.state import AppState
 from app.model.scene import Scene
+from app.state.state import AppState
 from app.teaching.codegen import fixed_function_c
 
 
@@ -31,8 +31,6 @@ def _lines(text: str, lines: tuple[int, int] | None) -> str:
 
 def draw(state: AppState, sources: tuple[str, str, str] | None) -> None:
     """`sources`: (variant label, vertex text, fragment text) of the last draw."""
-    if not imgui.collapsing_header("Code view"):
-        return
     if not imgui.begin_tab_bar("code"):
         return
     texts: list[tuple[str, str]] = [("Fixed-function C", c_code(state.scene))]

@@ -8,14 +8,12 @@ from __future__ import annotations
 from imgui_bundle import imgui
 
 from app.gui import widgets
-from app.gui.instruments import SplitMode, TermMode, lit_lights
-from app.gui.state import AppState, preset_names
+from app.state.instruments import SplitMode, TermMode, lit_lights
+from app.state.state import AppState, preset_names
 from app.teaching.termviews import COOLWARM
 
 
 def draw(state: AppState) -> None:
-    if not imgui.collapsing_header("Split and term views"):
-        return
     imgui.set_next_item_width(imgui.get_content_region_avail().x * 0.6)
     state.split_mode = widgets.enum_combo("Split view", state.split_mode, SplitMode)
     widgets.help_marker("Left of the line the first setting, right of it the second; "

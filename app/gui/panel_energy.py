@@ -8,7 +8,7 @@ from __future__ import annotations
 from imgui_bundle import imgui
 
 from app.gui import widgets
-from app.gui.state import AppState
+from app.state.state import AppState
 from app.teaching import curves as teaching
 
 PART_COLOURS = {
@@ -25,8 +25,6 @@ WHOLE_SHARE = 0.8
 
 
 def draw(state: AppState) -> None:
-    if not imgui.collapsing_header("Energy budget"):
-        return
     if not state.scene.objects:
         imgui.text_disabled("No object")
         return

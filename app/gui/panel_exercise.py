@@ -34,7 +34,7 @@ from app.grading.grading import Grade
 from app.gui import exercise_window, fonts
 from app.gui.exercise_pictures import reflow
 from app.gui.exercise_window import PixelReport
-from app.gui.state import AppState
+from app.state.state import AppState
 from app.teaching.probe import probe
 
 WINDOW = "Exercise"
@@ -293,8 +293,6 @@ class ExercisePanel:
 
     def draw_section(self, state: AppState) -> None:
         """The side panel's section: which exercise, which file."""
-        if not imgui.collapsing_header("Exercise"):
-            return
         current = self.exercise.name if self.exercise else "(choose)"
         if imgui.begin_combo("Exercise##pick", current):
             for name in self.names:

@@ -14,9 +14,9 @@ import math
 
 from imgui_bundle import imgui
 
-from app.gui.instruments import VECTOR_COLOURS, lit_lights
-from app.gui.state import AppState
 from app.model.scene import SpecularModel
+from app.state.instruments import VECTOR_COLOURS, lit_lights
+from app.state.state import AppState
 from app.teaching import equation
 from app.teaching.probe import LightProbe, Probe
 from app.teaching.surface_point import SurfacePoint, Where
@@ -41,9 +41,6 @@ def follow_probe(state: AppState) -> None:
 
 
 def draw(state: AppState) -> None:
-    follow_probe(state)
-    if not imgui.collapsing_header("Pixel probe", imgui.TreeNodeFlags_.default_open):
-        return
     # Every line wraps at the panel's edge (at 2x UI scale the sums do not fit).
     imgui.push_text_wrap_pos(0.0)
     try:

@@ -7,8 +7,8 @@ from dataclasses import replace
 from imgui_bundle import imgui
 
 from app.gui import tooltips, widgets
-from app.gui.state import AppState
 from app.model.scene import FlatNormal, Frequency, Shading, Sides, SpecularModel, Terms
+from app.state.state import AppState
 
 # The course notes' form: per-pixel, (R.V)^n, a local viewer, abs(N.L) (each
 # light sees the side turned to it, as in the notes' equation).
@@ -49,8 +49,6 @@ def _radio_row(state: AppState, field: str, options: tuple[tuple[str, object], .
 
 
 def draw(state: AppState) -> None:
-    if not imgui.collapsing_header("Shading", imgui.TreeNodeFlags_.default_open):
-        return
     s = state.scene.shading
     # One convention a line: side by side they do not fit the panel at 1x.
     imgui.text("Convention")

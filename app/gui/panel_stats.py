@@ -4,10 +4,10 @@ from __future__ import annotations
 
 from imgui_bundle import imgui
 
-from app.gui.measure import Measurer
-from app.gui.state import AppState
 from app.gui.viewport import FrameStats
 from app.model.scene import Frequency, LightType, Scene, Sides, SpecularModel
+from app.state.measure import Measurer
+from app.state.state import AppState
 
 FREQUENCY_WORDS = {Frequency.FLAT: "flat (per face)", Frequency.GOURAUD: "per-vertex Gouraud",
                    Frequency.PHONG: "per-pixel Phong"}
@@ -33,8 +33,6 @@ def describe(scene: Scene) -> str:
 def draw(stats: FrameStats, frame_ms: float, state: AppState | None = None,
          measurer: Measurer | None = None, view_size: tuple[int, int] = (0, 0),
          work_ms: float | None = None) -> None:
-    if not imgui.collapsing_header("Stats"):
-        return
     io = imgui.get_io()
     imgui.text(f"FPS (ImGui average): {io.framerate:.1f}")
     if work_ms is not None:

@@ -4,15 +4,14 @@ from __future__ import annotations
 
 from imgui_bundle import imgui
 
-from app.gui import settings, widgets
-from app.gui.state import SHOT_SIZES, AppState, ShotSize
+from app.gui import widgets
+from app.state import settings
+from app.state.state import SHOT_SIZES, AppState, ShotSize
 
 UI_SCALES = settings.SCALES
 
 
 def draw(state: AppState) -> None:
-    if not imgui.collapsing_header("View and classroom", imgui.TreeNodeFlags_.default_open):
-        return
     _, state.show_glyphs = imgui.checkbox("Show light glyphs", state.show_glyphs)
     imgui.set_item_tooltip("Point: sphere, directional: arrow, spot: cone at its cutoff. "
                            "Never in screenshots.")
