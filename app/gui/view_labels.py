@@ -15,7 +15,7 @@ from imgui_bundle import imgui
 from app.content.slides import label_anchors, shown_labels
 from app.gui import widgets
 from app.memo import last_result
-from app.model.scene import LightType, Scene
+from app.model.scene import Camera, LightType, Scene
 from app.model.transforms import projection_matrix, view_matrix
 from app.render.glyphs import ARROW_DISTANCE, ARROW_LENGTH, display_colour
 from app.state import instruments, picking
@@ -243,14 +243,20 @@ def glyph_points(scene: Scene) -> list[tuple[int, np.ndarray]]:
 
 
 @last_result
+def _view_projection(cam: Camera, width: int, height: int) -> np.ndarray:
+    # Once per camera: an orbiting light changes the scene every frame, not the camera.
+    matrix: np.ndarray = projection_matrix(cam, width / max(height, 1)) @ view_matrix(cam)
+    return matrix
+
+
+@last_result
 def off_view_markers(scene: Scene, width: int, height: int
                      ) -> tuple[tuple[int, tuple[float, float], tuple[float, float, float]], ...]:
     """(light, the direction from the view's centre towards its glyph on the
     screen (unit, y down), its display colour) for each glyph outside the view.
     Once per scene and size: the view and projection matrices (pyrr) took a
     millisecond of every frame, with nothing changing."""
-    cam = scene.camera
-    view_proj = projection_matrix(cam, width / max(height, 1)) @ view_matrix(cam)
+    view_proj = _view_projection(scene.camera, width, height)
     out = []
     for i, point in glyph_points(scene):
         clip = view_proj @ np.array([*point, 1.0])
