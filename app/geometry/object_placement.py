@@ -16,6 +16,7 @@ from dataclasses import replace
 
 import numpy as np
 
+from app.arrays import unit_or, vec3
 from app.geometry.light_placement import Bounds, exit_distance, in_view, object_bounds
 from app.model.scene import Camera, Projection, Scene, SceneObject
 
@@ -39,8 +40,8 @@ def place_new(scene: Scene, obj: SceneObject, aspect: float) -> tuple[SceneObjec
     high = np.max([b.high for b in others], axis=0)
     middle = (low + high) / 2.0
     cam = scene.camera
-    forward = _unit(np.asarray(cam.target) - np.asarray(cam.eye))
-    right = _unit(np.cross(forward, np.asarray(cam.up)))
+    forward = unit_or(np.asarray(cam.target) - np.asarray(cam.eye), (1.0, 0.0, 0.0))
+    right = unit_or(np.cross(forward, np.asarray(cam.up)), (1.0, 0.0, 0.0))
     up = np.cross(right, forward)
     margin = alone.radius * (1.0 + GAP)
     # The nearest side where the new object's sphere touches no box; beside
@@ -50,7 +51,7 @@ def place_new(scene: Scene, obj: SceneObject, aspect: float) -> tuple[SceneObjec
     at = _nearest_side(middle, sides, others, margin)
     offset = at - alone.centre
     moved = replace(obj, transform=replace(
-        obj.transform, position=_vec(np.asarray(obj.transform.position) + offset)))
+        obj.transform, position=vec3(np.asarray(obj.transform.position) + offset)))
     placed = Bounds(alone.low + offset, alone.high + offset, alone.radius)
     if _all_in_view(cam, aspect, [placed]):
         return moved, cam
@@ -68,7 +69,7 @@ def frame(cam: Camera, aspect: float, bounds: list[Bounds]) -> Camera:
     high = np.max([b.high for b in bounds], axis=0)
     middle = (low + high) / 2.0
     shift = middle - np.asarray(cam.target)
-    framed = replace(cam, eye=_vec(np.asarray(cam.eye) + shift), target=_vec(middle))
+    framed = replace(cam, eye=vec3(np.asarray(cam.eye) + shift), target=vec3(middle))
     reach = float(np.linalg.norm(high - low)) / 2.0
     for _ in range(MAX_FRAMING_STEPS):
         if _all_in_view(framed, aspect, bounds):
@@ -77,7 +78,7 @@ def frame(cam: Camera, aspect: float, bounds: list[Bounds]) -> Camera:
             framed = replace(framed, ortho_height=framed.ortho_height * 1.1)
         else:
             back = np.asarray(framed.eye) - middle
-            framed = replace(framed, eye=_vec(middle + back * 1.1))
+            framed = replace(framed, eye=vec3(middle + back * 1.1))
         # The far plane follows, so the objects behind the target are not clipped.
         distance = float(np.linalg.norm(np.asarray(framed.eye) - middle))
         framed = replace(framed, far=max(framed.far, distance + 2.0 * reach))
@@ -99,12 +100,3 @@ def _nearest_side(middle: np.ndarray, sides: list[tuple[np.ndarray, float]],
             best = (t * cost, k, middle + t * d)
     assert best is not None
     return best[2]
-
-
-def _unit(v: np.ndarray) -> np.ndarray:
-    n = float(np.linalg.norm(v))
-    return v / n if n > 0.0 else np.array([1.0, 0.0, 0.0])
-
-
-def _vec(v: np.ndarray) -> tuple[float, float, float]:
-    return (float(v[0]), float(v[1]), float(v[2]))

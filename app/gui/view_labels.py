@@ -308,16 +308,21 @@ def _edge_marker(draw_list: imgui.ImDrawList, ox: float, oy: float, width: int, 
     dark = imgui.get_color_u32(BACKING)
     draw_list.add_triangle_filled(tip, left, right, col)
     draw_list.add_triangle(tip, left, right, dark, max(1.0, scale))
-    taken.append((x - size, y - size, 2 * size, 2 * size))
-    taken.append(label(draw_list, x - dx * away - tw.x / 2, y - dy * away - tw.y / 2, col, text,
-                       view))
+    taken.append(_marker_boxes(x, y, dx, dy, size, away, tw)[0])
+    taken.append(label(draw_list, *_name_at(x, y, dx, dy, away, tw), col, text, view))
+
+
+def _name_at(x: float, y: float, dx: float, dy: float, away: float,
+             tw: imgui.ImVec2) -> tuple[float, float]:
+    """Where a marker's name starts: beside the triangle at (x, y), on its inner side."""
+    return x - dx * away - tw.x / 2, y - dy * away - tw.y / 2
 
 
 def _marker_boxes(x: float, y: float, dx: float, dy: float, size: float, away: float,
                   tw: imgui.ImVec2) -> list[Box]:
     """The triangle's and its name's boxes for a marker at (x, y)."""
     pad = max(2.0, imgui.get_font_size() * 0.15)
-    lx, ly = x - dx * away - tw.x / 2, y - dy * away - tw.y / 2
+    lx, ly = _name_at(x, y, dx, dy, away, tw)
     return [(x - size, y - size, 2 * size, 2 * size),
             (lx - pad, ly - pad, tw.x + 2 * pad, tw.y + 2 * pad)]
 

@@ -62,6 +62,8 @@ def lecture_at(path: Path) -> tuple[Path, int] | None:
             raw = read_limited(path, MAX_LECTURE_BYTES)
         except FileReadError:
             return None
+        if b"steps" not in raw:  # a preset, the common case: not parsed twice (opening.py)
+            return None
         try:
             data = toml_text.parse(raw.decode("utf-8", "replace"))
         except toml_text.TomlError:

@@ -12,7 +12,6 @@ import dataclasses
 import math
 import os
 import typing
-from collections.abc import Iterator
 from enum import StrEnum
 from pathlib import Path
 from types import NoneType, UnionType
@@ -323,7 +322,7 @@ def apply_override(scene: Scene, assignment: str, source: str = "--set") -> Scen
     except toml_text.TomlSyntaxError:
         value = text  # a bare word: an enum value or a title
     except toml_text.TomlError:  # beyond int()'s digit limit; nested too deeply
-        raise PresetError(source, _long_path(path), "expected a value a preset can hold"
+        raise PresetError(source, paths.canonical(path), "expected a value a preset can hold"
                           ) from None
     return apply_value(scene, path, value, source)
 
@@ -333,17 +332,13 @@ def apply_value(scene: Scene, path: str, value: Any, source: str = "--set") -> S
     validated as a preset is. `material.` is short for the first object's
     material (presets list the subject first) and `light.` for the first light.
     --set, the lectures' `set` tables and the API's set() all come here."""
-    path = _long_path(path)
+    path = paths.canonical(path)
     data = to_dict(scene)
-    parts = list(_split_path(path, source))
+    parts: list[str | int] = list(paths.parse(path, source))  # the scene path language
     _assign(data, parts, value, source, path)
     if parts[-1] == "path" and len(parts) > 1:  # a mesh file's path: draw that file
         _assign(data, [*parts[:-1], "mesh"], "file", source, path)
     return from_dict(data, source)
-
-
-def _long_path(path: str) -> str:
-    return paths.canonical(path)
 
 
 def differences(base: Scene, scene: Scene) -> dict[str, Any]:
@@ -365,10 +360,6 @@ def _differ(a: Any, b: Any, path: str, out: dict[str, Any]) -> None:
             _differ(x, y, f"{path}[{i}]", out)
     elif a != b:
         out[path] = b
-
-
-def _split_path(path: str, source: str) -> Iterator[str | int]:
-    return iter(paths.parse(path, source))  # the one parser of the scene path language
 
 
 def _assign(data: Any, parts: list[str | int], value: Any, source: str, path: str) -> None:
