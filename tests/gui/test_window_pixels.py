@@ -13,6 +13,7 @@ steps, so the looks of the panels and glyphs cannot move these checks.
 
 from __future__ import annotations
 
+import itertools
 from pathlib import Path
 from typing import Any
 
@@ -305,3 +306,65 @@ def test_a_section_clicked_open_at_2x_is_scrolled_into_view(run: dict[str, Any])
     shown_whole = s["exercise"] is not None and s["exercise"] <= s["height"] - s["header"] / 2
     header_on_top = s["stats"] <= s["header"]
     assert shown_whole or header_on_top, f"Stats opened out of sight: {s}"
+
+
+def _rows(run: dict[str, Any], scale: str) -> dict[str, Any]:
+    return _shot(run, "window_narrow_rows", f"rows-{scale}")
+
+
+@pytest.mark.parametrize("scale", ["1x", "2x"])
+def test_every_colour_number_drawn_has_room_for_three_decimals(
+        run: dict[str, Any], scale: str) -> None:
+    """At 2x in a 960x540 window the colour fields' three numbers were cut
+    from "0.000" to "0.0". A number field drawn is at least as wide as
+    "0.000" needs; each colour field, drawn or swatch alone, lies inside the
+    panel's visible part."""
+    shot = _rows(run, scale)
+    left, _, right, _ = shot["panel"]
+    for label, parts in shot["fields"].items():
+        swatch = parts["##ColorButton"]
+        assert swatch is not None, f"{label}: no swatch at {scale}"
+        assert left - 1 <= swatch[0] and swatch[2] <= right + 1, (label, swatch, shot["panel"])
+        for axis in ("##X", "##Y", "##Z"):
+            if (field := parts[axis]) is not None:
+                width = field[2] - field[0]
+                assert width >= shot["number_w"] - 0.5, \
+                    f"{label} {axis} is {width:.0f} px at {scale}, '0.000' needs " \
+                    f"{shot['number_w']:.0f}"
+                assert left - 1 <= field[0] and field[2] <= right + 1, (label, axis, field)
+
+
+def test_the_colour_numbers_stay_where_they_fit_and_the_swatch_shows_the_colour(
+        run: dict[str, Any]) -> None:
+    """At 1x the numbers are there; at 2x in the small window, the swatch
+    alone, and on screen it is the material's colour (its picker shows the
+    numbers)."""
+    wide, narrow = _rows(run, "1x"), _rows(run, "2x")
+    assert all(p["##X"] is not None for p in wide["fields"].values()), wide["fields"]
+    assert all(p["##X"] is None for p in narrow["fields"].values()), narrow["fields"]
+    material = narrow["scene_"].objects[0].material
+    for label, name in (("ka (ambient)", "ka"), ("kd (diffuse)", "kd"), ("ks (specular)", "ks"),
+                        ("ke (emission)", "emission")):
+        x0, y0, x1, y1 = narrow["fields"][label]["##ColorButton"]
+        inner = narrow["image"][round(y0) + 6:round(y1) - 6, round(x0) + 6:round(x1) - 6]
+        expected = np.round(255 * np.clip(np.asarray(getattr(material, name)), 0, 1))
+        off = np.abs(inner.reshape(-1, 3) - expected).max(axis=-1)
+        assert (off <= 1).mean() > 0.9, f"{label}'s swatch is not {expected}: {inner[0, 0]}"
+
+
+@pytest.mark.parametrize("scale", ["1x", "2x"])
+def test_the_scene_buttons_share_their_rows_inside_the_panel(
+        run: dict[str, Any], scale: str) -> None:
+    """At 2x in a small window "Save As..." ran past the panel's edge. Open,
+    Save and Save As share one row, and Reset, Undo and Redo the next, none
+    overlapping another, all inside the panel's visible part."""
+    shot = _rows(run, scale)
+    left, _, right, _ = shot["panel"]
+    b = shot["buttons"]
+    assert all(r is not None for r in b.values()), b
+    for row in (("Open...", "Save", "Save As..."), ("###reset", "Undo", "Redo")):
+        rects = [b[name] for name in row]
+        assert len({round(r[1]) for r in rects}) == 1, f"{row} are not one row: {rects}"
+        for a, c in itertools.pairwise(rects):
+            assert a[2] <= c[0], f"{row} overlap: {rects}"
+        assert left - 1 <= rects[0][0] and rects[-1][2] <= right + 1, (row, rects, shot["panel"])

@@ -328,6 +328,54 @@ def step_window_section_scroll(ctx: Ctx, lab: Lab, out: Path) -> dict[str, Any]:
     return seen
 
 
+COLOUR_FIELDS = ("ka (ambient)", "kd (diffuse)", "ks (specular)", "ke (emission)")
+
+
+def step_window_narrow_rows(ctx: Ctx, lab: Lab, out: Path) -> dict[str, Any]:
+    """At 1x and 2x in the small window: where the Material panel's colour
+    fields and the Scene panel's button rows lie, as the Test Engine finds
+    them (a number field that is not drawn has no item), with the panel's
+    visible width and the width "0.000" needs in a field at that scale."""
+    from app.gui.app import PANEL_WINDOW
+
+    clean_scene(ctx, lab)
+    shots = Shots(out, lab)
+    quiet = imgui.test_engine.TestOpFlags_.no_error  # an absent field is an answer
+
+    def rect(ref: str) -> list[float] | None:
+        info = ctx.item_info(ref, quiet)
+        if info is None or not info.id_:
+            return None
+        r = info.rect_full
+        return [r.min.x, r.min.y, r.max.x, r.max.y]
+
+    for scale in (1.0, 2.0):
+        lab.state.ui_scale = scale
+        ctx.yield_(3)
+        _everyday_sections_open(ctx)
+        _off_the_panels(ctx, lab)
+        ctx.yield_(2)
+        buttons = {name: rect(f"**/{name}") for name in
+                   ("Open...", "Save", "Save As...", "###reset", "Undo", "Redo")}
+        base = "//Controls/material0/"
+        ctx.scroll_to_item(base + COLOUR_FIELDS[0] + "/##ColorButton", imgui.internal.Axis.y,
+                           quiet)
+        ctx.yield_(3)
+        fields = {label: {part: rect(f"{base}{label}/{part}")
+                          for part in ("##X", "##Y", "##Z", "##ColorButton")}
+                  for label in COLOUR_FIELDS}
+        panel = imgui.internal.find_window_by_name(PANEL_WINDOW)
+        clip = panel.inner_clip_rect
+        style = imgui.get_style()
+        name = f"rows-{scale:g}x"
+        shots.keep(name, window_pixels(ctx, lab), fields=fields, buttons=buttons,
+                   panel=[clip.min.x, clip.min.y, clip.max.x, clip.max.y],
+                   number_w=imgui.calc_text_size("0.000").x + 2 * style.frame_padding.x)
+    lab.state.ui_scale = 1.0
+    _everyday_sections_open(ctx)
+    return {"shots": shots.saved}
+
+
 def _shown_tooltip() -> Any:
     """The tooltip window drawn this frame (ImGui numbers them ##Tooltip_00, _01...)."""
     for i in range(16):
@@ -353,4 +401,5 @@ STEPS: tuple[tuple[str, Callable[[Ctx, Lab, Path], dict[str, Any]]], ...] = (
     ("window_stats_layout", step_window_stats_layout),
     ("window_dialog_title", step_window_dialog_title),
     ("window_section_scroll", step_window_section_scroll),
+    ("window_narrow_rows", step_window_narrow_rows),
 )
