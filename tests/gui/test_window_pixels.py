@@ -368,3 +368,24 @@ def test_the_scene_buttons_share_their_rows_inside_the_panel(
         for a, c in itertools.pairwise(rects):
             assert a[2] <= c[0], f"{row} overlap: {rects}"
         assert left - 1 <= rects[0][0] and rects[-1][2] <= right + 1, (row, rects, shot["panel"])
+
+
+def test_a_drag_during_record_is_drawn_as_the_mouse_moves_and_stops_with_it(
+        run: dict[str, Any], renderer: Renderer) -> None:
+    """Record with its encoder stalled behind a full queue: the drag still
+    orbits the view on screen, frame by frame, and after the button is up the
+    window holds the released camera's picture (it once kept playing the drag
+    out, the GUI thread waiting for ffmpeg). The clip is saved afterwards."""
+    data = step(run, "window_drag_while_recording")
+    assert data["stalled"], "the encoder's queue never filled: the test did not stall it"
+    assert data["drag_frames"] >= 12, data["drag_frames"]
+    before = _shot(run, "window_drag_while_recording", "before")
+    released = _shot(run, "window_drag_while_recording", "released")
+    later = _shot(run, "window_drag_while_recording", "later")
+    assert released["scene_"].camera != before["scene_"].camera, "the drag did not orbit"
+    assert released["camera"] == later["camera"], "the camera moved after the release"
+    for shot in (released, later):
+        worst, share = _matches(shot, _render(renderer, shot))
+        assert worst <= 1, f"not the released camera's view: {worst}/255 ({share:.2%})"
+    assert data["clip"] is not None and "Recorded" in data["status"], data["status"]
+    assert data["taken"] > 1, "the encoder never went on"

@@ -376,6 +376,63 @@ def step_window_narrow_rows(ctx: Ctx, lab: Lab, out: Path) -> dict[str, Any]:
     return {"shots": shots.saved}
 
 
+def step_window_drag_while_recording(ctx: Ctx, lab: Lab, out: Path) -> dict[str, Any]:
+    """Record started, its encoder stalled (ffmpeg that takes one picture and
+    then waits, as a loaded machine's did): an orbit drag is drawn on screen
+    as the mouse moves, and once the button is up the view holds still. A
+    GUI that waited for the encoder would stop drawing here and the run would
+    time out. Then the encoder goes on, and Stop saves the clip."""
+    import threading
+
+    from app.content import animate
+
+    clean_scene(ctx, lab)
+    shots = Shots(out, lab)
+    go_on, taken = threading.Event(), []
+    real_encode = animate.encode
+
+    def stalled(path: Path, frames: Any, size: tuple[int, int], fps: float) -> int:
+        def held() -> Any:
+            for i, frame in enumerate(frames):
+                taken.append(i)
+                if i == 0:
+                    go_on.wait()  # set after the drag: a GUI that waits deadlocks
+                yield frame
+        return real_encode(path, held(), size, fps)
+
+    animate.encode = stalled
+    try:
+        ctx.set_ref("//Controls")
+        ctx.item_open("Sweep and record")
+        ctx.item_click("**/Record")
+        _off_the_panels(ctx, lab)
+        shots.keep("before", view_on_screen(ctx, lab))
+        x, y, w, h = view_rect(lab)
+        frames_at = lab.frames
+        ctx.mouse_move_to_pos(imgui.ImVec2(x + 0.3 * w, y + 0.5 * h))
+        ctx.mouse_down(0)
+        for step in range(1, 7):  # the drag: six moves, frames drawn between them
+            ctx.mouse_move_to_pos(imgui.ImVec2(x + 0.3 * w + 25 * step, y + 0.5 * h))
+            ctx.yield_(2)
+        stalled_queue = lab.recorder._queue.full() and lab.recorder._held is not None
+        ctx.mouse_up(0)
+        drag_frames = lab.frames - frames_at
+        shots.keep("released", view_on_screen(ctx, lab, 2), camera=list(lab.state.scene.camera.eye))
+        shots.keep("later", view_on_screen(ctx, lab, 10), camera=list(lab.state.scene.camera.eye))
+        go_on.set()
+        ctx.set_ref("//Controls")
+        ctx.item_click("**/Stop")
+        ctx.yield_(3)
+    finally:
+        go_on.set()
+        animate.encode = real_encode
+    ctx.item_close("Sweep and record")
+    clips = sorted((out / "screenshots").glob("*.mp4"))
+    return {"shots": shots.saved, "stalled": stalled_queue, "drag_frames": drag_frames,
+            "taken": len(taken), "status": lab.state.status,
+            "clip": str(clips[-1]) if clips else None}
+
+
 def _shown_tooltip() -> Any:
     """The tooltip window drawn this frame (ImGui numbers them ##Tooltip_00, _01...)."""
     for i in range(16):
@@ -402,4 +459,5 @@ STEPS: tuple[tuple[str, Callable[[Ctx, Lab, Path], dict[str, Any]]], ...] = (
     ("window_dialog_title", step_window_dialog_title),
     ("window_section_scroll", step_window_section_scroll),
     ("window_narrow_rows", step_window_narrow_rows),
+    ("window_drag_while_recording", step_window_drag_while_recording),
 )
