@@ -48,6 +48,9 @@ def test_a_stalled_encoder_never_holds_up_the_gui_and_the_clip_keeps_its_length(
     gui.join(timeout=60)
     assert ticked.is_set(), "a tick waited on the stalled encoder"
     assert len(grabs) == 40, "each frame drew its picture"
+    # 40 due, eight in the encoder's queue and perhaps one in its hands (its
+    # thread may not have taken it yet): the rest wait here, as one count.
+    assert 40 - 8 - 1 <= rec.held_back <= 40 - 8, rec.held_back
     release.set()
     said = rec.stop() if rec.active else ""
     assert said == "" or said.startswith("Recorded")

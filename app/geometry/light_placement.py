@@ -22,7 +22,8 @@ import numpy as np
 
 from app.arrays import unit_or, vec3
 from app.geometry import meshes
-from app.model.scene import Camera, Light, LightType, Scene, Vec3
+from app.memo import last_result
+from app.model.scene import Camera, Light, LightType, Scene, SceneObject, Vec3
 from app.model.transforms import model_matrix, projection_matrix, view_matrix
 
 # Beyond the bounds, in target radii: room for the glyph's sphere.
@@ -61,8 +62,14 @@ class Bounds:
 
 
 def object_bounds(scene: Scene) -> list[Bounds]:
+    # A copy: the boxes are asked for again for every candidate of a placement.
+    return list(_bounds_of(scene.objects))
+
+
+@last_result
+def _bounds_of(objects: tuple[SceneObject, ...]) -> tuple[Bounds, ...]:
     out = []
-    for obj in scene.objects:
+    for obj in objects:
         mesh = meshes.object_mesh(obj)  # GLU spheres and file meshes too
         m = model_matrix(obj.transform)
         world = mesh.positions @ m[:3, :3].T + m[:3, 3]
@@ -70,7 +77,7 @@ def object_bounds(scene: Scene) -> list[Bounds]:
         centre = (low + high) / 2.0
         radius = float(np.linalg.norm(world - centre, axis=1).max())
         out.append(Bounds(low, high, max(radius, 1e-3)))
-    return out
+    return tuple(out)
 
 
 def target_of(scene: Scene, selected_object: int | None) -> tuple[np.ndarray, float]:
@@ -111,11 +118,18 @@ def exit_distance(origin: np.ndarray, towards: np.ndarray, bounds: list[Bounds],
 
 def in_view(camera: Camera, aspect: float, point: np.ndarray, share: float = IN_VIEW_NDC) -> bool:
     """The point projects inside `share` of the view, in front of the near plane."""
-    clip = projection_matrix(camera, aspect) @ view_matrix(camera) @ np.array([*point, 1.0])
+    clip = _view_projection(camera, aspect) @ np.array([*point, 1.0])
     if clip[3] <= 1e-9:
         return False
     ndc = clip[:3] / clip[3]
     return bool(abs(ndc[0]) <= share and abs(ndc[1]) <= share and -1.0 < ndc[2] < 1.0)
+
+
+@last_result
+def _view_projection(camera: Camera, aspect: float) -> np.ndarray:
+    # Once per camera: a placement asks whether a hundred points are in view.
+    matrix: np.ndarray = projection_matrix(camera, aspect) @ view_matrix(camera)
+    return matrix
 
 
 def place_along(scene: Scene, towards_light: np.ndarray, target: np.ndarray, radius: float,

@@ -54,6 +54,11 @@ class Recorder:
     def active(self) -> bool:
         return self._thread is not None
 
+    @property
+    def held_back(self) -> int:
+        """Frames due that wait beside the latest picture: the encoder's queue is full."""
+        return self._held[1] if self._held is not None else 0
+
     def start(self, folder: Path, seconds: float, size: tuple[int, int]) -> Path:
         """Begin a clip of `seconds` at `size` (made even, which H.264 needs)."""
         from app.content.animate import encode

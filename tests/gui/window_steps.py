@@ -414,7 +414,7 @@ def step_window_drag_while_recording(ctx: Ctx, lab: Lab, out: Path) -> dict[str,
         for step in range(1, 7):  # the drag: six moves, frames drawn between them
             ctx.mouse_move_to_pos(imgui.ImVec2(x + 0.3 * w + 25 * step, y + 0.5 * h))
             ctx.yield_(2)
-        stalled_queue = lab.recorder._queue.full() and lab.recorder._held is not None
+        stalled_queue = lab.recorder.held_back > 0  # the queue is full: frames wait
         ctx.mouse_up(0)
         drag_frames = lab.frames - frames_at
         shots.keep("released", view_on_screen(ctx, lab, 2), camera=list(lab.state.scene.camera.eye))
