@@ -53,6 +53,7 @@ from app.state.state import AppState
 
 TITLE = "Lighting Lab"
 PANEL_EM = 27.0  # the side panel's width in font heights
+CAPTION_SHARE = 0.4  # a lecture caption's band takes at most this share of the window's height
 VIEW_WINDOW = "3D view"
 PANEL_WINDOW = "Controls"
 STATUS_WINDOW = "Status"
@@ -225,8 +226,8 @@ class Lab:
             hello_imgui.em_size(state.panel_em or PANEL_EM),
             display.x * (panel_edge.MAX_PANEL_SHARE if state.panel_em else 0.5))
         # A lecture's caption has a band of its own under the view: never over the object.
-        caption_h = min(panel_lecture.caption_height(self.desk.player, display.x - panel_w),
-                        display.y * 0.4)
+        caption_h, caption_type = panel_lecture.caption_fit(
+            self.desk.player, display.x - panel_w, display.y * CAPTION_SHARE)
         view_w, view_h = display.x - panel_w, display.y - status_h - caption_h
         # Panels first, then the view: a slider moved in this frame is drawn
         # in this frame's picture, not the next one. The probe follows its
@@ -239,7 +240,7 @@ class Lab:
         self._view_window(view_w, view_h)
         if panel_w > 0.0:
             panel_edge.draw(state, view_w, view_h + caption_h, display.x)
-        self.desk.caption_window(view_h, view_w, caption_h)
+        self.desk.caption_window(view_h, view_w, caption_h, caption_type)
         if not state.presentation:
             self._status_window(display.y - status_h, display.x, status_h)
         self.news.draw(state, bottom=caption_h, quiet=self.desk.step_news())

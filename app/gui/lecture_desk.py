@@ -118,14 +118,14 @@ class LectureDesk:
             state.probe_pixel = pixel
             state.follow_probe(*view_size)  # the point at that pixel of a view this size
 
-    def caption_window(self, y: float, w: float, h: float) -> None:
+    def caption_window(self, y: float, w: float, h: float, factor: float = 1.0) -> None:
         if self.player is None or h <= 0:
             return
         imgui.set_next_window_pos(imgui.ImVec2(0, y))
         imgui.set_next_window_size(imgui.ImVec2(w, h))
         imgui.push_style_color(imgui.Col_.window_bg, CAPTION_BACKGROUND)
         imgui.begin(CAPTION_WINDOW, None, NO_DECORATION)
-        panel_lecture.draw_caption(self.player, w)
+        panel_lecture.draw_caption(self.player, w, factor)
         imgui.end()
         imgui.pop_style_color()
 

@@ -18,6 +18,7 @@ from app.state.state import AppState
 
 CAPTION_SCALE = 1.7  # the caption's type, in UI font heights: read from the back of the room
 HEADING_SCALE = 2.1
+MIN_CAPTION_SCALE = 1.0  # a caption too long for its band shrinks to the panels' size, no less
 CURRENT = imgui.ImVec4(0.95, 0.75, 0.2, 1.0)
 
 
@@ -95,18 +96,33 @@ def _strip(state: AppState, player: LecturePlayer) -> None:
         x += side + style.item_spacing.x * 0.5
 
 
-def caption_height(player: LecturePlayer | None, width: float) -> float:
-    """The caption band's height under a view `width` wide: the heading and the
-    caption in large type, each caption line wrapped as draw_caption wraps it."""
+def caption_fit(player: LecturePlayer | None, width: float,
+                room: float) -> tuple[float, float]:
+    """The caption band's height under a view `width` wide, and the factor its
+    type is drawn at: 1 (CAPTION_SCALE, HEADING_SCALE) when the heading and the
+    caption fit in `room`, else the largest that does, down to the panels' own
+    text size. At 2x beside a step's instruments a caption was cut mid-sentence."""
     if player is None:
-        return 0.0
+        return 0.0, 1.0
+    factor = 1.0
+    least = MIN_CAPTION_SCALE / CAPTION_SCALE
+    while True:
+        height = _caption_height(player, width, factor)
+        if height <= room or factor <= least:
+            return min(height, room), factor
+        factor = max(least, factor * 0.92)
+
+
+def _caption_height(player: LecturePlayer, width: float, factor: float) -> float:
+    """The heading and the caption in their type times `factor`, each caption
+    line wrapped as draw_caption wraps it."""
     size = imgui.get_font_size()
     pad = size * 0.6
     base = imgui.get_style().font_size_base
-    imgui.push_font(None, HEADING_SCALE * base)
+    imgui.push_font(None, HEADING_SCALE * factor * base)
     height = imgui.get_text_line_height_with_spacing()
     imgui.pop_font()
-    imgui.push_font(None, CAPTION_SCALE * base)
+    imgui.push_font(None, CAPTION_SCALE * factor * base)
     for line in player.step.caption.splitlines() or [""]:
         height += imgui.calc_text_size(line, False, max(width - 2 * pad, 1.0)).y
         height += imgui.get_style().item_spacing.y
@@ -114,7 +130,7 @@ def caption_height(player: LecturePlayer | None, width: float) -> float:
     return height + 2 * pad
 
 
-def draw_caption(player: LecturePlayer, width: float) -> None:
+def draw_caption(player: LecturePlayer, width: float, factor: float = 1.0) -> None:
     """Inside the caption window: the step's heading and caption, never the notes.
     The text is ImGui text (not draw-list text), so the window tests read it in
     ImGui's log of what was drawn."""
@@ -123,10 +139,10 @@ def draw_caption(player: LecturePlayer, width: float) -> None:
     imgui.set_cursor_pos(imgui.ImVec2(pad, pad))
     step = player.step
     base = imgui.get_style().font_size_base  # unscaled: push_font applies the UI scale
-    imgui.push_font(None, HEADING_SCALE * base)
+    imgui.push_font(None, HEADING_SCALE * factor * base)
     imgui.text_colored(CURRENT, step.heading)
     imgui.pop_font()
-    imgui.push_font(None, CAPTION_SCALE * base)
+    imgui.push_font(None, CAPTION_SCALE * factor * base)
     imgui.push_text_wrap_pos(width - pad)
     for line in step.caption.splitlines():
         imgui.set_cursor_pos_x(pad)

@@ -100,6 +100,35 @@ def back(ctx: Ctx, lab: Lab, out: Path) -> dict[str, Any]:
     return seen
 
 
+def at_2x(ctx: Ctx, lab: Lab, out: Path) -> dict[str, Any]:
+    """Presented at 2x, every step forward: where the caption band's text ends
+    against the band's bottom edge (at 2x beside a step's instruments a caption
+    was cut mid-sentence). Then back to step 1 at 1x, as `back` left it."""
+    from app.gui.lecture_desk import CAPTION_WINDOW
+
+    player = lab.desk.player
+    assert player is not None
+    lab.state.ui_scale = 2.0
+    ctx.yield_(3)
+    seen: dict[str, Any] = {}
+    for i in range(player.count):
+        if i:
+            ctx.key_press(imgui.Key.page_down)
+        ctx.yield_(3)
+        band = imgui.internal.find_window_by_name(CAPTION_WINDOW)
+        seen[f"{i + 1:02d}"] = {
+            "heading": player.step.heading, "step": player.index + 1,
+            "band": [band.pos.x, band.pos.y, band.size.x, band.size.y],
+            "text_bottom": band.dc.cursor_max_pos.y,
+            "font": imgui.get_font_size()}
+        if i == 9:  # the Lambert step, with the probe's panel beside it: for a person
+            Image.fromarray(window_pixels(ctx, lab, 2)).save(out / "at-2x-10.png")
+    ctx.key_press(imgui.Key.home)
+    lab.state.ui_scale = 1.0
+    ctx.yield_(3)
+    return {"steps": seen}
+
+
 def keys(ctx: Ctx, lab: Lab, out: Path) -> dict[str, Any]:
     """End and Home; B and "."; a detour (the light turned off) and R."""
     player = lab.desk.player
@@ -156,7 +185,8 @@ def close_and_pick(ctx: Ctx, lab: Lab, out: Path) -> dict[str, Any]:
 
 
 JOURNEY = (("open", open_and_present), ("forward", forward), ("back", back),
-           ("keys", keys), ("exercise", exercise_and_notes), ("pick", close_and_pick))
+           ("at_2x", at_2x), ("keys", keys), ("exercise", exercise_and_notes),
+           ("pick", close_and_pick))
 
 
 def main(out: Path, scale: float, window: tuple[int, int]) -> int:

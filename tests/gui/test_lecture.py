@@ -97,6 +97,22 @@ def test_every_step_shows_its_scene_and_its_caption_but_never_its_notes(
         assert record["notes"] and record["notes"] not in text, f"{where}: notes on screen"
 
 
+def test_at_2x_every_caption_is_drawn_whole_inside_its_band(run: dict[str, Any],
+                                                            lecture: lectures.Lecture) -> None:
+    """At 2x in a 1280x720 window the caption band beside a step's instruments
+    is narrow, and it may take at most 40% of the window's height: a long
+    caption in full-size type ran past the band's bottom and was cut
+    mid-sentence. The type now shrinks until heading and caption fit."""
+    steps = step(run, "at_2x")["steps"]
+    assert [r["step"] for _, r in sorted(steps.items())] == list(range(1, len(lecture.steps) + 1))
+    for _, r in sorted(steps.items()):
+        _, y, _, h = r["band"]
+        assert h > 0, f"step {r['step']}: no caption band"
+        assert r["text_bottom"] <= y + h + 1, \
+            f"step {r['step']} ({r['heading']}): the caption runs {r['text_bottom'] - y - h:.0f} " \
+            f"px past its band"
+
+
 def test_the_steps_instruments_labels_and_motion_are_on_show(
         run: dict[str, Any], lecture: lectures.Lecture) -> None:
     records = {r["step"]: r for _, r in _records(run, "forward")}
