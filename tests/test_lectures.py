@@ -18,11 +18,12 @@ from app.content import lectures, slides
 from app.disk import pngfile
 from app.files import FileWriteError
 from app.geometry.light_placement import in_view, object_bounds
-from app.model.scene import LightType
+from app.model.scene import LightType, SpecularModel
 from app.render.renderer import Renderer
 from app.scenefiles import opening, presets
 from app.scenefiles.presets import PresetError
 from app.state import documents, lecture_player
+from app.state.instruments import SplitMode
 from app.state.lecture_player import LecturePlayer
 from app.state.state import AppState
 from tests.conftest import ROOT
@@ -187,6 +188,25 @@ def test_every_step_has_its_objects_and_its_lights_in_view(lighting: lectures.Le
             if light.type in (LightType.POINT, LightType.SPOT):
                 assert in_view(s.scene.camera, aspect, np.asarray(light.position)), \
                     f"step {s.number} ({s.heading}): light {k}'s glyph is out of view"
+
+
+def test_a_caption_that_writes_one_specular_term_draws_that_term(
+        lighting: lectures.Lecture) -> None:
+    """"Specular reflection" and "n from 1 to 500" wrote I = Ip ks (R·V)^n over
+    course-init, whose OpenGL convention draws Blinn's (N·H)^n: the class read
+    one term and saw the other, and the plot drew the other's lobe. A step whose
+    caption writes only one of the two (and no split showing both) draws it."""
+    checked = []
+    for s in lighting.steps:
+        rv, nh = "(R·V)^n" in s.caption, "(N·H)^n" in s.caption
+        if rv == nh or s.show.split is not SplitMode.OFF:
+            continue
+        expected = SpecularModel.PHONG if rv else SpecularModel.BLINN
+        assert s.scene.shading.specular is expected, \
+            f"step {s.number} ({s.heading}) writes {'(R·V)^n' if rv else '(N·H)^n'} " \
+            f"but draws {s.scene.shading.specular.value}"
+        checked.append(s.number)
+    assert len(checked) >= 3, checked  # the specular steps and the sum
 
 
 def test_the_init_step_shows_lines_of_init(lighting: lectures.Lecture) -> None:
