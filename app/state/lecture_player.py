@@ -123,6 +123,9 @@ class LecturePlayer:
             self.open_sections.add(PLOTS_SECTION)
         if show.code:
             self.open_sections.add(CODE_SECTION)
+            # Shown to the class: a line cut at the panel's edge is unreadable
+            # from the back of the room, and a projector has no scroll bar.
+            state.code_wrap = True
         if show.split is not SplitMode.OFF or show.false_colour is not TermMode.OFF:
             self.open_sections.add(COMPARE_SECTION)
         if show.probe is not None:

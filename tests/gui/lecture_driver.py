@@ -35,6 +35,7 @@ from tests.gui.screen import shown_text, window_pixels  # noqa: E402
 from tests.gui.steps_loop import drop_files, run_steps, start_lab  # noqa: E402
 
 LECTURE = lectures.find("lighting")
+CODE_TAB = "Fixed-function C"  # the tab the lecture's code steps show
 FORWARD = (imgui.Key.page_down, imgui.Key.space, imgui.Key.right_arrow, imgui.Key.down_arrow)
 BACK = (imgui.Key.page_up, imgui.Key.backspace, imgui.Key.left_arrow, imgui.Key.up_arrow)
 SETTLE = 6
@@ -121,6 +122,10 @@ def at_2x(ctx: Ctx, lab: Lab, out: Path) -> dict[str, Any]:
             "band": [band.pos.x, band.pos.y, band.size.x, band.size.y],
             "text_bottom": band.dc.cursor_max_pos.y,
             "font": imgui.get_font_size()}
+        if player.step.show.code:  # the code box the class reads: anything past its edge?
+            box = ctx.window_info(f"//Controls/code/{CODE_TAB}/##code-{CODE_TAB}",
+                                  imgui.test_engine.TestOpFlags_.no_error).window
+            seen[f"{i + 1:02d}"]["code_past_edge"] = box.scroll_max.x if box is not None else None
         if i == 9:  # the Lambert step, with the probe's panel beside it: for a person
             Image.fromarray(window_pixels(ctx, lab, 2)).save(out / "at-2x-10.png")
     ctx.key_press(imgui.Key.home)

@@ -113,6 +113,18 @@ def test_at_2x_every_caption_is_drawn_whole_inside_its_band(run: dict[str, Any],
             f"px past its band"
 
 
+def test_at_2x_a_step_that_shows_code_shows_whole_lines(run: dict[str, Any]) -> None:
+    """At 2x the code view beside "The OpenGL steps" cut light.c's lines at
+    the panel's edge ("{ 1.0, 1.0,"), to be read only by scrolling sideways,
+    which a projector cannot. A step that shows code wraps its lines: the
+    code box has nothing past its right edge."""
+    shown = [r for _, r in sorted(step(run, "at_2x")["steps"].items()) if "code_past_edge" in r]
+    assert len(shown) >= 2, "no step showed its code"
+    for r in shown:
+        assert r["code_past_edge"] == 0.0, \
+            f"step {r['step']} ({r['heading']}): the code runs {r['code_past_edge']} px past"
+
+
 def test_the_steps_instruments_labels_and_motion_are_on_show(
         run: dict[str, Any], lecture: lectures.Lecture) -> None:
     records = {r["step"]: r for _, r in _records(run, "forward")}
