@@ -14,6 +14,8 @@ from app.model.scene import Scene
 from app.state.state import AppState
 from app.teaching.codegen import fixed_function_c
 
+GUTTER = 5  # a step's numbered lines: the number right-aligned in 3, then 2 spaces
+
 
 @functools.lru_cache(maxsize=4)
 def c_code(scene: Scene) -> str:
@@ -26,7 +28,7 @@ def _lines(text: str, lines: tuple[int, int] | None) -> str:
         return text
     first, last = lines
     shown = text.splitlines()[first - 1:last]
-    return "\n".join(f"{first + i:3d}  {line}" for i, line in enumerate(shown))
+    return "\n".join(f"{first + i:{GUTTER - 2}d}  {line}" for i, line in enumerate(shown))
 
 
 def draw(state: AppState, sources: tuple[str, str, str] | None) -> None:
@@ -54,12 +56,12 @@ def draw(state: AppState, sources: tuple[str, str, str] | None) -> None:
                                    "of running past the panel's edge (which scrolls sideways: "
                                    "the scroll bar, or Shift + the wheel)")
             state.code_view_text = text
-            _code_box(title, text, state.code_wrap)
+            _code_box(title, text, state.code_wrap, GUTTER if state.code_lines else 0)
             imgui.end_tab_item()
     imgui.end_tab_bar()
 
 
-def _code_box(title: str, text: str, wrap: bool) -> None:
+def _code_box(title: str, text: str, wrap: bool, gutter: int) -> None:
     """The code in a scrolling box of its own. A line wider than the panel
     (light.c's glOrtho at 2x) either scrolls sideways (a horizontal scroll
     bar; Shift + wheel) or wraps, each continuation indented under its line:
@@ -70,17 +72,19 @@ def _code_box(title: str, text: str, wrap: bool) -> None:
                           0 if wrap else imgui.WindowFlags_.horizontal_scrollbar)
         if wrap:
             for line in text.splitlines() or [""]:
-                _wrapped_line(line)
+                _wrapped_line(line, gutter)
         else:
             imgui.text_unformatted(text)
         imgui.end_child()
 
 
-def _wrapped_line(line: str) -> None:
+def _wrapped_line(line: str, gutter: int) -> None:
     """One line of code wrapped at the box's edge; its continuations start
-    under the line's own indentation plus two characters."""
-    body = line.lstrip(" ")
-    indent = imgui.calc_text_size(" " * (len(line) - len(body) + 2)).x if body else 0.0
+    under the code's own indentation plus two characters, past the `gutter`
+    characters of a line number (a step's numbered lines), not under it."""
+    code = line[gutter:]
+    body = code.lstrip(" ")
+    indent = imgui.calc_text_size(" " * (gutter + len(code) - len(body) + 2)).x if body else 0.0
     width = imgui.get_content_region_avail().x
     first = True
     while True:

@@ -126,6 +126,20 @@ def at_2x(ctx: Ctx, lab: Lab, out: Path) -> dict[str, Any]:
             box = ctx.window_info(f"//Controls/code/{CODE_TAB}/##code-{CODE_TAB}",
                                   imgui.test_engine.TestOpFlags_.no_error).window
             seen[f"{i + 1:02d}"]["code_past_edge"] = box.scroll_max.x if box is not None else None
+            if player.step.show.lines is not None and box is not None:
+                # Numbered lines: where the box lies and how wide a character
+                # is, with the window as shown, for the gutter's pixels.
+                from app.gui import fonts
+
+                with fonts.monospace():
+                    char = imgui.calc_text_size("M").x
+                name = f"at-2x-{i + 1:02d}-code"
+                np.save(out / f"{name}.npy", window_pixels(ctx, lab, 2))
+                seen[f"{i + 1:02d}"]["numbered_box"] = {
+                    "pixels": str(out / f"{name}.npy"), "char": char,
+                    "inner": [box.inner_rect.min.x, box.inner_rect.min.y,
+                              box.inner_rect.max.x, box.inner_rect.max.y],
+                    "padding": box.window_padding.x}
         if i == 9:  # the Lambert step, with the probe's panel beside it: for a person
             Image.fromarray(window_pixels(ctx, lab, 2)).save(out / "at-2x-10.png")
     ctx.key_press(imgui.Key.home)

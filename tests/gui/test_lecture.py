@@ -125,6 +125,32 @@ def test_at_2x_a_step_that_shows_code_shows_whole_lines(run: dict[str, Any]) -> 
             f"step {r['step']} ({r['heading']}): the code runs {r['code_past_edge']} px past"
 
 
+def test_a_wrapped_numbered_line_continues_past_its_number(run: dict[str, Any]) -> None:
+    """light.c's lines 12 to 28, numbered ("NNN  code") and wrapped at 2x:
+    a continuation started under the number's column, as if the number were
+    the code's indentation. In the window, the two columns between a number
+    and its code hold no text on any row: every continuation starts further in."""
+    boxes = [r["numbered_box"] for _, r in sorted(step(run, "at_2x")["steps"].items())
+             if "numbered_box" in r]
+    assert boxes, "no step showed numbered lines"
+    for box in boxes:
+        image = np.load(box["pixels"]).astype(int)
+        x0, y0, x1, y1 = (round(v) for v in box["inner"])
+        left = x0 + box["padding"]
+        text_cols = image[y0:y1, round(left + 0.1 * box["char"]):round(left + 2.9 * box["char"])]
+        gap = image[y0:y1, round(left + 3.1 * box["char"]):round(left + 4.9 * box["char"])]
+        background = np.median(image[y0:y1, x0:x1].reshape(-1, 3), axis=0)
+        assert _inked_rows(text_cols, background) > 0, "no line numbers found in the box"
+        inked = _inked_rows(gap, background)
+        assert inked == 0, f"{inked} pixel rows of text between the numbers and the code: " \
+            "a continuation under the number"
+
+
+def _inked_rows(strip: np.ndarray, background: np.ndarray) -> int:
+    """Rows of `strip` with a pixel well off the box's background: text."""
+    return int((np.abs(strip - background).max(axis=(1, 2)) > 48).sum())
+
+
 def test_the_steps_instruments_labels_and_motion_are_on_show(
         run: dict[str, Any], lecture: lectures.Lecture) -> None:
     records = {r["step"]: r for _, r in _records(run, "forward")}
