@@ -187,6 +187,29 @@ def exercise_and_notes(ctx: Ctx, lab: Lab, out: Path) -> dict[str, Any]:
     return {"exercise": exercise, "want": player.step.exercise, **record}
 
 
+def exercise_opened_at_2x(ctx: Ctx, lab: Lab, out: Path) -> dict[str, Any]:
+    """Not presenting, at 2x, the Exercise section closed: End steps to the
+    exercise's step, which opens the section near the panel's bottom. Where its
+    last row of buttons lies against the panel's visible part, once settled."""
+    from app.gui.app import PANEL_WINDOW
+
+    ctx.key_press(imgui.Key.home)
+    ctx.set_ref("//Controls")
+    ctx.item_close("Exercise")
+    lab.state.ui_scale = 2.0
+    ctx.yield_(4)
+    ctx.key_press(imgui.Key.end)
+    ctx.yield_(12)
+    info = ctx.item_info("//Controls/**/New from template", imgui.test_engine.TestOpFlags_.no_error)
+    clip = imgui.internal.find_window_by_name(PANEL_WINDOW).inner_clip_rect
+    row = [info.rect_full.min.y, info.rect_full.max.y] if info is not None and info.id_ else None
+    Image.fromarray(window_pixels(ctx, lab, 2)).save(out / "exercise-at-2x.png")
+    lab.state.ui_scale = 1.0
+    ctx.yield_(3)
+    return {"row": row, "visible": [clip.min.y, clip.max.y], "step": lab.desk.player.index + 1
+            if lab.desk.player is not None else None}
+
+
 def close_and_pick(ctx: Ctx, lab: Lab, out: Path) -> dict[str, Any]:
     """The Lecture section's Close, then the Scene panel's lecture list."""
     ctx.set_ref("//Controls")
@@ -205,7 +228,7 @@ def close_and_pick(ctx: Ctx, lab: Lab, out: Path) -> dict[str, Any]:
 
 JOURNEY = (("open", open_and_present), ("forward", forward), ("back", back),
            ("at_2x", at_2x), ("keys", keys), ("exercise", exercise_and_notes),
-           ("pick", close_and_pick))
+           ("exercise_at_2x", exercise_opened_at_2x), ("pick", close_and_pick))
 
 
 def main(out: Path, scale: float, window: tuple[int, int]) -> int:

@@ -185,6 +185,20 @@ def test_a_step_opens_its_exercise_and_the_panel_shows_the_notes(
     assert lecture.steps[-1].notes in data["text"], "the teacher's panel shows the notes"
 
 
+def test_a_section_a_step_opens_at_2x_is_scrolled_in_whole(run: dict[str, Any],
+                                                          lecture: lectures.Lecture) -> None:
+    """At 2x, stepping to the exercise's step opens the Exercise section at the
+    panel's bottom: its buttons' row lies inside the panel's visible part. (In
+    a 1400x860 window the text above settled a line longer a frame after the
+    section opened, and the buttons were cut off; in this window the layout
+    settles at once, so tests/test_section_scroll.py holds that mechanism.)"""
+    data = step(run, "exercise_at_2x")
+    assert data["step"] == len(lecture.steps)
+    assert data["row"] is not None, "the Exercise section's buttons were not drawn"
+    top, bottom = data["visible"]
+    assert top - 1 <= data["row"][0] and data["row"][1] <= bottom + 1, data
+
+
 def test_close_and_open_again_from_the_scene_panels_list(run: dict[str, Any],
                                                         lecture: lectures.Lecture) -> None:
     data = step(run, "pick")
