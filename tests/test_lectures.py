@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import shutil
 import subprocess
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -18,7 +19,7 @@ from app.content import lectures, slides
 from app.disk import pngfile
 from app.files import FileWriteError
 from app.geometry.light_placement import in_view, object_bounds
-from app.model.scene import LightType, SpecularModel
+from app.model.scene import LightType, Scene, SpecularModel
 from app.render.renderer import Renderer
 from app.scenefiles import opening, presets
 from app.scenefiles.presets import PresetError
@@ -34,6 +35,12 @@ SMALL = (320, 180)
 @pytest.fixture(scope="module")
 def lighting() -> lectures.Lecture:
     return lectures.load(lectures.find("lighting"))
+
+
+def _drawn(scene: Scene) -> Scene:
+    """What a scene draws: all of it but its title and description, which a
+    step that changes its preset rewrites to say so."""
+    return replace(scene, title="", description="")
 
 
 def _write(tmp_path: Path, text: str, name: str = "talk.toml") -> Path:
@@ -67,7 +74,7 @@ def test_a_step_without_a_scene_builds_on_the_one_before(tmp_path: Path) -> None
     talk = lectures.load(_write(tmp_path, TWO_STEPS))
     first, second = talk.steps
     course = presets.load(presets.find("course-init"))
-    assert first.scene == presets.apply_value(course, "material.shininess", 5)
+    assert _drawn(first.scene) == _drawn(presets.apply_value(course, "material.shininess", 5))
     # The second step's changes on top of the first's scene: shininess, and the terms.
     assert second.scene.objects[0].material.shininess == 500
     assert not second.scene.shading.terms.ambient and second.scene.shading.terms.diffuse
@@ -298,11 +305,12 @@ def test_update_insert_undo_and_save_the_lecture(tmp_path: Path,
     viewed = presets.apply_value(state.scene, "camera.eye", [0.0, 1.0, 6.0])
     state.edit(viewed, key="camera")
     player.update_step(state)
-    assert player.lecture.steps[0].scene == viewed
+    assert _drawn(player.lecture.steps[0].scene) == _drawn(viewed)
+    assert state.scene == player.lecture.steps[0].scene and not player.detoured(state)
     assert player.lecture.steps[1].scene.camera == viewed.camera, "the next step builds on it"
     player.insert_step(state)
     assert len(player.lecture.steps) == 3 and player.index == 1
-    assert player.lecture.steps[1].scene == viewed
+    assert _drawn(player.lecture.steps[1].scene) == _drawn(viewed)
     player.undo_edit(state)
     assert len(player.lecture.steps) == 2
     said = lecture_player.save(player)
@@ -311,7 +319,7 @@ def test_update_insert_undo_and_save_the_lecture(tmp_path: Path,
     saved = lectures.user_folder() / "talk-edited.toml"
     assert said == f"Lecture saved to {saved}" and saved.is_file()
     again = lectures.load(saved)
-    assert again.steps[0].scene == viewed and len(again.steps) == 2
+    assert _drawn(again.steps[0].scene) == _drawn(viewed) and len(again.steps) == 2
     # From then on the lab's own file is the lecture's, and saved in place.
     player.insert_step(state)
     assert lecture_player.save(player) == f"Lecture saved to {saved}"
@@ -462,10 +470,9 @@ def test_a_save_that_cannot_be_written_says_so(tmp_path: Path,
 
 def test_a_rewritten_step_writes_what_the_view_shows_and_not_its_title() -> None:
     """Update step from the view: the step's `set` holds the differences of
-    the picture (a background here); the scene's title and description are
-    the preset's words, not the step's, and are not written into it."""
-    from dataclasses import replace
-
+    the picture (a background here); the title and description typed in the
+    lab are not written into it, and the step's scene, now unlike its preset,
+    says which step it is rather than claiming the preset's words."""
     from app.content import lecture_edits
 
     lecture = lectures.load(ROOT / "lectures" / "lighting.toml")
@@ -475,4 +482,65 @@ def test_a_rewritten_step_writes_what_the_view_shows_and_not_its_title() -> None
     written = edited.steps[1].written
     assert written["set"] == {"background": [0.1, 0.2, 0.3]}
     assert edited.steps[1].scene.background == (0.1, 0.2, 0.3)
-    assert edited.steps[1].scene.title == lecture.steps[1].scene.title
+    assert edited.steps[1].scene.title == "Lighting, step 2: The components of illumination"
+    assert edited.steps[1].scene.description.startswith(
+        "Made for Lighting, step 2 from phong-full (Full Phong: ambient + diffuse + specular), "
+        "with background = [0.1, 0.2, 0.3].")
+    assert "typed in the lab" not in edited.steps[1].scene.description
+
+
+def test_a_step_that_changes_its_preset_says_so_in_its_own_words(
+        lighting: lectures.Lecture, tmp_path: Path) -> None:
+    """A step's scene claims its preset's title and description only while it
+    draws that preset: course-init's "light.c, exactly ... Blinn's half
+    vector" is untrue of step 13 (Phong's R, specular alone, on grey), and the
+    Scene panel, an F12 screenshot and Save As all take the scene's words."""
+    from app.scenefiles.images import load_scene_from_png
+    from app.state import screenshots
+
+    changed = 0
+    for step in lighting.steps:
+        named = next(s for s in reversed(lighting.steps[:step.number])
+                     if "scene" in s.written).written["scene"]
+        preset = presets.load(presets.find(named))
+        differs = presets.differences(preset, step.scene)
+        differs.pop("title", None)
+        differs.pop("description", None)
+        if not differs:
+            assert (step.scene.title, step.scene.description) == (preset.title,
+                                                                 preset.description)
+            continue
+        changed += 1
+        where = f"Lighting, step {step.number}"
+        assert step.scene.title == f"{where}: {step.heading}"
+        said = step.scene.description
+        assert said.startswith(f"Made for {where} from {named} ({preset.title}), with ")
+        assert all(key in said for key in list(differs)[:6]), (step.number, said)
+        assert said.endswith(f"Its description was: {preset.description}")
+    assert changed >= 10, "the shipped lecture changes its presets in most steps"
+
+    class Picture:  # the view's pixels stand in; the words are what is checked
+        size = (8, 8)
+
+        def screenshot_pixels(self, scene: Scene, w: int, h: int) -> np.ndarray:
+            return np.zeros((h, w, 3), np.uint8)
+
+    state = AppState.from_scene(lighting.steps[0].scene)
+    LecturePlayer(lighting).go(state, 12)
+    shot = screenshots.take(state, Picture(), tmp_path)
+    assert shot is not None
+    reopened = load_scene_from_png(shot)
+    assert reopened.title == "Lighting, step 13: Specular reflection"
+    assert "shading.specular = 'phong'" in reopened.description
+
+
+def test_a_step_that_puts_its_preset_back_takes_the_presets_words_again(
+        tmp_path: Path) -> None:
+    talk = lectures.load(_write(tmp_path, TWO_STEPS.replace(
+        "set = { material = { shininess = 500 } }\nterms = { ambient = false }",
+        "set = { material = { shininess = 50 } }")))
+    course = presets.load(presets.find("course-init"))
+    first, second = talk.steps
+    assert first.scene.title == "Exponent, step 1: Low n"
+    assert "material.shininess = 5" in first.scene.description
+    assert (second.scene.title, second.scene.description) == (course.title, course.description)

@@ -95,6 +95,8 @@ class Step:
     motion: Motion | None = None
     exercise: str = ""  # an exercise's name: stepping here opens it
     written: dict[str, Any] = field(default_factory=dict, compare=False)  # the step as in the file
+    # The preset or file the scene starts from (named here or by a step before), as read.
+    based_on: tuple[str, Scene] | None = field(default=None, compare=False, repr=False)
 
 
 @dataclass(frozen=True)
@@ -166,12 +168,12 @@ def from_dict(data: dict[str, Any], source: str = "<lecture>",
     for i, written in enumerate(steps):
         if not isinstance(written, dict):
             raise PresetError(source, f"step {i + 1}", "expected a [[steps]] table")
-        out.append(_step(written, i + 1, out[-1] if out else None, source, base))
+        out.append(_step(written, i + 1, out[-1] if out else None, source, base, title))
     return Lecture(title, tuple(out), description, path)
 
 
 def _step(written: dict[str, Any], number: int, before: Step | None, source: str,
-          base: Path) -> Step:
+          base: Path, lecture: str) -> Step:
     heading = written.get("heading")
     where = f"{source}: step {number}" + (f" ({heading!r})" if isinstance(heading, str) else "")
     _known(written, STEP_KEYS, where, "")
@@ -183,15 +185,17 @@ def _step(written: dict[str, Any], number: int, before: Step | None, source: str
     notes = _text(written.get("notes", ""), where, "notes", MAX_NOTES_CHARS)
     if "scene" in written:
         scene = base_scene_of(written["scene"], where, base)
+        based_on: tuple[str, Scene] | None = (str(written["scene"]), scene)
     elif before is None:
         raise PresetError(where, "scene", "the first step needs a scene (a preset or a file)")
     else:
-        scene = before.scene
+        scene, based_on = before.scene, before.based_on
     for key, value in changes(written, where):
         try:
             scene = presets.apply_value(scene, key, value, where)
         except PresetError as e:
             raise PresetError(where, _change_key(written, key), e.message) from None
+    scene = _in_its_own_words(scene, based_on, f"{lecture}, step {number}", heading)
     carried = before.labels if before is not None and "scene" not in written else ()
     labels = _labels(written["labels"], scene, where) if "labels" in written else carried
     if len(labels) > len(scene.objects):
@@ -199,7 +203,30 @@ def _step(written: dict[str, Any], number: int, before: Step | None, source: str
     return Step(number, heading, caption, notes, scene, labels,
                 _show(written.get("show", {}), where),
                 _motion(written["motion"], scene, where) if "motion" in written else None,
-                _exercise(written.get("exercise", ""), where), written)
+                _exercise(written.get("exercise", ""), where), written, based_on)
+
+
+def _in_its_own_words(scene: Scene, based_on: tuple[str, Scene] | None, step: str,
+                      heading: str) -> Scene:
+    """A step's scene that changes what it starts from no longer carries that
+    scene's title and description ("The course's init(): ... exactly"), which
+    the Scene panel, an F12 screenshot and Save As would pass on as the
+    step's; it says what it was made from and what changed, as an edited
+    preset saved under its own name does (app.state.documents.retitled)."""
+    if based_on is None:
+        return scene
+    name, origin = based_on
+    changed = presets.differences(origin, scene)
+    changed.pop("title", None)
+    changed.pop("description", None)
+    if not changed:  # as read, or a step that put back what the one before changed
+        return replace(scene, title=origin.title, description=origin.description)
+    listed = [f"{key} = {presets.quoted(value)}" for key, value in list(changed.items())[:6]]
+    if len(changed) > 6:
+        listed.append(f"and {len(changed) - 6} more")
+    was = f" Its description was: {origin.description}" if origin.description else ""
+    return replace(scene, title=f"{step}: {heading}", description=(
+        f"Made for {step} from {name} ({origin.title}), with {'; '.join(listed)}.{was}"))
 
 
 def changes(written: dict[str, Any], where: str) -> Iterator[tuple[str, Any]]:

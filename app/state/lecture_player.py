@@ -160,8 +160,8 @@ class LecturePlayer:
         """This step becomes what the view shows: its changes are rewritten as
         the differences from the scene it builds on."""
         self._edit(lecture_edits.with_step_scene(self.lecture, self.index, state.scene))
-        self.shown = self.step.scene
-        state.saved_scene = state.origin_scene = self.step.scene
+        # The step's scene is the view's but for its words (its title says which step it is).
+        self.shown = state.scene = state.saved_scene = state.origin_scene = self.step.scene
         state.status = f"Step {self.step.number} now shows the view's scene (Undo edit returns)"
 
     def insert_step(self, state: AppState) -> None:
