@@ -11,7 +11,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from PIL import Image, ImageFont
+from PIL import Image, ImageDraw, ImageFont
 
 from app import api
 from app.cli import main
@@ -544,3 +544,21 @@ def test_a_step_that_puts_its_preset_back_takes_the_presets_words_again(
     assert first.scene.title == "Exponent, step 1: Low n"
     assert "material.shininess = 5" in first.scene.description
     assert (second.scene.title, second.scene.description) == (course.title, course.description)
+
+
+def test_a_caption_keeps_its_equations_whole_and_the_slides_draw_them_as_written() -> None:
+    """Each "=" of a caption is held to its neighbours by no-break spaces (the
+    band's rows are checked in the window, tests/gui/test_lecture.py); a slide
+    draws them as spaces, not as a missing glyph's box."""
+    step = lectures.load(ROOT / "lectures" / "lighting.toml").steps[12]
+    assert step.caption_lines[0] == ("Shiny surfaces reflect like a mirror: "
+                                     "I\u00a0=\u00a0Ip ks (R·V)^n.")
+    face = slides.font(40)
+
+    def drawn(text: str) -> np.ndarray:
+        page = Image.new("L", (400, 60), 255)
+        ImageDraw.Draw(page).text((5, 5), text, font=face, fill=0)
+        return np.asarray(page)
+
+    assert np.array_equal(drawn("I\u00a0=\u00a0Ip"), drawn("I = Ip"))
+    assert not np.array_equal(drawn("I\u00a0=\u00a0Ip"), drawn("I=Ip")), "the spaces are drawn"

@@ -45,6 +45,7 @@ MAX_LABEL_CHARS = 40
 DEFAULT_MOTION_SECONDS = 8.0
 MAX_MOTION_SECONDS = 600.0
 TERM_NAMES = ("ambient", "diffuse", "specular", "emission")
+NO_BREAK = "\u00a0"
 # The Code view's tabs (app/gui/panel_code.py draws them in this order).
 CODE_TABS = ("Fixed-function C", "GLSL fragment", "GLSL vertex")
 LECTURE_KEYS = ("title", "description", "steps")
@@ -97,6 +98,15 @@ class Step:
     written: dict[str, Any] = field(default_factory=dict, compare=False)  # the step as in the file
     # The preset or file the scene starts from (named here or by a step before), as read.
     based_on: tuple[str, Scene] | None = field(default=None, compare=False, repr=False)
+
+    @property
+    def caption_lines(self) -> list[str]:
+        """The caption's lines as the class reads them, wrapped where they
+        must be: each equation's "=" is held to the words on either side by
+        no-break spaces, which ImGui's wrapping and the slides' treat as part
+        of a word (at 2x step 13 read "... like a mirror: I" over "= Ip ks (R·V)^n")."""
+        return [line.replace(" = ", f"{NO_BREAK}={NO_BREAK}")
+                for line in self.caption.splitlines()]
 
 
 @dataclass(frozen=True)

@@ -33,7 +33,7 @@ def draw(state: AppState, player: LecturePlayer | None, save: Callable[[], None]
         imgui.text_colored(CURRENT, "(detour: R returns)")
     imgui.push_text_wrap_pos(0.0)
     imgui.text_disabled("Caption (on the projector)")
-    imgui.text(step.caption)
+    imgui.text("\n".join(step.caption_lines))
     imgui.text_disabled("Notes (never on the projector)")
     imgui.text(step.notes or "(none)")
     imgui.pop_text_wrap_pos()
@@ -123,11 +123,26 @@ def _caption_height(player: LecturePlayer, width: float, factor: float) -> float
     height = imgui.get_text_line_height_with_spacing()
     imgui.pop_font()
     imgui.push_font(None, CAPTION_SCALE * factor * base)
-    for line in player.step.caption.splitlines() or [""]:
-        height += imgui.calc_text_size(line, False, max(width - 2 * pad, 1.0)).y
+    for line in player.step.caption_lines or [""]:
+        height += imgui.calc_text_size("\n".join(wrapped_caption(line, width - 2 * pad))).y
         height += imgui.get_style().item_spacing.y
     imgui.pop_font()
     return height + 2 * pad
+
+
+def wrapped_caption(line: str, room: float) -> list[str]:
+    """A caption line's rows on screen, in the current font, broken where
+    ImGui's word wrap breaks it to fit `room` pixels. The band draws these
+    rows itself, so that what it measures is what it draws and the window
+    tests read each row in ImGui's log of the text drawn."""
+    font, size = imgui.get_font(), imgui.get_font_size()
+    rows: list[str] = []
+    while True:
+        cut = font.calc_word_wrap_position_python(size, line, max(room, 1.0))
+        if cut >= len(line) or cut <= 0:
+            return [*rows, line]
+        rows.append(line[:cut].rstrip(" "))
+        line = line[cut:].lstrip(" ")
 
 
 def draw_caption(player: LecturePlayer, width: float, factor: float = 1.0) -> None:
@@ -143,9 +158,7 @@ def draw_caption(player: LecturePlayer, width: float, factor: float = 1.0) -> No
     imgui.text_colored(CURRENT, step.heading)
     imgui.pop_font()
     imgui.push_font(None, CAPTION_SCALE * factor * base)
-    imgui.push_text_wrap_pos(width - pad)
-    for line in step.caption.splitlines():
+    for line in step.caption_lines:
         imgui.set_cursor_pos_x(pad)
-        imgui.text(line)
-    imgui.pop_text_wrap_pos()
+        imgui.text("\n".join(wrapped_caption(line, width - 2 * pad)))
     imgui.pop_font()

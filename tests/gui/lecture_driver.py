@@ -121,7 +121,8 @@ def at_2x(ctx: Ctx, lab: Lab, out: Path) -> dict[str, Any]:
             "heading": player.step.heading, "step": player.index + 1,
             "band": [band.pos.x, band.pos.y, band.size.x, band.size.y],
             "text_bottom": band.dc.cursor_max_pos.y,
-            "font": imgui.get_font_size()}
+            "font": imgui.get_font_size(), "caption": player.step.caption,
+            "text": shown_text(ctx)}
         if player.step.show.code:  # the code box the class reads: anything past its edge?
             box = ctx.window_info(f"//Controls/code/{CODE_TAB}/##code-{CODE_TAB}",
                                   imgui.test_engine.TestOpFlags_.no_error).window
@@ -142,10 +143,21 @@ def at_2x(ctx: Ctx, lab: Lab, out: Path) -> dict[str, Any]:
                     "padding": box.window_padding.x}
         if i == 9:  # the Lambert step, with the probe's panel beside it: for a person
             Image.fromarray(window_pixels(ctx, lab, 2)).save(out / "at-2x-10.png")
+    # Every caption line wrapped as the band wraps it, in its type at 2x, to
+    # each width from 12 to 60 em: the rows where an equation would break.
+    from app.gui import panel_lecture
+
+    base = imgui.get_style().font_size_base
+    imgui.push_font(None, panel_lecture.CAPTION_SCALE * base)
+    em = imgui.get_font_size()
+    rows = {round(k * em / 2): [row for s in player.lecture.steps for line in s.caption_lines
+                                for row in panel_lecture.wrapped_caption(line, k * em / 2)]
+            for k in range(24, 121)}
+    imgui.pop_font()
     ctx.key_press(imgui.Key.home)
     lab.state.ui_scale = 1.0
     ctx.yield_(3)
-    return {"steps": seen}
+    return {"steps": seen, "rows_by_width": rows}
 
 
 def keys(ctx: Ctx, lab: Lab, out: Path) -> dict[str, Any]:

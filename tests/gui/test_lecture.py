@@ -92,7 +92,7 @@ def test_every_step_shows_its_scene_and_its_caption_but_never_its_notes(
         text = record["text"]
         assert record["heading"] in text, where
         for line in record["caption"].splitlines():
-            assert line in text, f"{where}: caption line not drawn: {line!r}"
+            assert _words(line) in _words(text), f"{where}: caption line not drawn: {line!r}"
         assert record["presentation"]
         assert record["notes"] and record["notes"] not in text, f"{where}: notes on screen"
 
@@ -111,6 +111,37 @@ def test_at_2x_every_caption_is_drawn_whole_inside_its_band(run: dict[str, Any],
         assert r["text_bottom"] <= y + h + 1, \
             f"step {r['step']} ({r['heading']}): the caption runs {r['text_bottom'] - y - h:.0f} " \
             f"px past its band"
+
+
+def _words(text: str) -> str:
+    """Text as words, however it was wrapped: rows joined, no-break spaces as spaces."""
+    return " ".join(text.replace(lectures.NO_BREAK, " ").split())
+
+
+def test_at_2x_no_caption_row_breaks_an_equation_at_its_equals_sign(
+        run: dict[str, Any]) -> None:
+    """At 2x the band's rows read "... like a mirror: I" over "= Ip ks (R·V)^n":
+    each "=" is held to its neighbours now. Read in ImGui's log of the text
+    drawn, where each row of the band is a line: every caption is there whole,
+    and no row of it starts or ends with "="."""
+    broken_anywhere = 0
+    for _, r in sorted(step(run, "at_2x")["steps"].items()):
+        caption = _words(r["caption"])
+        whole = {_words(line) for line in r["caption"].splitlines()}
+        assert caption in _words(r["text"]), f"step {r['step']}: the caption is not drawn whole"
+        rows = [_words(row) for row in r["text"].splitlines()]
+        ours = [row for row in rows if len(row) > 2 and row in caption]
+        for row in ours:
+            assert not row.startswith("=") and not row.endswith("="), \
+                f"step {r['step']} ({r['heading']}): a row breaks its equation: {row!r}"
+        broken_anywhere += sum(row not in whole for row in ours)
+    assert broken_anywhere, "no caption wrapped at 2x: the check saw nothing"
+    # Narrower bands than this window's: the rows the band would draw, in its
+    # type at 2x, at every width from 12 to 60 em.
+    for width, at in step(run, "at_2x")["rows_by_width"].items():
+        for row in at:
+            assert not row.startswith("=") and not row.endswith("="), \
+                f"a band {width} px wide breaks an equation: {row!r}"
 
 
 def test_at_2x_a_step_that_shows_code_shows_whole_lines(run: dict[str, Any]) -> None:
