@@ -532,6 +532,16 @@ def test_a_step_that_changes_its_preset_says_so_in_its_own_words(
     reopened = load_scene_from_png(shot)
     assert reopened.title == "Lighting, step 13: Specular reflection"
     assert "shading.specular = 'phong'" in reopened.description
+    # A detour from the step (a green background) is an edit of it, and says so.
+    state.edit(replace(state.scene, background=(0.0, 0.4, 0.0)), key="detour")
+    shot = screenshots.take(state, Picture(), tmp_path)
+    assert shot is not None
+    detour = load_scene_from_png(shot)
+    assert detour.background == (0.0, 0.4, 0.0)
+    assert detour.title == f"{shot.stem}: edited from Lighting, step 13 of 24"
+    assert detour.description.startswith(
+        "Made by editing Lighting, step 13 of 24 (Lighting, step 13: Specular reflection). "
+        "Its description was: Made for Lighting, step 13 from course-init")
 
 
 def test_a_step_that_puts_its_preset_back_takes_the_presets_words_again(

@@ -96,15 +96,20 @@ def save_to(state: AppState, path: Path, *, replace: bool = False) -> bool:
 
 
 def retitled(state: AppState, path: Path) -> Scene:
-    """The scene to save or to carry in a screenshot: an edited preset saved
-    under a name of its own no longer claims the preset's title and
-    description ("The course's init(): ... exactly"), which would be untrue of
-    the edit; it says what it is."""
+    """The scene to save or to carry in a screenshot: an edited preset, or a
+    lecture's step edited in a detour, saved under a name of its own no longer
+    claims the title and description it was opened with ("The course's
+    init(): ... exactly"), which would be untrue of the edit; it says what it is."""
     scene, origin = state.scene, state.origin_scene
-    if (state.preset_name is None or scene == origin or scene.title != origin.title
-            or scene.description != origin.description):
-        return scene  # not an edited preset, or the user retitled it already
+    if state.preset_name is not None:
+        source = f"the {state.preset_name} preset"
+    elif state.lecture_label is not None:
+        source = state.lecture_label  # "Lighting, step 13 of 24"
+    else:
+        return scene  # a file of the user's: its words are theirs
+    if scene == origin or scene.title != origin.title or scene.description != origin.description:
+        return scene  # not edited, or the user retitled it already
     was = f" Its description was: {origin.description}" if origin.description else ""
     return dataclasses.replace(
-        scene, title=f"{path.stem}: edited from the {state.preset_name} preset",
-        description=f"Made by editing the {state.preset_name} preset ({origin.title}).{was}")
+        scene, title=f"{path.stem}: edited from {source}",
+        description=f"Made by editing {source} ({origin.title}).{was}")
