@@ -28,9 +28,7 @@ def with_step_scene(lecture: Lecture, index: int, scene: Scene) -> Lecture:
     that build on it see the change too."""
     written = {k: v for k, v in lecture.steps[index].written.items()
                if k not in ("set", "camera", "terms")}
-    diff = presets.differences(base_scene(lecture, index), scene)
-    diff.pop("title", None)
-    diff.pop("description", None)
+    diff = presets.differences(base_scene(lecture, index), scene, words=False)
     if diff:
         written["set"] = diff
     return _rewritten(lecture, [*_written(lecture)[:index], written,

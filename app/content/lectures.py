@@ -226,9 +226,7 @@ def _in_its_own_words(scene: Scene, based_on: tuple[str, Scene] | None, step: st
     if based_on is None:
         return scene
     name, origin = based_on
-    changed = presets.differences(origin, scene)
-    changed.pop("title", None)
-    changed.pop("description", None)
+    changed = presets.differences(origin, scene, words=False)
     if not changed:  # as read, or a step that put back what the one before changed
         return replace(scene, title=origin.title, description=origin.description)
     listed = [f"{key} = {presets.quoted(value)}" for key, value in list(changed.items())[:6]]

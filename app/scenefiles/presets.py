@@ -341,12 +341,16 @@ def apply_value(scene: Scene, path: str, value: Any, source: str = "--set") -> S
     return from_dict(data, source)
 
 
-def differences(base: Scene, scene: Scene) -> dict[str, Any]:
+def differences(base: Scene, scene: Scene, *, words: bool = True) -> dict[str, Any]:
     """Key paths and values that turn `base` into `scene` through apply_value:
     the fields that differ, as deep as the two agree in shape (a list of
-    another length is given whole)."""
+    another length is given whole). Without `words`, only what the picture
+    changes: the title and description are left out."""
     out: dict[str, Any] = {}
     _differ(to_dict(base), to_dict(scene), "", out)
+    if not words:
+        out.pop("title", None)
+        out.pop("description", None)
     return out
 
 
